@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.22)
+project(citycolumns VERSION 0.1.0 LANGUAGES C CXX)
+
+option(CITY_WERROR "Treat compiler warnings as errors in project code" ON)
+option(CITY_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CITY_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CITY_BUILD_PLAYER "Build cityplay (needs OpenGL, EGL, GLFW, epoxy)" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(CITY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Warnings apply to project targets only, never to third-party headers (included as SYSTEM).
+function(city_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wpedantic -Wconversion -Wno-sign-conversion
+                         $<$<BOOL:${CITY_WERROR}>:-Werror>)
+endfunction()
+
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(cxxopts REQUIRED)
+
+add_subdirectory(formats)
+add_subdirectory(tools)
+if(CITY_BUILD_PLAYER)
+  add_subdirectory(runtime)
+endif()
+
+if(CITY_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,82 @@
+// The baked city in memory: what citybake produces and cityplay consumes. See formats/FORMAT.md.
+#pragma once
+
+#include "city/gpu_layout.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace city {
+
+// One wall as the renderer sees it: a segment in local coordinates (metres, relative to the scene
+// origin) extruded from ymin to ymax. Orientation: see gpu_layout.h (outward normal (-dz, dx)).
+struct Segment {
+    float x0 = 0, z0 = 0, x1 = 0, z1 = 0;
+    float ymin = 0, ymax = 0;
+    float sRepeat = 1, tRepeat = 1;
+    uint32_t textureLayer = 0;
+    uint32_t flags = 0; // CITY_FLAG_*
+};
+
+// A 2D texture of 32-bit unsigned texels with 1, 2 or 4 channels, row-major, row 0 first.
+struct Texture {
+    uint32_t width = 0;
+    uint32_t height = 0;
+    uint32_t channels = 0;
+    std::vector<uint32_t> texels; // width * height * channels
+
+    uint32_t at(uint32_t x, uint32_t y, uint32_t c) const { return texels[(size_t(y) * width + x) * channels + c]; }
+    size_t bytes() const { return texels.size() * sizeof(uint32_t); }
+};
+
+struct GridSpec {
+    float originX = 0, originZ = 0; // local coordinates of the grid's min corner
+    float cellSize = 1;             // metres, square cells
+    uint32_t cellsX = 0, cellsZ = 0;
+};
+
+// Everything the manifest records besides the texture files themselves.
+struct Manifest {
+    uint32_t formatVersion = CITY_FORMAT_VERSION;
+    std::array<double, 3> origin{0, 0, 0}; // world coordinates of local (0,0,0), double precision
+    GridSpec grid;
+    float groundHeight = 0; // local y of the ground plane (lowest wall bottom)
+    float tallestWall = 0;  // local y of the highest wall top
+    float sceneMin[3]{0, 0, 0}, sceneMax[3]{0, 0, 0}; // local bounds of the kept walls
+    uint64_t segmentCount = 0;
+    uint64_t listEntryCount = 0;
+    uint32_t maxSegmentsPerCell = 0;
+    // Bake provenance, recorded for reproducibility; not needed to render.
+    std::string inputName;
+    std::string inputHash; // hex SHA-256 or similar of the input file bytes
+    std::string bakeOptions; // JSON text of the options used
+    std::string bakerVersion;
+};
+
+struct BakedCity {
+    Manifest manifest;
+    Texture grid;     // RG32UI, cellsX x cellsZ
+    Texture lists;    // R32UI
+    Texture segments; // RGBA32UI, CITY_SEGMENT_TEXELS per segment
+};
+
+// --- Exact packing (DESIGN hard case 10): integers stay integers, floats keep their bits. ---
+
+uint32_t packCell(uint32_t count, uint32_t offset); // throws if count > 255 or offset >= 2^24
+inline uint32_t cellCount(uint32_t packed) { return packed >> CITY_CELL_OFFSET_BITS; }
+inline uint32_t cellOffset(uint32_t packed) { return packed & CITY_CELL_OFFSET_MASK; }
+
+uint32_t floatBits(float value);
+float bitsFloat(uint32_t bits);
+
+// Texture dimensions for n list entries / n segments, following gpu_layout.h.
+std::array<uint32_t, 2> listTextureSize(uint64_t entries);
+std::array<uint32_t, 2> segmentTextureSize(uint64_t segments);
+
+void writeSegment(Texture& segments, uint32_t id, const Segment& segment);
+Segment readSegment(const Texture& segments, uint32_t id);
+uint32_t listEntry(const Texture& lists, uint64_t index);
+
+} // namespace city

@@ -1,0 +1,29 @@
+// Reading and writing a baked city folder: manifest.json plus the three textures as OpenEXR and/or raw
+// little-endian binary files. One reader for both formats; it validates everything before returning.
+#pragma once
+
+#include "city/baked_city.h"
+
+#include <filesystem>
+
+namespace city {
+
+enum class TextureFileFormat { Exr, Binary, Both };
+
+// Writes `city` into `folder` (created if missing; its parent must exist). Files are written under
+// temporary names and renamed only when all of them are complete, so a failure leaves no partial
+// output behind. Throws city::Error(ExitCode::Output) on any write failure.
+void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, TextureFileFormat format);
+
+// Reads and fully validates a baked folder: format version, texture sizes and channel layouts against
+// the manifest, checksums, every cell's offset+count inside the list texture, every list entry inside
+// the segment texture, finite segment data. `prefer` picks the file format when both are present.
+// Throws city::Error(ExitCode::NoInput) for a missing folder/file, ExitCode::Input for anything invalid,
+// with a message naming the file and what is wrong.
+BakedCity readBakedCity(const std::filesystem::path& folder, TextureFileFormat prefer = TextureFileFormat::Binary);
+
+// Semantic validation shared by the reader and the baker (run after packing, before writing).
+// `source` names the folder or file in messages.
+void validateBakedCity(const BakedCity& city, const std::string& source);
+
+} // namespace city

@@ -1,0 +1,1 @@
+# city_runtime and cityplay: placeholder until the player lands.

@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# city_add_test(NAME SOURCES... LIBS... [LABELS...]): one GoogleTest executable, each test registered
+# with ctest. Tests run from the build folder; CITY_SOURCE_DIR and CITY_SHARED_DIR point at the sources
+# and at the shared/ folder beside the checkout (for the Linz tile).
+function(city_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CITY_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CITY_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    CITY_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  city_warnings(${name})
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB CITY_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${CITY_TEST_DIRS})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,2 @@
+add_subdirectory(bake)
+add_subdirectory(citybake)

@@ -1,0 +1,6 @@
+# city_bake: input readers, wall extraction, grid rasterization, texture packing, the bake pipeline.
+file(GLOB CITY_BAKE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(city_bake ${CITY_BAKE_SOURCES})
+target_include_directories(city_bake PUBLIC include)
+target_link_libraries(city_bake PUBLIC city_formats glm::glm PRIVATE OpenMeshCore Threads::Threads)
+city_warnings(city_bake)

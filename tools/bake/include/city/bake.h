@@ -1,0 +1,41 @@
+// The bake pipeline: input scene -> walls -> segments -> grid -> packed textures, with a report.
+#pragma once
+
+#include "city/baked_city.h"
+#include "city/input_scene.h"
+#include "city/wall_extractor.h"
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace city {
+
+struct BakeOptions {
+    double cellSize = 0;     // metres; 0 = automatic from wall density
+    double shopHeight = 4.0; // metres above the ground: walls starting below this get a shop texture
+    uint64_t seed = 1;       // texture choice; same seed, same city
+    ExtractOptions extract;
+};
+
+struct BakeReport {
+    std::string input;
+    uint64_t inputFaces = 0;
+    uint64_t wallsKept = 0;
+    uint64_t mergedTrianglePairs = 0;
+    std::array<uint64_t, size_t(DiscardReason::Count)> discarded{};
+    uint32_t cellsX = 0, cellsZ = 0;
+    double cellSize = 0;
+    uint32_t maxSegmentsPerCell = 0;
+    double meanSegmentsPerNonEmptyCell = 0;
+    uint64_t nonEmptyCells = 0;
+    uint64_t listEntries = 0;
+    uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0;
+    double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsPack = 0, secondsWrite = 0;
+};
+
+// Runs extraction, texture assignment, rasterization and packing. Throws city::Error on an empty
+// scene or a count overflow (naming the cell).
+BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeReport& report);
+
+} // namespace city

@@ -1,0 +1,26 @@
+// Conservative (supercover) rasterization of segments into a regular grid (DESIGN hard case 1).
+#pragma once
+
+#include "city/baked_city.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace city {
+
+// Per cell, the ids of the segments touching it, in CSR form: cell c lists ids[first[c] .. first[c+1]).
+// Cell c = j * cellsX + i for column i (x) and row j (z).
+struct CellLists {
+    std::vector<uint32_t> first; // cellsX * cellsZ + 1 entries
+    std::vector<uint32_t> ids;
+};
+
+// A grid tight around the segments with square cells of `cellSize` metres (a few cells of margin are
+// not needed: the bounds are dilated by `dilation` only). cellSize <= 0 picks a size from wall density.
+GridSpec fitGrid(const std::vector<Segment>& segments, double cellSize);
+
+// Marks every cell whose closed square, grown by `dilation` metres on each side, the segment touches.
+// Computed in double. Ids within a cell are ascending.
+CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec& grid, double dilation = 1e-3);
+
+} // namespace city

@@ -1,0 +1,1 @@
+# citybake: the command-line baker (options, batch, report) over city_bake.
