@@ -25,13 +25,17 @@ Bounds segmentBounds(const std::vector<Segment>& segments) {
     return b;
 }
 
-// Cells [lo, hi] along one axis whose interval [o + k*c - d, o + (k+1)*c + d] meets [a, b], clamped.
-void cellRange(double a, double b, double origin, double cell, double dilation, uint32_t cells, int64_t& lo,
+// Cells [lo, hi] along one axis whose closed interval [o + k*c - d, o + (k+1)*c + d] meets [a, b],
+// clipped to the grid; false when none is inside. A value exactly on a cell boundary touches both cells.
+bool cellRange(double a, double b, double origin, double cell, double dilation, uint32_t cells, int64_t& lo,
                int64_t& hi) {
-    lo = int64_t(std::floor((a - dilation - origin) / cell));
-    hi = int64_t(std::floor((b + dilation - origin) / cell));
-    lo = std::clamp<int64_t>(lo, 0, int64_t(cells) - 1);
-    hi = std::clamp<int64_t>(hi, 0, int64_t(cells) - 1);
+    const double first = std::ceil((a - dilation - origin) / cell) - 1.0;
+    const double last = std::floor((b + dilation - origin) / cell);
+    if (last < 0.0 || first >= double(cells))
+        return false;
+    lo = int64_t(std::max(first, 0.0));
+    hi = int64_t(std::min(last, double(cells) - 1.0));
+    return lo <= hi;
 }
 
 // Calls visit(cell index) for every cell the segment's dilated supercover touches. Row by row: the
@@ -42,7 +46,8 @@ void forEachCoveredCell(const Segment& s, const GridSpec& grid, double dilation,
     const double c = grid.cellSize, ox = grid.originX, oz = grid.originZ;
     const double x0 = s.x0, z0 = s.z0, x1 = s.x1, z1 = s.z1;
     int64_t j0, j1;
-    cellRange(std::min(z0, z1), std::max(z0, z1), oz, c, dilation, grid.cellsZ, j0, j1);
+    if (!cellRange(std::min(z0, z1), std::max(z0, z1), oz, c, dilation, grid.cellsZ, j0, j1))
+        return;
     const double dz = z1 - z0;
     for (int64_t j = j0; j <= j1; ++j) {
         const double slabLo = oz + double(j) * c - dilation;
@@ -65,7 +70,8 @@ void forEachCoveredCell(const Segment& s, const GridSpec& grid, double dilation,
             xb = std::max(xta, xtb);
         }
         int64_t i0, i1;
-        cellRange(xa, xb, ox, c, dilation, grid.cellsX, i0, i1);
+        if (!cellRange(xa, xb, ox, c, dilation, grid.cellsX, i0, i1))
+            continue;
         for (int64_t i = i0; i <= i1; ++i)
             visit(uint64_t(j) * grid.cellsX + uint64_t(i));
     }

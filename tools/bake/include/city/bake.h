@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace city {
 
@@ -15,6 +16,8 @@ struct BakeOptions {
     double cellSize = 0;     // metres; 0 = automatic from wall density
     double shopHeight = 4.0; // metres above the ground: walls starting below this get a shop texture
     uint64_t seed = 1;       // texture choice; same seed, same city
+    uint32_t maxTextureSize = 16384; // grid side limit in cells (GL 4.5 guarantees 16384)
+    double dilation = 1e-3;  // metres each cell grows by when deciding coverage (hard case 1)
     ExtractOptions extract;
 };
 
@@ -31,11 +34,14 @@ struct BakeReport {
     uint64_t nonEmptyCells = 0;
     uint64_t listEntries = 0;
     uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0;
+    std::vector<std::string> notes; // decisions the baker took, e.g. a finer grid after a cell overflowed
     double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsPack = 0, secondsWrite = 0;
 };
 
 // Runs extraction, texture assignment, rasterization and packing. Throws city::Error on an empty
-// scene or a count overflow (naming the cell).
+// scene or a count overflow (naming the cell). With an automatic cell size, a cell holding more than
+// 255 segments halves the cell size (noted in report.notes) and a grid wider than maxTextureSize
+// doubles it; with a given cell size both are errors.
 BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeReport& report);
 
 } // namespace city

@@ -15,8 +15,8 @@ struct CellLists {
     std::vector<uint32_t> ids;
 };
 
-// A grid tight around the segments with square cells of `cellSize` metres (a few cells of margin are
-// not needed: the bounds are dilated by `dilation` only). cellSize <= 0 picks a size from wall density.
+// A grid tight around the segments' endpoints with square cells of `cellSize` metres; a wall on the max
+// edge lies inside the last cell. cellSize <= 0 picks a size from wall density.
 GridSpec fitGrid(const std::vector<Segment>& segments, double cellSize);
 
 // Marks every cell whose closed square, grown by `dilation` metres on each side, the segment touches.

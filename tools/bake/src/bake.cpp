@@ -1,0 +1,209 @@
+#include "city/bake.h"
+#include "city/error.h"
+#include "city/grid_rasterizer.h"
+#include "city/texture_assignment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace city {
+
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The scene origin: whole metres at the walls' min corner in x and z, 0 in y (heights stay as in the
+// input, and float keeps centimetres up to ~100 km). Whole metres make a scene moved by a whole offset
+// bake to the same local coordinates.
+std::array<double, 3> chooseOrigin(const std::vector<Wall>& walls) {
+    double minX = std::numeric_limits<double>::infinity(), minZ = minX;
+    for (const Wall& w : walls) {
+        minX = std::min({minX, w.p0.x, w.p1.x});
+        minZ = std::min({minZ, w.p0.y, w.p1.y});
+    }
+    return {std::floor(minX), 0.0, std::floor(minZ)};
+}
+
+std::vector<Segment> makeSegments(const std::vector<Wall>& walls, const std::array<double, 3>& origin,
+                                  const BakeOptions& options, float& groundHeight) {
+    double ground = std::numeric_limits<double>::infinity();
+    for (const Wall& w : walls)
+        ground = std::min(ground, w.ymin);
+    groundHeight = float(ground - origin[1]);
+    std::vector<Segment> segments(walls.size());
+    for (size_t i = 0; i < walls.size(); ++i) {
+        const Wall& w = walls[i];
+        Segment& s = segments[i];
+        s.x0 = float(w.p0.x - origin[0]);
+        s.z0 = float(w.p0.y - origin[2]);
+        s.x1 = float(w.p1.x - origin[0]);
+        s.z1 = float(w.p1.y - origin[2]);
+        s.ymin = float(w.ymin - origin[1]);
+        s.ymax = float(w.ymax - origin[1]);
+        s.sRepeat = float(w.sRepeat);
+        s.tRepeat = float(w.tRepeat);
+        const bool shop = w.ymin - ground < options.shopHeight;
+        s.flags = shop ? CITY_FLAG_SHOP : 0u;
+        s.textureLayer = pickTextureLayer(options.seed, w.building, shop);
+    }
+    return segments;
+}
+
+struct CellOverflow {
+    uint32_t i = 0, j = 0, count = 0;
+};
+
+bool findOverflow(const CellLists& lists, const GridSpec& grid, CellOverflow& worst) {
+    worst = {};
+    for (uint32_t j = 0; j < grid.cellsZ; ++j)
+        for (uint32_t i = 0; i < grid.cellsX; ++i) {
+            const size_t c = size_t(j) * grid.cellsX + i;
+            const uint32_t n = lists.first[c + 1] - lists.first[c];
+            if (n > worst.count)
+                worst = {i, j, n};
+        }
+    return worst.count > CITY_MAX_SEGMENTS_PER_CELL;
+}
+
+std::string describeCell(const CellOverflow& cell, const GridSpec& grid, const std::array<double, 3>& origin) {
+    const double x = origin[0] + grid.originX + double(cell.i) * grid.cellSize;
+    const double z = origin[2] + grid.originZ + double(cell.j) * grid.cellSize;
+    return "cell (" + std::to_string(cell.i) + ", " + std::to_string(cell.j) + ") at world x=" + std::to_string(x) +
+           " z=" + std::to_string(z) + " holds " + std::to_string(cell.count) + " segments, more than " +
+           std::to_string(CITY_MAX_SEGMENTS_PER_CELL);
+}
+
+Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector<Segment>& segments) {
+    Texture t;
+    t.width = grid.cellsX;
+    t.height = grid.cellsZ;
+    t.channels = 2;
+    t.texels.resize(size_t(t.width) * t.height * 2);
+    for (size_t c = 0; c + 1 < lists.first.size(); ++c) {
+        const uint32_t first = lists.first[c], count = lists.first[c + 1] - first;
+        float top = 0;
+        for (uint32_t k = first; k < first + count; ++k)
+            top = std::max(top, segments[lists.ids[k]].ymax);
+        t.texels[2 * c] = packCell(count, count ? first : 0);
+        t.texels[2 * c + 1] = floatBits(top);
+    }
+    return t;
+}
+
+Texture packLists(const CellLists& lists) {
+    const auto [w, h] = listTextureSize(lists.ids.size());
+    Texture t{w, h, 1, {}};
+    t.texels.assign(size_t(w) * h, 0);
+    std::copy(lists.ids.begin(), lists.ids.end(), t.texels.begin());
+    return t;
+}
+
+Texture packSegments(const std::vector<Segment>& segments) {
+    const auto [w, h] = segmentTextureSize(segments.size());
+    Texture t{w, h, 4, {}};
+    t.texels.assign(size_t(w) * h * 4, 0);
+    for (uint32_t id = 0; id < segments.size(); ++id)
+        writeSegment(t, id, segments[id]);
+    return t;
+}
+
+} // namespace
+
+BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeReport& report) {
+    auto start = std::chrono::steady_clock::now();
+    report.input = scene.sourceName;
+    ExtractResult extracted = extractWalls(scene, options.extract);
+    report.inputFaces = extracted.inputFaces;
+    report.wallsKept = extracted.walls.size();
+    report.mergedTrianglePairs = extracted.mergedTrianglePairs;
+    report.discarded = extracted.discarded;
+    if (extracted.walls.empty())
+        throw Error(ExitCode::Input, scene.sourceName + ": empty scene: no vertical rectangular walls among " +
+                                         std::to_string(extracted.inputFaces) + " faces");
+    if (extracted.walls.size() > CITY_MAX_SEGMENTS)
+        throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(extracted.walls.size()) +
+                                         " walls, more than the format's 2^24 segments");
+
+    BakedCity city;
+    Manifest& m = city.manifest;
+    m.origin = chooseOrigin(extracted.walls);
+    std::vector<Segment> segments = makeSegments(extracted.walls, m.origin, options, m.groundHeight);
+    report.secondsExtract = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
+    const bool automatic = !(options.cellSize > 0);
+    GridSpec grid = fitGrid(segments, options.cellSize);
+    CellLists lists;
+    for (;;) {
+        if (grid.cellsX > options.maxTextureSize || grid.cellsZ > options.maxTextureSize) {
+            const std::string size = std::to_string(grid.cellsX) + " x " + std::to_string(grid.cellsZ);
+            if (!automatic)
+                throw Error(ExitCode::Input, scene.sourceName + ": a grid of " + size + " cells of " +
+                                                 std::to_string(grid.cellSize) + " m exceeds the texture limit of " +
+                                                 std::to_string(options.maxTextureSize) + ": use a larger --cell-size");
+            grid = fitGrid(segments, double(grid.cellSize) * 2.0);
+            continue;
+        }
+        lists = rasterizeSegments(segments, grid, options.dilation);
+        CellOverflow worst;
+        if (!findOverflow(lists, grid, worst))
+            break;
+        if (!automatic || grid.cellSize <= 0.05f)
+            throw Error(ExitCode::Input, scene.sourceName + ": " + describeCell(worst, grid, m.origin) +
+                                             ": use a smaller --cell-size");
+        report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + describeCell(worst, grid, m.origin) +
+                               "; halved the cell size");
+        grid = fitGrid(segments, double(grid.cellSize) * 0.5);
+    }
+    if (lists.ids.size() > CITY_MAX_LIST_ENTRIES)
+        throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(lists.ids.size()) +
+                                         " list entries, more than the format's 2^24: use a larger --cell-size");
+    report.secondsRasterize = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
+    m.grid = grid;
+    m.segmentCount = segments.size();
+    m.listEntryCount = lists.ids.size();
+    float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
+    float hi[3] = {-lo[0], -lo[0], -lo[0]};
+    for (const Segment& s : segments) {
+        lo[0] = std::min({lo[0], s.x0, s.x1});
+        hi[0] = std::max({hi[0], s.x0, s.x1});
+        lo[1] = std::min(lo[1], s.ymin);
+        hi[1] = std::max(hi[1], s.ymax);
+        lo[2] = std::min({lo[2], s.z0, s.z1});
+        hi[2] = std::max({hi[2], s.z0, s.z1});
+    }
+    std::copy(lo, lo + 3, m.sceneMin);
+    std::copy(hi, hi + 3, m.sceneMax);
+    m.tallestWall = hi[1];
+    m.inputName = scene.sourceName;
+    city.grid = packGrid(lists, grid, segments);
+    city.lists = packLists(lists);
+    city.segments = packSegments(segments);
+
+    uint64_t nonEmpty = 0;
+    for (size_t c = 0; c + 1 < lists.first.size(); ++c) {
+        const uint32_t n = lists.first[c + 1] - lists.first[c];
+        nonEmpty += n > 0;
+        m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, n);
+    }
+    report.cellsX = grid.cellsX;
+    report.cellsZ = grid.cellsZ;
+    report.cellSize = grid.cellSize;
+    report.maxSegmentsPerCell = m.maxSegmentsPerCell;
+    report.nonEmptyCells = nonEmpty;
+    report.listEntries = lists.ids.size();
+    report.meanSegmentsPerNonEmptyCell = nonEmpty ? double(lists.ids.size()) / double(nonEmpty) : 0.0;
+    report.gridBytes = city.grid.bytes();
+    report.listBytes = city.lists.bytes();
+    report.segmentBytes = city.segments.bytes();
+    report.secondsPack = secondsSince(start);
+    return city;
+}
+
+} // namespace city
