@@ -1,6 +1,8 @@
 # city_bake: input readers, wall extraction, grid rasterization, texture packing, the bake pipeline.
+find_package(ZLIB REQUIRED)
 file(GLOB CITY_BAKE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(city_bake ${CITY_BAKE_SOURCES})
 target_include_directories(city_bake PUBLIC include)
-target_link_libraries(city_bake PUBLIC city_formats glm::glm PRIVATE OpenMeshCore Threads::Threads)
+target_link_libraries(city_bake PUBLIC city_formats glm::glm PRIVATE OpenMeshCore ZLIB::ZLIB Threads::Threads)
+target_compile_definitions(city_bake PRIVATE CITY_VERSION="${PROJECT_VERSION}")
 city_warnings(city_bake)

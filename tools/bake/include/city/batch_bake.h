@@ -1,0 +1,34 @@
+// citybake's work, callable from tests: bake one or many input files into baked folders.
+#pragma once
+
+#include "city/bake.h"
+#include "city/baked_io.h"
+
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+#include <vector>
+
+namespace city {
+
+struct BatchOptions {
+    std::vector<std::filesystem::path> inputs;
+    // One input bakes into `output` itself; several bake into output/<input stem>/.
+    std::filesystem::path output;
+    BakeOptions bake;
+    TextureFileFormat format = TextureFileFormat::Both;
+    std::optional<std::filesystem::path> reportFile; // JSON report of every input, written atomically
+    unsigned jobs = 1;  // inputs baked at the same time
+    bool quiet = false; // no progress lines on `err`
+};
+
+// Bakes every input (each one's folder complete or absent), prints a human summary per input on `out`,
+// progress and errors (one line each, "citybake: error: file:line: what") on `err`. Returns the process
+// exit code: 0, or the ExitCode of the first input that failed (in input order).
+int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err);
+
+// The summary and the JSON form of one report (the JSON is what --report writes, one object per input).
+std::string formatSummary(const BakeReport& report, const std::filesystem::path& destination);
+std::string reportJson(const BakeReport& report);
+
+} // namespace city

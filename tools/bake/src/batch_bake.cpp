@@ -1,0 +1,273 @@
+#include "city/batch_bake.h"
+#include "city/error.h"
+#include "city/input_readers.h"
+
+#include <nlohmann/json.hpp>
+#include <zlib.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <mutex>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#ifndef CITY_VERSION
+#define CITY_VERSION "unknown"
+#endif
+
+namespace city {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string inputHash(const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    uLong crc = crc32(0L, Z_NULL, 0);
+    uint64_t size = 0;
+    std::vector<char> buffer(1 << 20);
+    while (in) {
+        in.read(buffer.data(), std::streamsize(buffer.size()));
+        const auto n = in.gcount();
+        crc = crc32(crc, reinterpret_cast<const Bytef*>(buffer.data()), uInt(n));
+        size += uint64_t(n);
+    }
+    std::ostringstream s;
+    s << "crc32:" << std::hex << std::setw(8) << std::setfill('0') << crc << std::dec << ",bytes:" << size;
+    return s.str();
+}
+
+nlohmann::json optionsJson(const BakeOptions& o, TextureFileFormat format) {
+    const char* formats[] = {"exr", "bin", "both"};
+    return {{"cell_size", o.cellSize},
+            {"shop_height", o.shopHeight},
+            {"seed", o.seed},
+            {"max_texture_size", o.maxTextureSize},
+            {"dilation", o.dilation},
+            {"vertical_tolerance", o.extract.verticalTolerance},
+            {"planar_tolerance", o.extract.planarTolerance},
+            {"rectangle_tolerance", o.extract.rectangleTolerance},
+            {"texture_metres", o.extract.textureMetres},
+            {"format", formats[int(format)]}};
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string humanBytes(uint64_t bytes) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(1);
+    if (bytes >= (1u << 20))
+        s << double(bytes) / double(1u << 20) << " MiB";
+    else
+        s << double(bytes) / 1024.0 << " KiB";
+    return s.str();
+}
+
+struct Outcome {
+    BakeReport report;
+    fs::path destination;
+    std::string error; // empty on success
+    ExitCode code = ExitCode::Ok;
+};
+
+Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchOptions& options, std::ostream& err,
+                std::mutex& errMutex) {
+    Outcome o;
+    o.destination = destination;
+    o.report.input = input.string();
+    auto progress = [&](const std::string& what) {
+        if (options.quiet)
+            return;
+        std::lock_guard lock(errMutex);
+        err << "citybake: " << input.filename().string() << ": " << what << std::endl;
+    };
+    try {
+        auto start = std::chrono::steady_clock::now();
+        progress("reading");
+        const InputScene scene = readInput(input);
+        const double readSeconds = secondsSince(start);
+        progress("read " + std::to_string(scene.faces.size()) + " faces; extracting walls and rasterizing");
+        BakedCity city = bakeScene(scene, options.bake, o.report);
+        o.report.input = input.string();
+        o.report.secondsRead = readSeconds;
+        city.manifest.inputName = input.filename().string();
+        city.manifest.inputHash = inputHash(input);
+        city.manifest.bakeOptions = optionsJson(options.bake, options.format).dump();
+        city.manifest.bakerVersion = CITY_VERSION;
+        progress(std::to_string(o.report.wallsKept) + " walls in " + std::to_string(o.report.cellsX) + " x " +
+                 std::to_string(o.report.cellsZ) + " cells; writing " + destination.string());
+        start = std::chrono::steady_clock::now();
+        validateBakedCity(city, destination.string());
+        writeBakedCity(city, destination, options.format);
+        o.report.secondsWrite = secondsSince(start);
+    } catch (const Error& e) {
+        o.error = e.what();
+        o.code = e.code();
+    } catch (const std::bad_alloc&) {
+        o.error = input.string() + ": out of memory";
+        o.code = ExitCode::Runtime;
+    } catch (const std::exception& e) {
+        o.error = input.string() + ": " + e.what();
+        o.code = ExitCode::Runtime;
+    }
+    return o;
+}
+
+void writeReportFile(const fs::path& file, const std::vector<Outcome>& outcomes) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const Outcome& o : outcomes) {
+        nlohmann::json j = nlohmann::json::parse(reportJson(o.report));
+        j["output"] = o.destination.string();
+        j["ok"] = o.error.empty();
+        if (!o.error.empty())
+            j["error"] = o.error;
+        all.push_back(j);
+    }
+    const fs::path temp = file.string() + ".tmp";
+    {
+        std::ofstream f(temp);
+        f << all.dump(2) << '\n';
+        f.close();
+        if (!f) {
+            std::error_code ignored;
+            fs::remove(temp, ignored);
+            throw Error(ExitCode::Output, file.string() + ": cannot write the report");
+        }
+    }
+    std::error_code ec;
+    fs::rename(temp, file, ec);
+    if (ec) {
+        fs::remove(temp, ec);
+        throw Error(ExitCode::Output, file.string() + ": cannot write the report");
+    }
+}
+
+} // namespace
+
+std::string formatSummary(const BakeReport& r, const fs::path& destination) {
+    uint64_t discarded = 0;
+    for (uint64_t n : r.discarded)
+        discarded += n;
+    std::ostringstream t;
+    t << std::fixed << std::setprecision(2);
+    t << r.input << " -> " << destination.string() << "\n";
+    t << "  faces " << r.inputFaces << ": walls kept " << r.wallsKept << " (" << r.mergedTrianglePairs
+      << " merged from triangles), faces discarded " << discarded;
+    const char* sep = ": ";
+    for (size_t k = 0; k < r.discarded.size(); ++k)
+        if (r.discarded[k]) {
+            t << sep << discardReasonName(DiscardReason(k)) << " " << r.discarded[k];
+            sep = ", ";
+        }
+    t << "\n  grid " << r.cellsX << " x " << r.cellsZ << " cells of " << r.cellSize << " m; " << r.nonEmptyCells
+      << " non-empty; segments per cell max " << r.maxSegmentsPerCell << ", mean " << r.meanSegmentsPerNonEmptyCell
+      << " (non-empty cells); " << r.listEntries << " list entries\n";
+    t << "  bytes: grid " << humanBytes(r.gridBytes) << ", lists " << humanBytes(r.listBytes) << ", segments "
+      << humanBytes(r.segmentBytes) << "\n";
+    t << std::setprecision(3) << "  seconds: read " << r.secondsRead << ", extract " << r.secondsExtract
+      << ", rasterize " << r.secondsRasterize << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
+    for (const std::string& note : r.notes)
+        t << "  note: " << note << "\n";
+    return t.str();
+}
+
+std::string reportJson(const BakeReport& r) {
+    nlohmann::json discarded = nlohmann::json::object();
+    for (size_t k = 0; k < r.discarded.size(); ++k)
+        discarded[discardReasonName(DiscardReason(k))] = r.discarded[k];
+    nlohmann::json j = {
+        {"input", r.input},
+        {"input_faces", r.inputFaces},
+        {"walls_kept", r.wallsKept},
+        {"merged_triangle_pairs", r.mergedTrianglePairs},
+        {"discarded", discarded},
+        {"grid", {{"cells_x", r.cellsX}, {"cells_z", r.cellsZ}, {"cell_size", r.cellSize}}},
+        {"non_empty_cells", r.nonEmptyCells},
+        {"max_segments_per_cell", r.maxSegmentsPerCell},
+        {"mean_segments_per_non_empty_cell", r.meanSegmentsPerNonEmptyCell},
+        {"list_entries", r.listEntries},
+        {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}}},
+        {"seconds",
+         {{"read", r.secondsRead},
+          {"extract", r.secondsExtract},
+          {"rasterize", r.secondsRasterize},
+          {"pack", r.secondsPack},
+          {"write", r.secondsWrite}}},
+        {"notes", r.notes},
+    };
+    return j.dump();
+}
+
+int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) {
+    if (options.inputs.empty()) {
+        err << "citybake: error: no input files (see --help)" << std::endl;
+        return int(ExitCode::Usage);
+    }
+    std::vector<fs::path> destinations;
+    if (options.inputs.size() == 1) {
+        destinations.push_back(options.output);
+    } else {
+        std::set<std::string> stems;
+        for (const fs::path& input : options.inputs) {
+            if (!stems.insert(input.stem().string()).second) {
+                err << "citybake: error: two inputs are named '" << input.stem().string()
+                    << "': their outputs would collide in " << options.output.string() << std::endl;
+                return int(ExitCode::Usage);
+            }
+            destinations.push_back(options.output / input.stem());
+        }
+        std::error_code ec;
+        fs::create_directory(options.output, ec);
+        if (ec || !fs::is_directory(options.output)) {
+            err << "citybake: error: " << options.output.string() << ": cannot create the output folder"
+                << (ec ? ": " + ec.message() : std::string()) << std::endl;
+            return int(ExitCode::Output);
+        }
+    }
+
+    std::vector<Outcome> outcomes(options.inputs.size());
+    std::mutex errMutex;
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+        for (size_t k = next++; k < options.inputs.size(); k = next++)
+            outcomes[k] = bakeOne(options.inputs[k], destinations[k], options, err, errMutex);
+    };
+    const unsigned threads = std::clamp<unsigned>(options.jobs, 1, unsigned(options.inputs.size()));
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t)
+        pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool)
+        t.join();
+
+    int exitCode = 0;
+    for (const Outcome& o : outcomes) {
+        if (o.error.empty()) {
+            out << formatSummary(o.report, o.destination);
+        } else {
+            err << "citybake: error: " << o.error << std::endl;
+            if (exitCode == 0)
+                exitCode = int(o.code);
+        }
+    }
+    if (options.reportFile) {
+        try {
+            writeReportFile(*options.reportFile, outcomes);
+        } catch (const Error& e) {
+            err << "citybake: error: " << e.what() << std::endl;
+            if (exitCode == 0)
+                exitCode = int(e.code());
+        }
+    }
+    return exitCode;
+}
+
+} // namespace city

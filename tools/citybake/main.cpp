@@ -1,0 +1,98 @@
+// citybake: bakes building files (Barcelona-style .bcn or .obj) into baked-city folders for cityplay.
+#include "city/batch_bake.h"
+#include "city/error.h"
+
+#include <cxxopts.hpp>
+
+#include <iostream>
+#include <thread>
+
+namespace {
+
+const char* kExitCodes = R"(
+Exit codes:
+  0   success
+  64  usage: bad command line
+  65  input: an input file is malformed, or yields no walls, or overflows the format
+  66  no input: an input file is missing or unreadable
+  70  runtime: internal error or out of memory
+  73  output: the output cannot be created or written (nothing partial is left behind)
+)";
+
+city::TextureFileFormat parseFormat(const std::string& name) {
+    if (name == "exr")
+        return city::TextureFileFormat::Exr;
+    if (name == "bin")
+        return city::TextureFileFormat::Binary;
+    if (name == "both")
+        return city::TextureFileFormat::Both;
+    throw city::Error(city::ExitCode::Usage, "--format must be exr, bin or both, not '" + name + "'");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    cxxopts::Options cli("citybake", "Bake building files into the grid, list and segment textures cityplay renders.\n"
+                                     "One input bakes into OUT itself; several bake into OUT/<input name>/.\n");
+    cli.positional_help("INPUT... -o OUT");
+    city::BatchOptions o;
+    // clang-format off
+    cli.add_options()
+        ("inputs", "input files: .obj (Wavefront, through OpenMesh) or .bcn/.txt (Barcelona-style text)",
+            cxxopts::value<std::vector<std::string>>())
+        ("o,output", "output folder (created; its parent must exist)", cxxopts::value<std::string>())
+        ("cell-size", "grid cell size in metres; 0 picks one from wall density and refines it when a cell would "
+            "hold more than 255 segments", cxxopts::value<double>()->default_value("0"))
+        ("shop-height", "walls starting less than this many metres above the ground get a shop texture",
+            cxxopts::value<double>()->default_value("4"))
+        ("format", "texture files to write: exr, bin or both", cxxopts::value<std::string>()->default_value("both"))
+        ("seed", "seed for the texture choice (same seed, same city)", cxxopts::value<uint64_t>()->default_value("1"))
+        ("report", "write a JSON report of every input to this file", cxxopts::value<std::string>())
+        ("j,jobs", "inputs baked in parallel (default: the number of cores)", cxxopts::value<unsigned>())
+        ("max-texture-size", "largest grid side in cells (the player's GL_MAX_TEXTURE_SIZE)",
+            cxxopts::value<uint32_t>()->default_value("16384"))
+        ("vertical-tolerance", "a face is vertical when |normal.y| is at most this",
+            cxxopts::value<double>()->default_value("0.02"))
+        ("q,quiet", "no progress lines on stderr")
+        ("version", "print the version")
+        ("h,help", "show this help");
+    // clang-format on
+    cli.parse_positional({"inputs"});
+    try {
+        const auto args = cli.parse(argc, argv);
+        if (args.count("help")) {
+            std::cout << cli.help() << kExitCodes;
+            return 0;
+        }
+        if (args.count("version")) {
+            std::cout << "citybake " << CITY_VERSION << " (baked format v" << CITY_FORMAT_VERSION << ")\n";
+            return 0;
+        }
+        if (!args.count("inputs"))
+            throw city::Error(city::ExitCode::Usage, "no input files (see --help)");
+        if (!args.count("output"))
+            throw city::Error(city::ExitCode::Usage, "no output folder: give -o OUT (see --help)");
+        for (const std::string& input : args["inputs"].as<std::vector<std::string>>())
+            o.inputs.emplace_back(input);
+        o.output = args["output"].as<std::string>();
+        o.bake.cellSize = args["cell-size"].as<double>();
+        o.bake.shopHeight = args["shop-height"].as<double>();
+        o.bake.seed = args["seed"].as<uint64_t>();
+        o.bake.maxTextureSize = args["max-texture-size"].as<uint32_t>();
+        o.bake.extract.verticalTolerance = args["vertical-tolerance"].as<double>();
+        o.format = parseFormat(args["format"].as<std::string>());
+        if (args.count("report"))
+            o.reportFile = args["report"].as<std::string>();
+        o.jobs = args.count("jobs") ? args["jobs"].as<unsigned>() : std::max(1u, std::thread::hardware_concurrency());
+        o.quiet = args.count("quiet") > 0;
+        if (o.bake.cellSize < 0 || o.bake.shopHeight < 0)
+            throw city::Error(city::ExitCode::Usage, "--cell-size and --shop-height must not be negative");
+    } catch (const cxxopts::exceptions::exception& e) {
+        std::cerr << "citybake: error: " << e.what() << " (see --help)\n";
+        return int(city::ExitCode::Usage);
+    } catch (const city::Error& e) {
+        std::cerr << "citybake: error: " << e.what() << "\n";
+        return int(e.code());
+    }
+    return city::runBatch(o, std::cout, std::cerr);
+}
