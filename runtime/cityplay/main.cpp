@@ -1,0 +1,2 @@
+// cityplay: placeholder until the player lands.
+int main() { return 0; }
