@@ -1,0 +1,13 @@
+# The Linz test through city::readObj is compiled only once a reader defining readObj exists
+# (the readers are written in parallel); the rest of the suite does not depend on any reader.
+file(GLOB CITY_READER_SOURCES ${PROJECT_SOURCE_DIR}/tools/bake/src/*.cpp)
+set(CITY_HAVE_READ_OBJ 0)
+foreach(src ${CITY_READER_SOURCES})
+  file(STRINGS ${src} hit REGEX "InputScene[ \t]+readObj[ \t]*\\(")
+  if(hit)
+    set(CITY_HAVE_READ_OBJ 1)
+  endif()
+endforeach()
+
+city_add_test(extract_test SOURCES extract_test.cpp extract_linz_test.cpp LIBS city_bake)
+target_compile_definitions(extract_test PRIVATE CITY_HAVE_READ_OBJ=${CITY_HAVE_READ_OBJ})
