@@ -1,0 +1,66 @@
+// The independent oracle (DESIGN "Measuring"): a conventional depth-buffered rasterization of walls,
+// flat roofs and the ground plane in the class colours, with the same camera convention and frustum as
+// the column renderer. It shares no shader or traversal code with ColumnRenderer: plain triangles, a
+// vertex and a fragment shader, a depth test.
+#pragma once
+
+#include "city/baked_city.h"
+#include "city/camera.h"
+
+#include <glm/vec3.hpp>
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace city {
+
+// What the reference draws, in the scene's local frame (metres, world minus `origin`).
+struct ReferenceScene {
+    std::array<double, 3> origin{0, 0, 0}; // world coordinates of local (0,0,0), as in the manifest
+    float groundHeight = 0;                // local y of the ground plane, drawn green out to the far plane
+    std::vector<Segment> walls;            // vertical quads from (x0,ymin,z0) to (x1,ymax,z1); CITY_FLAG_SHOP: shop
+    std::vector<std::vector<glm::vec3>> roofs; // simple polygons (any winding), drawn in the roof class
+};
+
+// The walls of a baked city, exactly as stored in its segment texture, with its origin and ground.
+// A baked city holds no roofs: add them from the input (see the render tests) where they matter.
+ReferenceScene referenceSceneFromBaked(const BakedCity& city);
+
+// Triangulates a simple polygon (convex or not, either winding, no holes) by ear clipping in its
+// XZ projection. Appends triangles (3 corners each) to `out`; returns false when the polygon is
+// degenerate or not simple and no complete triangulation was found (what was found is still appended).
+bool triangulatePolygonXZ(const std::vector<glm::vec3>& polygon, std::vector<glm::vec3>& out);
+
+struct ReferenceOptions {
+    // The frustum's x and y are those of the column renderer (60 degrees vertical, aspect from the
+    // viewport). Depth is reversed float Z, so a tiny near plane costs nothing: walls a few millimetres
+    // from the eye are drawn, as the column renderer draws them, instead of being clipped away.
+    float nearPlane = 1e-3f;
+    float farPlane = kFarPlane; // the ground ends here; beyond is sky
+};
+
+// Renders a ReferenceScene. Needs a current GL 4.5 core context.
+class ReferenceRenderer {
+public:
+    explicit ReferenceRenderer(const ReferenceScene& scene, const ReferenceOptions& options = {});
+    ~ReferenceRenderer();
+    ReferenceRenderer(const ReferenceRenderer&) = delete;
+    ReferenceRenderer& operator=(const ReferenceRenderer&) = delete;
+
+    // Draws one class-view frame into the bound framebuffer: clears colour attachment 0 to sky and the
+    // depth buffer, draws, and restores the GL state it changed (depth function, clip control).
+    // Fragment output 1 receives 1.0 per fragment, for a RenderTarget counter attachment.
+    void render(const CameraPose& pose, const Viewport& viewport);
+
+    uint64_t triangleCount() const;
+    // Roof polygons that ear clipping could not triangulate completely (drawn partially).
+    uint32_t badRoofPolygons() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace city

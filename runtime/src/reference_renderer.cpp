@@ -1,0 +1,314 @@
+#include "city/reference_renderer.h"
+#include "city/error.h"
+#include "city/image_compare.h"
+
+#include <epoxy/gl.h>
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace city {
+
+ReferenceScene referenceSceneFromBaked(const BakedCity& city) {
+    ReferenceScene scene;
+    scene.origin = city.manifest.origin;
+    scene.groundHeight = city.manifest.groundHeight;
+    scene.walls.reserve(size_t(city.manifest.segmentCount));
+    for (uint64_t id = 0; id < city.manifest.segmentCount; ++id)
+        scene.walls.push_back(readSegment(city.segments, uint32_t(id)));
+    return scene;
+}
+
+namespace {
+
+double cross2(glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); }
+
+// Inside or on the border of the counter-clockwise triangle abc.
+bool inTriangle(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) {
+    return cross2(a, b, p) >= 0 && cross2(b, c, p) >= 0 && cross2(c, a, p) >= 0;
+}
+
+} // namespace
+
+bool triangulatePolygonXZ(const std::vector<glm::vec3>& polygon, std::vector<glm::vec3>& out) {
+    // Drop repeated corners (and a closing corner equal to the first).
+    std::vector<glm::vec3> p;
+    for (const glm::vec3& v : polygon)
+        if (p.empty() || v != p.back())
+            p.push_back(v);
+    while (p.size() > 1 && p.front() == p.back())
+        p.pop_back();
+    if (p.size() < 3)
+        return false;
+    double area = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const glm::vec3 &a = p[i], &b = p[(i + 1) % p.size()];
+        area += double(a.x) * double(b.z) - double(b.x) * double(a.z);
+    }
+    if (area == 0)
+        return false;
+    // Work counter-clockwise in (x, z).
+    std::vector<size_t> idx(p.size());
+    for (size_t i = 0; i < idx.size(); ++i)
+        idx[i] = area > 0 ? i : p.size() - 1 - i;
+    auto xz = [&](size_t i) { return glm::dvec2(p[idx[i]].x, p[idx[i]].z); };
+    size_t guard = 0;
+    while (idx.size() > 3 && guard < 4 * p.size() * p.size()) {
+        ++guard;
+        bool clipped = false;
+        for (size_t i = 0; i < idx.size(); ++i) {
+            const size_t ip = (i + idx.size() - 1) % idx.size(), in = (i + 1) % idx.size();
+            const glm::dvec2 a = xz(ip), b = xz(i), c = xz(in);
+            const double turn = cross2(a, b, c);
+            if (turn < 0)
+                continue; // reflex corner
+            if (turn == 0) {
+                idx.erase(idx.begin() + std::ptrdiff_t(i)); // collinear corner: no area to lose
+                clipped = true;
+                break;
+            }
+            bool empty = true;
+            for (size_t k = 0; k < idx.size() && empty; ++k) {
+                if (k == ip || k == i || k == in)
+                    continue;
+                const glm::dvec2 q = xz(k);
+                if (q == a || q == b || q == c)
+                    continue; // a repeated corner (a bridge to a hole) touches but does not block
+                empty = !inTriangle(q, a, b, c);
+            }
+            if (!empty)
+                continue;
+            out.push_back(p[idx[ip]]);
+            out.push_back(p[idx[i]]);
+            out.push_back(p[idx[in]]);
+            idx.erase(idx.begin() + std::ptrdiff_t(i));
+            clipped = true;
+            break;
+        }
+        if (!clipped)
+            return false;
+    }
+    if (idx.size() == 3) {
+        const glm::dvec2 a = xz(0), b = xz(1), c = xz(2);
+        if (cross2(a, b, c) > 0) {
+            out.push_back(p[idx[0]]);
+            out.push_back(p[idx[1]]);
+            out.push_back(p[idx[2]]);
+        }
+        return true;
+    }
+    return false;
+}
+
+namespace {
+
+constexpr const char* kVertexShader = R"(#version 450 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in uint surfaceClass;
+uniform mat4 viewProjection;
+flat out uint vClass;
+void main() {
+    vClass = surfaceClass;
+    gl_Position = viewProjection * vec4(position, 1.0);
+}
+)";
+
+constexpr const char* kFragmentShader = R"(#version 450 core
+flat in uint vClass;
+uniform vec3 classColors[5];
+layout(location = 0) out vec4 color;
+layout(location = 1) out float fragmentCount;
+void main() {
+    color = vec4(classColors[vClass], 1.0);
+    fragmentCount = 1.0;
+}
+)";
+
+struct Vertex {
+    float x, y, z;
+    uint32_t cls;
+};
+
+GLuint compile(GLenum type, const char* source) {
+    const GLuint shader = glCreateShader(type);
+    glShaderSource(shader, 1, &source, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+        char log[4096];
+        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
+        glDeleteShader(shader);
+        throw Error(ExitCode::Runtime, std::string("reference renderer: shader does not compile: ") + log);
+    }
+    return shader;
+}
+
+GLuint link(const char* vs, const char* fs) {
+    const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
+    const GLuint program = glCreateProgram();
+    glAttachShader(program, v);
+    glAttachShader(program, f);
+    glLinkProgram(program);
+    glDeleteShader(v);
+    glDeleteShader(f);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+        char log[4096];
+        glGetProgramInfoLog(program, sizeof log, nullptr, log);
+        glDeleteProgram(program);
+        throw Error(ExitCode::Runtime, std::string("reference renderer: program does not link: ") + log);
+    }
+    return program;
+}
+
+// View-projection for the DESIGN camera convention, computed here from the pose rather than taken from
+// makeLocalCamera, so that the oracle does not share the camera code under test. Column-major.
+// Depth is reversed (near -> 1, far -> 0) for use with glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE).
+std::array<float, 16> viewProjection(const CameraPose& pose, const std::array<double, 3>& origin,
+                                     const Viewport& viewport, const ReferenceOptions& options) {
+    const double deg = std::numbers::pi / 180.0;
+    const double yaw = pose.yawDegrees * deg, pitch = pose.pitchDegrees * deg;
+    const glm::dvec3 eye = pose.position - glm::dvec3(origin[0], origin[1], origin[2]);
+    const glm::dvec3 f(std::cos(pitch) * std::cos(yaw), std::sin(pitch), std::cos(pitch) * std::sin(yaw));
+    const glm::dvec3 r = glm::normalize(glm::cross(f, glm::dvec3(0, 1, 0)));
+    const glm::dvec3 u = glm::cross(r, f);
+    const double focal = 1.0 / std::tan(0.5 * kVerticalFovDegrees * deg);
+    const double aspect = double(viewport.width) / double(viewport.height);
+    const double n = options.nearPlane, fa = options.farPlane;
+    const double a = n / (fa - n), b = n * fa / (fa - n);
+    // Rows of the view matrix: r, u, -f, translation -dot(axis, eye).
+    const glm::dvec4 rowR(r, -glm::dot(r, eye)), rowU(u, -glm::dot(u, eye)), rowB(-f, glm::dot(f, eye));
+    const glm::dvec4 clipX = rowR * (focal / aspect);
+    const glm::dvec4 clipY = rowU * focal;
+    const glm::dvec4 clipW = -rowB;                             // w = -z_view
+    const glm::dvec4 clipZ = rowB * a + glm::dvec4(0, 0, 0, b); // a * z_view + b
+    std::array<float, 16> m{};
+    for (int col = 0; col < 4; ++col) {
+        m[size_t(4 * col + 0)] = float(clipX[col]);
+        m[size_t(4 * col + 1)] = float(clipY[col]);
+        m[size_t(4 * col + 2)] = float(clipZ[col]);
+        m[size_t(4 * col + 3)] = float(clipW[col]);
+    }
+    return m;
+}
+
+} // namespace
+
+struct ReferenceRenderer::Impl {
+    ReferenceScene scene;
+    ReferenceOptions options;
+    GLuint program = 0, vao = 0, buffer = 0;
+    GLsizei sceneVertices = 0;
+    uint32_t badRoofs = 0;
+    GLint locViewProjection = -1;
+};
+
+ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const ReferenceOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+    impl_->scene = scene;
+    impl_->options = options;
+    std::vector<Vertex> v;
+    v.reserve(scene.walls.size() * 6);
+    for (const Segment& s : scene.walls) {
+        const uint32_t cls = (s.flags & CITY_FLAG_SHOP) ? CITY_CLASS_SHOP : CITY_CLASS_WALL;
+        const Vertex a{s.x0, s.ymin, s.z0, cls}, b{s.x1, s.ymin, s.z1, cls}, c{s.x1, s.ymax, s.z1, cls},
+            d{s.x0, s.ymax, s.z0, cls};
+        v.insert(v.end(), {a, b, c, a, c, d});
+    }
+    std::vector<glm::vec3> tris;
+    for (const std::vector<glm::vec3>& roof : scene.roofs) {
+        tris.clear();
+        if (!triangulatePolygonXZ(roof, tris))
+            ++impl_->badRoofs;
+        for (const glm::vec3& p : tris)
+            v.push_back({p.x, p.y, p.z, CITY_CLASS_CEILING});
+    }
+    impl_->sceneVertices = GLsizei(v.size());
+    // Six vertices after the scene are the ground quad, rewritten around the eye every frame.
+    v.resize(v.size() + 6, Vertex{0, 0, 0, CITY_CLASS_GROUND});
+
+    impl_->program = link(kVertexShader, kFragmentShader);
+    impl_->locViewProjection = glGetUniformLocation(impl_->program, "viewProjection");
+    float colors[15];
+    for (size_t k = 0; k < 5; ++k)
+        for (size_t c = 0; c < 3; ++c)
+            colors[3 * k + c] = float((kClassColors[k] >> (16 - 8 * c)) & 0xFFu) / 255.0f;
+    glProgramUniform3fv(impl_->program, glGetUniformLocation(impl_->program, "classColors"), 5, colors);
+
+    glCreateBuffers(1, &impl_->buffer);
+    glNamedBufferStorage(impl_->buffer, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(), GL_DYNAMIC_STORAGE_BIT);
+    glCreateVertexArrays(1, &impl_->vao);
+    glVertexArrayVertexBuffer(impl_->vao, 0, impl_->buffer, 0, sizeof(Vertex));
+    glEnableVertexArrayAttrib(impl_->vao, 0);
+    glVertexArrayAttribFormat(impl_->vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+    glVertexArrayAttribBinding(impl_->vao, 0, 0);
+    glEnableVertexArrayAttrib(impl_->vao, 1);
+    glVertexArrayAttribIFormat(impl_->vao, 1, 1, GL_UNSIGNED_INT, offsetof(Vertex, cls));
+    glVertexArrayAttribBinding(impl_->vao, 1, 0);
+}
+
+ReferenceRenderer::~ReferenceRenderer() {
+    glDeleteVertexArrays(1, &impl_->vao);
+    glDeleteBuffers(1, &impl_->buffer);
+    glDeleteProgram(impl_->program);
+}
+
+uint64_t ReferenceRenderer::triangleCount() const { return uint64_t(impl_->sceneVertices) / 3 + 2; }
+uint32_t ReferenceRenderer::badRoofPolygons() const { return impl_->badRoofs; }
+
+void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport) {
+    const ReferenceScene& scene = impl_->scene;
+    // The ground: a square around the eye larger than the far plane, which clips it exactly where the
+    // column renderer's horizon is (a ground point at the far distance).
+    {
+        const glm::dvec3 eye = pose.position - glm::dvec3(scene.origin[0], scene.origin[1], scene.origin[2]);
+        const double r = 2.0 * double(impl_->options.farPlane);
+        const float x0 = float(eye.x - r), x1 = float(eye.x + r), z0 = float(eye.z - r), z1 = float(eye.z + r);
+        const float y = scene.groundHeight;
+        const uint32_t g = CITY_CLASS_GROUND;
+        const Vertex quad[6] = {{x0, y, z0, g}, {x1, y, z0, g}, {x1, y, z1, g}, {x0, y, z0, g}, {x1, y, z1, g}, {x0, y, z1, g}};
+        glNamedBufferSubData(impl_->buffer, GLintptr(size_t(impl_->sceneVertices) * sizeof(Vertex)), sizeof quad, quad);
+    }
+    const std::array<float, 16> vp = viewProjection(pose, scene.origin, viewport, impl_->options);
+
+    GLint oldDepthFunc = GL_LESS, oldClipOrigin = GL_LOWER_LEFT, oldClipDepth = GL_NEGATIVE_ONE_TO_ONE;
+    glGetIntegerv(GL_DEPTH_FUNC, &oldDepthFunc);
+    glGetIntegerv(GL_CLIP_ORIGIN, &oldClipOrigin);
+    glGetIntegerv(GL_CLIP_DEPTH_MODE, &oldClipDepth);
+    const GLboolean oldDepthTest = glIsEnabled(GL_DEPTH_TEST), oldCull = glIsEnabled(GL_CULL_FACE);
+    const GLboolean oldBlend0 = glIsEnabledi(GL_BLEND, 0);
+
+    glViewport(0, 0, viewport.width, viewport.height);
+    const float sky[4] = {0.0f, 1.0f, 1.0f, 1.0f}, farDepth = 0.0f;
+    glClearBufferfv(GL_COLOR, 0, sky);
+    glClearBufferfv(GL_DEPTH, 0, &farDepth);
+    glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_GREATER);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_CULL_FACE);
+    glDisablei(GL_BLEND, 0);
+    glUseProgram(impl_->program);
+    glProgramUniformMatrix4fv(impl_->program, impl_->locViewProjection, 1, GL_FALSE, vp.data());
+    glBindVertexArray(impl_->vao);
+    glDrawArrays(GL_TRIANGLES, 0, impl_->sceneVertices + 6);
+    glBindVertexArray(0);
+    glUseProgram(0);
+
+    glDepthFunc(GLenum(oldDepthFunc));
+    glClipControl(GLenum(oldClipOrigin), GLenum(oldClipDepth));
+    if (!oldDepthTest)
+        glDisable(GL_DEPTH_TEST);
+    if (oldCull)
+        glEnable(GL_CULL_FACE);
+    if (oldBlend0)
+        glEnablei(GL_BLEND, 0);
+}
+
+} // namespace city

@@ -1,0 +1,2 @@
+# The reference renderer and the image comparison, tested on their own (no column renderer needed).
+city_add_test(reference_test SOURCES reference_test.cpp test_scenes.cpp LIBS city_runtime city_bake LABELS gl)
