@@ -53,6 +53,8 @@ struct Manifest {
     std::string inputHash; // hex SHA-256 or similar of the input file bytes
     std::string bakeOptions; // JSON text of the options used
     std::string bakerVersion;
+    // Set by readBakedCity (see computeBakeId in baked_io.h); ignored by writeBakedCity, which computes it.
+    std::string bakeId;
 };
 
 struct BakedCity {

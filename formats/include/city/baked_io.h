@@ -5,10 +5,24 @@
 #include "city/baked_city.h"
 
 #include <filesystem>
+#include <string>
 
 namespace city {
 
 enum class TextureFileFormat { Exr, Binary, Both };
+
+// The three data textures of a baked folder (layouts in gpu_layout.h).
+enum class TextureKind { Grid, Lists, Segments };
+
+// File names inside a baked folder; see formats/FORMAT.md.
+inline constexpr const char* kManifestFileName = "manifest.json";
+// "grid.exr", "lists.bin", ...; `format` must be Exr or Binary (throws std::invalid_argument for Both).
+std::string textureFileName(TextureKind kind, TextureFileFormat format);
+
+// The bake id: 16 lower-case hex digits, a hash over the manifest's numbers and every texture's size
+// and CRC32. writeBakedCity records it in the manifest and in every texture file; readBakedCity
+// rejects a texture file carrying another bake's id. Same BakedCity, same id; provenance excluded.
+std::string computeBakeId(const BakedCity& city);
 
 // Writes `city` into `folder` (created if missing; its parent must exist). Files are written under
 // temporary names and renamed only when all of them are complete, so a failure leaves no partial
@@ -17,7 +31,9 @@ void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, 
 
 // Reads and fully validates a baked folder: format version, texture sizes and channel layouts against
 // the manifest, checksums, every cell's offset+count inside the list texture, every list entry inside
-// the segment texture, finite segment data. `prefer` picks the file format when both are present.
+// the segment texture, finite segment data. `prefer` picks the file format when both are present
+// (falling back to the other one if only that is listed); Both reads both and requires them to agree.
+// The returned manifest has bakeId filled in.
 // Throws city::Error(ExitCode::NoInput) for a missing folder/file, ExitCode::Input for anything invalid,
 // with a message naming the file and what is wrong.
 BakedCity readBakedCity(const std::filesystem::path& folder, TextureFileFormat prefer = TextureFileFormat::Binary);

@@ -1,0 +1,153 @@
+// validateBakedCity: the semantic rules of FORMAT.md "Validation", checked on data in memory. The
+// reader runs it after loading; the baker runs it before writing.
+#include "city/baked_io.h"
+#include "city/error.h"
+#include "texel_bytes.h"
+
+#include <cmath>
+
+namespace city {
+
+namespace {
+
+using detail::TextureShape;
+
+struct Checker {
+    const std::string& source;
+
+    [[noreturn]] void fail(const std::string& what) const { throw Error(ExitCode::Input, source + ": " + what); }
+
+    void finite(float v, const std::string& name) const {
+        if (!std::isfinite(v))
+            fail(name + " is not finite (" + std::to_string(v) + ")");
+    }
+};
+
+std::string n(uint64_t v) { return std::to_string(v); }
+
+std::string cellName(uint32_t x, uint32_t z) { return "cell (" + n(x) + "," + n(z) + ")"; }
+
+} // namespace
+
+void validateBakedCity(const BakedCity& city, const std::string& source) {
+    const Checker check{source};
+    const Manifest& m = city.manifest;
+
+    if (m.formatVersion != CITY_FORMAT_VERSION)
+        check.fail("file v" + n(m.formatVersion) + ", this program supports v" + n(CITY_FORMAT_VERSION) +
+                   ": re-bake");
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(m.origin[size_t(i)]))
+            check.fail("origin[" + n(uint64_t(i)) + "] is not finite");
+    check.finite(m.grid.originX, "grid.originX");
+    check.finite(m.grid.originZ, "grid.originZ");
+    check.finite(m.grid.cellSize, "grid.cellSize");
+    if (!(m.grid.cellSize > 0))
+        check.fail("grid.cellSize must be positive (" + std::to_string(m.grid.cellSize) + ")");
+    if (m.grid.cellsX < 1 || m.grid.cellsZ < 1 || m.grid.cellsX > detail::kMaxTextureSide ||
+        m.grid.cellsZ > detail::kMaxTextureSide)
+        check.fail("grid of " + n(m.grid.cellsX) + "x" + n(m.grid.cellsZ) + " cells (each side 1 to " +
+                   n(detail::kMaxTextureSide) + ")");
+    check.finite(m.groundHeight, "groundHeight");
+    check.finite(m.tallestWall, "tallestWall");
+    for (int i = 0; i < 3; ++i) {
+        check.finite(m.sceneMin[i], "sceneBounds.min");
+        check.finite(m.sceneMax[i], "sceneBounds.max");
+        if (m.sceneMin[i] > m.sceneMax[i])
+            check.fail("scene bounds min > max on axis " + n(uint64_t(i)));
+    }
+    if (m.segmentCount > CITY_MAX_SEGMENTS)
+        check.fail("too many segments (" + n(m.segmentCount) + ", at most " + n(CITY_MAX_SEGMENTS) + ")");
+    if (m.listEntryCount > CITY_MAX_LIST_ENTRIES)
+        check.fail("too many list entries (" + n(m.listEntryCount) + ", at most " + n(CITY_MAX_LIST_ENTRIES) + ")");
+    if (m.maxSegmentsPerCell > CITY_MAX_SEGMENTS_PER_CELL)
+        check.fail("maxSegmentsPerCell " + n(m.maxSegmentsPerCell) + " exceeds " + n(CITY_MAX_SEGMENTS_PER_CELL));
+
+    for (TextureKind kind : detail::kAllTextures) {
+        const Texture& t = detail::textureOf(city, kind);
+        const TextureShape have{t.width, t.height, t.channels};
+        const TextureShape want = detail::expectedShape(m, kind);
+        if (have != want)
+            check.fail(std::string(detail::textureName(kind)) + " texture is " + detail::describe(have) +
+                       ", the manifest's counts need " + detail::describe(want));
+        if (t.texels.size() != size_t(t.width) * t.height * t.channels)
+            check.fail(std::string(detail::textureName(kind)) + " texture holds " + n(t.texels.size()) +
+                       " values, its size needs " + n(uint64_t(t.width) * t.height * t.channels));
+    }
+
+    // Segments first: the cells' height check below reads them.
+    const Texture& segments = city.segments;
+    const uint32_t segmentCount = uint32_t(m.segmentCount);
+    const uint32_t perRow = segments.width / CITY_SEGMENT_TEXELS;
+    for (uint32_t s = 0; s < perRow * segments.height; ++s) {
+        const size_t base = (size_t(s / perRow) * segments.width + size_t(s % perRow) * CITY_SEGMENT_TEXELS) * 4;
+        const uint32_t* texel = segments.texels.data() + base;
+        const std::string name = "segment " + n(s);
+        if (s >= segmentCount) {
+            for (int i = 0; i < 12; ++i)
+                if (texel[i] != 0)
+                    check.fail(name + " is padding past the segment count (" + n(segmentCount) +
+                               ") but is not zero");
+            continue;
+        }
+        const Segment seg = readSegment(segments, s);
+        const float values[8] = {seg.x0, seg.z0, seg.x1, seg.z1, seg.ymin, seg.ymax, seg.sRepeat, seg.tRepeat};
+        const char* names[8] = {"x0", "z0", "x1", "z1", "ymin", "ymax", "sRepeat", "tRepeat"};
+        for (int i = 0; i < 8; ++i)
+            check.finite(values[i], name + " " + names[i]);
+        if (seg.ymin > seg.ymax)
+            check.fail(name + ": ymin > ymax (" + std::to_string(seg.ymin) + " > " + std::to_string(seg.ymax) + ")");
+        if (seg.ymax > m.tallestWall)
+            check.fail(name + ": ymax " + std::to_string(seg.ymax) + " above tallestWall " +
+                       std::to_string(m.tallestWall));
+        if (seg.flags & ~uint32_t(CITY_FLAG_SHOP))
+            check.fail(name + ": unknown flags (" + n(seg.flags) + ")");
+        const bool shop = (seg.flags & CITY_FLAG_SHOP) != 0;
+        const uint32_t layers = shop ? CITY_SHOP_TEXTURES : CITY_FACADE_TEXTURES;
+        if (seg.textureLayer >= layers)
+            check.fail(name + ": texture layer " + n(seg.textureLayer) + " out of range (" +
+                       (shop ? "shop" : "facade") + " textures: " + n(layers) + ")");
+        if (texel[10] != 0 || texel[11] != 0)
+            check.fail(name + ": texel 2 channels B, A must be zero");
+    }
+
+    const Texture& lists = city.lists;
+    for (uint64_t k = 0; k < lists.texels.size(); ++k) {
+        const uint32_t entry = lists.texels[size_t(k)];
+        if (k >= m.listEntryCount) {
+            if (entry != 0)
+                check.fail("list entry " + n(k) + " is padding past the entry count (" + n(m.listEntryCount) +
+                           ") but is not zero (" + n(entry) + ")");
+        } else if (entry >= segmentCount) {
+            check.fail("list entry " + n(k) + " names segment " + n(entry) + ", but there are " + n(segmentCount) +
+                       (entry > CITY_CELL_OFFSET_MASK ? " (high 8 bits set)" : ""));
+        }
+    }
+
+    uint32_t maxCount = 0;
+    for (uint32_t z = 0; z < m.grid.cellsZ; ++z) {
+        for (uint32_t x = 0; x < m.grid.cellsX; ++x) {
+            const uint32_t packed = city.grid.at(x, z, 0);
+            const uint32_t count = cellCount(packed);
+            const uint32_t offset = cellOffset(packed);
+            maxCount = std::max(maxCount, count);
+            if (uint64_t(offset) + count > m.listEntryCount)
+                check.fail(cellName(x, z) + ": list range " + n(offset) + "+" + n(count) + " outside the " +
+                           n(m.listEntryCount) + " list entries");
+            const float top = bitsFloat(city.grid.at(x, z, 1));
+            check.finite(top, cellName(x, z) + " height");
+            // The renderer may skip a cell whose recorded height is below the ray: it must cover
+            // every wall listed there.
+            for (uint32_t i = 0; i < count; ++i) {
+                const float ymax = readSegment(segments, listEntry(lists, uint64_t(offset) + i)).ymax;
+                if (ymax > top)
+                    check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its segment's top " +
+                               std::to_string(ymax));
+            }
+        }
+    }
+    if (maxCount != m.maxSegmentsPerCell)
+        check.fail("maxSegmentsPerCell is " + n(m.maxSegmentsPerCell) + " but the fullest cell holds " + n(maxCount));
+}
+
+} // namespace city

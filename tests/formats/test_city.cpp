@@ -1,0 +1,139 @@
+#include "test_city.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace city::test {
+
+BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
+                    const std::vector<std::vector<uint32_t>>& cellLists) {
+    BakedCity city;
+    Manifest& m = city.manifest;
+    m.origin = {412345.678901234567, 12.5, 5312345.987654321};
+    m.grid = {-1.5f, -2.25f, 3.0f, cellsX, cellsZ};
+    m.segmentCount = segments.size();
+    m.inputName = "hand-built.obj";
+    m.inputHash = "0123456789abcdef";
+    m.bakeOptions = R"({"cellSize":3.0,"tolerance":0.01})";
+    m.bakerVersion = "test 0.0";
+
+    city.grid = {cellsX, cellsZ, 2, std::vector<uint32_t>(size_t(cellsX) * cellsZ * 2, 0)};
+    uint64_t entries = 0;
+    for (const auto& list : cellLists)
+        entries += list.size();
+    m.listEntryCount = entries;
+    const uint32_t listWidth = uint32_t(std::min<uint64_t>(std::max<uint64_t>(entries, 1), 4096));
+    const uint32_t listHeight = uint32_t((std::max<uint64_t>(entries, 1) + listWidth - 1) / listWidth);
+    city.lists = {listWidth, listHeight, 1, std::vector<uint32_t>(size_t(listWidth) * listHeight, 0)};
+    const uint32_t perRow = uint32_t(std::min<size_t>(std::max<size_t>(segments.size(), 1), 4096));
+    const uint32_t segHeight = uint32_t((std::max<size_t>(segments.size(), 1) + perRow - 1) / perRow);
+    city.segments = {perRow * 3, segHeight, 4, std::vector<uint32_t>(size_t(perRow) * 3 * segHeight * 4, 0)};
+
+    float tallest = 0;
+    for (uint32_t s = 0; s < segments.size(); ++s) {
+        writeSegment(city.segments, s, segments[s]);
+        tallest = std::max(tallest, segments[s].ymax);
+    }
+    m.tallestWall = tallest;
+    m.sceneMax[0] = 10;
+    m.sceneMax[1] = tallest;
+    m.sceneMax[2] = 10;
+
+    uint32_t offset = 0;
+    for (size_t cell = 0; cell < cellLists.size(); ++cell) {
+        const auto& list = cellLists[cell];
+        float top = 0;
+        for (size_t i = 0; i < list.size(); ++i) {
+            const uint32_t id = list[i];
+            city.lists.texels[offset + i] = id;
+            if (id < segments.size())
+                top = std::max(top, segments[id].ymax);
+        }
+        // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
+        city.grid.texels[cell * 2] = packCell(uint32_t(list.size()), list.empty() ? 0 : offset);
+        city.grid.texels[cell * 2 + 1] = floatBits(top);
+        m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, uint32_t(list.size()));
+        offset += uint32_t(list.size());
+    }
+    return city;
+}
+
+BakedCity smallCity() {
+    std::vector<Segment> segments(4);
+    segments[0] = {0, 0, 3, 0, 0, 10, 1, 3, 0, 0};
+    segments[1] = {3, 0, 3, 4.5f, 0, 12.25f, 1.5f, 3.75f, 19, 0};
+    segments[2] = {3, 4.5f, 0.1f, 4.5f, -0.5f, 7, 0.333f, 2, 19, CITY_FLAG_SHOP};
+    segments[3] = {0.1f, 4.5f, 0, 0, 0, 3, 2, 1, 7, 0};
+    return buildCity(3, 2, segments, {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+}
+
+std::filesystem::path freshFolder(const std::string& suffix) {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::filesystem::path folder = std::filesystem::path(CITY_BINARY_DIR) / "formats_test_output" /
+                                         (std::string(info->test_suite_name()) + "." + info->name() + suffix);
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+    return folder;
+}
+
+std::string readBytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    EXPECT_TRUE(in.good()) << path;
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void writeBytes(const std::filesystem::path& path, const std::string& bytes) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    ASSERT_TRUE(out.good()) << path;
+}
+
+void expectError(const std::function<void()>& f, ExitCode code, const std::string& substring) {
+    try {
+        f();
+        ADD_FAILURE() << "no error thrown (expected one containing '" << substring << "')";
+    } catch (const Error& e) {
+        EXPECT_EQ(int(e.code()), int(code)) << e.what();
+        EXPECT_NE(std::string(e.what()).find(substring), std::string::npos)
+            << "message '" << e.what() << "' lacks '" << substring << "'";
+    }
+}
+
+void expectSameCity(const BakedCity& a, const BakedCity& b) {
+    const Manifest& x = a.manifest;
+    const Manifest& y = b.manifest;
+    EXPECT_EQ(x.formatVersion, y.formatVersion);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(x.origin[i], y.origin[i]) << i;
+        EXPECT_EQ(floatBits(x.sceneMin[i]), floatBits(y.sceneMin[i]));
+        EXPECT_EQ(floatBits(x.sceneMax[i]), floatBits(y.sceneMax[i]));
+    }
+    EXPECT_EQ(floatBits(x.grid.originX), floatBits(y.grid.originX));
+    EXPECT_EQ(floatBits(x.grid.originZ), floatBits(y.grid.originZ));
+    EXPECT_EQ(floatBits(x.grid.cellSize), floatBits(y.grid.cellSize));
+    EXPECT_EQ(x.grid.cellsX, y.grid.cellsX);
+    EXPECT_EQ(x.grid.cellsZ, y.grid.cellsZ);
+    EXPECT_EQ(floatBits(x.groundHeight), floatBits(y.groundHeight));
+    EXPECT_EQ(floatBits(x.tallestWall), floatBits(y.tallestWall));
+    EXPECT_EQ(x.segmentCount, y.segmentCount);
+    EXPECT_EQ(x.listEntryCount, y.listEntryCount);
+    EXPECT_EQ(x.maxSegmentsPerCell, y.maxSegmentsPerCell);
+    EXPECT_EQ(x.inputName, y.inputName);
+    EXPECT_EQ(x.inputHash, y.inputHash);
+    EXPECT_EQ(x.bakerVersion, y.bakerVersion);
+    for (const auto* pair : {&a.grid, &a.lists, &a.segments}) {
+        const Texture& t = *pair;
+        const Texture& u = pair == &a.grid ? b.grid : pair == &a.lists ? b.lists : b.segments;
+        EXPECT_EQ(t.width, u.width);
+        EXPECT_EQ(t.height, u.height);
+        EXPECT_EQ(t.channels, u.channels);
+        EXPECT_TRUE(t.texels == u.texels);
+    }
+}
+
+} // namespace city::test

@@ -1,0 +1,156 @@
+// validateBakedCity on cities in memory: each rule has a case that breaks only that rule.
+#include "test_city.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace city;
+using namespace city::test;
+
+namespace {
+
+void expectInvalid(const BakedCity& city, const std::string& substring) {
+    expectError([&] { validateBakedCity(city, "city-under-test"); }, ExitCode::Input, substring);
+    try {
+        validateBakedCity(city, "city-under-test");
+    } catch (const Error& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("city-under-test: ", 0), 0u) << e.what(); // names the source
+    }
+}
+
+void setSegment(BakedCity& city, uint32_t id, const std::function<void(Segment&)>& change) {
+    Segment s = readSegment(city.segments, id);
+    change(s);
+    writeSegment(city.segments, id, s);
+}
+
+} // namespace
+
+TEST(Validate, SmallCityIsValid) { EXPECT_NO_THROW(validateBakedCity(smallCity(), "small")); }
+
+TEST(Validate, EmptyCellsAndEmptySceneAreValid) {
+    // A cell with count 0 may point at the end of the list texture.
+    BakedCity city = smallCity();
+    city.grid.texels[4 * 2] = packCell(0, uint32_t(city.manifest.listEntryCount));
+    EXPECT_NO_THROW(validateBakedCity(city, "x"));
+    const BakedCity empty = buildCity(2, 2, {}, {{}, {}, {}, {}});
+    EXPECT_NO_THROW(validateBakedCity(empty, "empty"));
+    EXPECT_EQ(empty.segments.width, 3u); // textures for zero entries still hold one (zero) element
+}
+
+TEST(Validate, CellRangeOutsideLists) {
+    BakedCity city = smallCity(); // 9 list entries
+    city.grid.texels[4 * 2] = packCell(1, 9);
+    expectInvalid(city, "cell (1,1): list range 9+1 outside the 9 list entries");
+    city.grid.texels[4 * 2] = packCell(0, 10);
+    expectInvalid(city, "cell (1,1): list range 10+0");
+    city.grid.texels[4 * 2] = packCell(255, 0xFFFFFF);
+    expectInvalid(city, "cell (1,1): list range 16777215+255");
+}
+
+TEST(Validate, ListEntryNamesMissingSegment) {
+    BakedCity city = smallCity(); // 4 segments
+    city.lists.texels[3] = 4;
+    expectInvalid(city, "list entry 3 names segment 4, but there are 4");
+    city.lists.texels[3] = 1u << 24 | 1u; // high 8 bits set
+    expectInvalid(city, "high 8 bits set");
+}
+
+TEST(Validate, ListPaddingMustBeZero) {
+    BakedCity city = buildCity(1, 1, {{0, 0, 1, 0, 0, 1, 1, 1, 0, 0}}, {{0}});
+    ASSERT_EQ(city.lists.texels.size(), 1u);
+    city.manifest.listEntryCount = 0;
+    city.grid.texels[0] = packCell(0, 0);
+    city.grid.texels[1] = 0;
+    city.manifest.maxSegmentsPerCell = 0;
+    city.lists.texels[0] = 7;
+    expectInvalid(city, "list entry 0 is padding");
+    city.lists.texels[0] = 0;
+    EXPECT_NO_THROW(validateBakedCity(city, "x"));
+}
+
+TEST(Validate, SegmentValues) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    struct Case {
+        std::function<void(Segment&)> change;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {[&](Segment& s) { s.x0 = nan; }, "segment 1 x0 is not finite"},
+        {[&](Segment& s) { s.z1 = -inf; }, "segment 1 z1 is not finite"},
+        {[&](Segment& s) { s.tRepeat = inf; }, "segment 1 tRepeat is not finite"},
+        {[&](Segment& s) { s.ymin = 12.5f; }, "segment 1: ymin > ymax"},
+        {[&](Segment& s) { s.ymax = 13; }, "above tallestWall"},
+        {[&](Segment& s) { s.textureLayer = CITY_FACADE_TEXTURES; }, "texture layer 20 out of range (facade"},
+        {[&](Segment& s) {
+             s.flags = CITY_FLAG_SHOP;
+             s.textureLayer = CITY_SHOP_TEXTURES;
+         },
+         "texture layer 20 out of range (shop"},
+        {[&](Segment& s) { s.flags = 2; }, "unknown flags (2)"},
+    };
+    for (const Case& c : cases) {
+        BakedCity city = smallCity();
+        setSegment(city, 1, c.change);
+        expectInvalid(city, c.message);
+    }
+    BakedCity city = smallCity();
+    city.segments.texels[1 * 12 + 10] = 1; // texel 2, channel B of segment 1
+    expectInvalid(city, "segment 1: texel 2 channels B, A must be zero");
+}
+
+TEST(Validate, CellHeights) {
+    BakedCity city = smallCity();
+    city.grid.texels[1 * 2 + 1] = floatBits(std::numeric_limits<float>::quiet_NaN());
+    expectInvalid(city, "cell (1,0) height is not finite");
+    city.grid.texels[1 * 2 + 1] = floatBits(12.0f); // segment 1 in it reaches 12.25
+    expectInvalid(city, "cell (1,0): height 12.000000 below its segment's top 12.250000");
+}
+
+TEST(Validate, MaxSegmentsPerCellMustMatch) {
+    BakedCity city = smallCity();
+    city.manifest.maxSegmentsPerCell = 3;
+    expectInvalid(city, "maxSegmentsPerCell is 3 but the fullest cell holds 2");
+    city.manifest.maxSegmentsPerCell = 256;
+    expectInvalid(city, "maxSegmentsPerCell 256 exceeds 255");
+}
+
+TEST(Validate, TextureSizesFollowTheManifest) {
+    BakedCity city = smallCity();
+    city.grid.channels = 4;
+    expectInvalid(city, "grid texture is 3x2x4, the manifest's counts need 3x2x2");
+    city = smallCity();
+    city.lists.texels.pop_back();
+    expectInvalid(city, "lists texture holds 8 values");
+    city = smallCity();
+    city.manifest.segmentCount = 5;
+    expectInvalid(city, "segments texture is 12x1x4, the manifest's counts need 15x1x4");
+}
+
+TEST(Validate, ManifestValues) {
+    BakedCity city = smallCity();
+    city.manifest.formatVersion = 2;
+    expectInvalid(city, "file v2, this program supports v1: re-bake");
+    city = smallCity();
+    city.manifest.origin[2] = std::numeric_limits<double>::infinity();
+    expectInvalid(city, "origin[2] is not finite");
+    city = smallCity();
+    city.manifest.grid.cellSize = 0;
+    expectInvalid(city, "grid.cellSize must be positive");
+    city = smallCity();
+    city.manifest.sceneMin[1] = 100;
+    expectInvalid(city, "scene bounds min > max on axis 1");
+}
+
+TEST(Validate, WriterRefusesInvalidCity) {
+    BakedCity city = smallCity();
+    city.lists.texels[0] = 99;
+    const auto folder = freshFolder() / "baked";
+    expectError([&] { writeBakedCity(city, folder, TextureFileFormat::Binary); }, ExitCode::Runtime,
+                "list entry 0 names segment 99");
+    EXPECT_FALSE(std::filesystem::exists(folder));
+    EXPECT_TRUE(std::filesystem::is_empty(folder.parent_path()));
+}
