@@ -14,10 +14,10 @@ namespace {
 thread_local std::string tFirstError;
 
 #ifndef NDEBUG
-void GLAPIENTRY onDebugMessage(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum severity, GLsizei /*length*/,
+void GLAPIENTRY onDebugMessage(GLenum /*source*/, GLenum type, GLuint /*id*/, GLenum /*severity*/, GLsizei /*length*/,
                                const GLchar* message, const void* /*user*/)
 {
-    if ((type == GL_DEBUG_TYPE_ERROR || severity == GL_DEBUG_SEVERITY_HIGH) && tFirstError.empty()) {
+    if (type == GL_DEBUG_TYPE_ERROR && tFirstError.empty()) {
         tFirstError = message ? message : "(no message)";
     }
 }

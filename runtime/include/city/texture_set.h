@@ -1,0 +1,29 @@
+// The textures of the textured view: facades and shops (texture arrays, thesis 4.1.1), the ground /
+// street texture and a sky gradient. Either generated procedurally (deterministic, the default) or
+// loaded from a folder of PNGs.
+#pragma once
+
+#include "city/image.h"
+
+#include <filesystem>
+#include <vector>
+
+namespace city {
+
+struct TextureSet {
+    std::vector<ImageRGBA8> facades; // all the same size; segment texture layer % count picks one
+    std::vector<ImageRGBA8> shops;   // all the same size
+    ImageRGBA8 ground;               // tiles the ground plane and (tinted) the roofs
+    ImageRGBA8 sky;                  // x: azimuth (0..1 around), y: elevation, TOP row = zenith
+};
+
+// CITY_FACADE_TEXTURES facades with windows, CITY_SHOP_TEXTURES shop fronts, a street texture and a sky
+// gradient; the same pixels on every run and machine (integer hashing only).
+TextureSet makeProceduralTextures();
+
+// Loads facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers from 00, at least
+// one of each, all of one kind the same size), ground.png and sky.png from `folder`.
+// Throws city::Error(ExitCode::NoInput) for a missing file, ExitCode::Input for a bad one.
+TextureSet loadTextureSet(const std::filesystem::path& folder);
+
+} // namespace city

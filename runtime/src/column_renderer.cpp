@@ -1,0 +1,293 @@
+// ColumnRenderer: uploads the baked city, draws one GL_POINT per screen column through the column
+// geometry shader, and repeats the draw for further span windows while some column overflowed the
+// geometry shader's output limit (see shaders/column.geom.glsl).
+#include "city/column_renderer.h"
+
+#include "city/error.h"
+#include "gl_debug.h"
+#include "shader_program.h"
+
+#include <epoxy/gl.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace city {
+namespace {
+
+// Per emitted vertex: gl_Position (4) + gInfo (1) + gHit (2), rounded up to 8 for drivers that pad.
+constexpr int kComponentsPerVertex = 8;
+
+constexpr float kGroundTileMetres = 8.0f;
+
+GLuint uploadIntegerTexture(const Texture& texture, GLenum internalFormat, GLenum format, const char* what, GLint maxSize)
+{
+    uint32_t width = texture.width, height = texture.height;
+    std::vector<uint32_t> empty;
+    const uint32_t* data = texture.texels.data();
+    if (width == 0 || height == 0) { // an empty scene still gets a valid 1x1 texture
+        width = height = 1;
+        empty.assign(texture.channels == 0 ? 4 : texture.channels, 0);
+        data = empty.data();
+    }
+    if (width > uint32_t(maxSize) || height > uint32_t(maxSize)) {
+        throw Error(ExitCode::Runtime, std::string("the ") + what + " texture is " + std::to_string(width) + "x" +
+                                           std::to_string(height) + " texels but this GPU allows at most " +
+                                           std::to_string(maxSize) + " per side (GL_MAX_TEXTURE_SIZE)");
+    }
+    GLuint name = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &name);
+    glTextureStorage2D(name, 1, internalFormat, GLsizei(width), GLsizei(height));
+    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTextureSubImage2D(name, 0, 0, 0, GLsizei(width), GLsizei(height), format, GL_UNSIGNED_INT, data);
+    return name;
+}
+
+int mipLevels(int width, int height)
+{
+    int levels = 1;
+    for (int size = std::max(width, height); size > 1; size /= 2) {
+        ++levels;
+    }
+    return levels;
+}
+
+// Image rows are stored top first; textures get the bottom row first so that t = 0 is the image bottom.
+std::vector<uint8_t> bottomUp(const ImageRGBA8& image)
+{
+    std::vector<uint8_t> rows(image.pixels.size());
+    const size_t row = size_t(image.width) * 4;
+    for (int y = 0; y < image.height; ++y) {
+        std::copy_n(image.pixels.data() + size_t(image.height - 1 - y) * row, row, rows.data() + size_t(y) * row);
+    }
+    return rows;
+}
+
+GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers)
+{
+    const int width = layers.front().width, height = layers.front().height;
+    GLuint name = 0;
+    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &name);
+    glTextureStorage3D(name, mipLevels(width, height), GL_RGBA8, width, height, GLsizei(layers.size()));
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    for (size_t i = 0; i < layers.size(); ++i) {
+        const std::vector<uint8_t> rows = bottomUp(layers[i]);
+        glTextureSubImage3D(name, 0, 0, 0, GLint(i), width, height, 1, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    }
+    glGenerateTextureMipmap(name);
+    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(name, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTextureParameteri(name, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    return name;
+}
+
+GLuint uploadColor(const ImageRGBA8& image, bool repeat)
+{
+    GLuint name = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &name);
+    glTextureStorage2D(name, mipLevels(image.width, image.height), GL_RGBA8, image.width, image.height);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    const std::vector<uint8_t> rows = bottomUp(image);
+    glTextureSubImage2D(name, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    glGenerateTextureMipmap(name);
+    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(name, GL_TEXTURE_WRAP_S, repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    glTextureParameteri(name, GL_TEXTURE_WRAP_T, repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE);
+    return name;
+}
+
+} // namespace
+
+struct ColumnRenderer::Impl {
+    Manifest manifest;
+    int listWidth = 1, rowSegments = 1;
+    int spansPerPass = 0;
+    GLuint program = 0, vao = 0, neededBuffer = 0;
+    GLuint grid = 0, lists = 0, segments = 0;
+    GLuint facades = 0, shops = 0, ground = 0, sky = 0;
+    int facadeLayers = 1, shopLayers = 1;
+    GLuint timerQuery = 0, statsQuery = 0;
+    bool hasStatistics = false;
+
+    GLint location(const char* name) const { return glGetUniformLocation(program, name); }
+};
+
+ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions options) : impl_(std::make_unique<Impl>())
+{
+    Impl& s = *impl_;
+    s.manifest = city.manifest;
+    const GridSpec& grid = city.manifest.grid;
+    if (city.grid.width != grid.cellsX || city.grid.height != grid.cellsZ || city.grid.channels != 2 ||
+        (city.lists.channels != 1 && !city.lists.texels.empty()) ||
+        (city.segments.channels != 4 && !city.segments.texels.empty()) ||
+        city.segments.width % CITY_SEGMENT_TEXELS != 0) {
+        throw Error(ExitCode::Input, "baked city textures do not match the manifest's grid or the layouts of gpu_layout.h");
+    }
+    GLint maxTexture = 0, maxComponents = 0, maxVertices = 0, gsBuffers = 0;
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTexture);
+    glGetIntegerv(GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS, &maxComponents);
+    glGetIntegerv(GL_MAX_GEOMETRY_OUTPUT_VERTICES, &maxVertices);
+    glGetIntegerv(GL_MAX_GEOMETRY_SHADER_STORAGE_BLOCKS, &gsBuffers);
+    if (gsBuffers < 1) {
+        throw Error(ExitCode::Runtime, "this GPU has no shader storage blocks in geometry shaders "
+                                       "(GL_MAX_GEOMETRY_SHADER_STORAGE_BLOCKS = 0)");
+    }
+    const int vertexLimit = std::min(maxVertices, maxComponents / kComponentsPerVertex);
+    const int spanLimit = (vertexLimit - 2) / 2; // a strip: 2 vertices to start, 2 per span
+    if (spanLimit < 1) {
+        throw Error(ExitCode::Runtime, "geometry shader output limit too small (" + std::to_string(maxComponents) +
+                                           " components, " + std::to_string(maxVertices) + " vertices)");
+    }
+    s.spansPerPass = options.spansPerPass > 0 ? std::min(options.spansPerPass, spanLimit) : spanLimit;
+
+    s.grid = uploadIntegerTexture(city.grid, GL_RG32UI, GL_RG_INTEGER, "grid", maxTexture);
+    s.lists = uploadIntegerTexture(city.lists, GL_R32UI, GL_RED_INTEGER, "lists", maxTexture);
+    s.segments = uploadIntegerTexture(city.segments, GL_RGBA32UI, GL_RGBA_INTEGER, "segments", maxTexture);
+    s.listWidth = int(std::max(city.lists.width, 1u));
+    s.rowSegments = int(std::max(city.segments.width / CITY_SEGMENT_TEXELS, 1u));
+
+    const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
+    s.facades = uploadColorArray(textures.facades);
+    s.shops = uploadColorArray(textures.shops);
+    s.ground = uploadColor(textures.ground, true);
+    s.sky = uploadColor(textures.sky, false);
+    s.facadeLayers = int(textures.facades.size());
+    s.shopLayers = int(textures.shops.size());
+
+    const std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
+    s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
+                              {GL_GEOMETRY_SHADER, "column.geom.glsl"},
+                              {GL_FRAGMENT_SHADER, "column.frag.glsl"}},
+                             defines);
+    glCreateVertexArrays(1, &s.vao);
+    glCreateBuffers(1, &s.neededBuffer);
+    glNamedBufferStorage(s.neededBuffer, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glCreateQueries(GL_TIME_ELAPSED, 1, &s.timerQuery);
+    s.hasStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
+    if (s.hasStatistics) {
+        glGenQueries(1, &s.statsQuery); // Mesa rejects this target in glCreateQueries
+    }
+    checkGl("column renderer set-up");
+}
+
+ColumnRenderer::~ColumnRenderer()
+{
+    Impl& s = *impl_;
+    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky};
+    glDeleteTextures(GLsizei(std::size(textures)), textures);
+    glDeleteBuffers(1, &s.neededBuffer);
+    glDeleteVertexArrays(1, &s.vao);
+    glDeleteProgram(s.program);
+    glDeleteQueries(1, &s.timerQuery);
+    if (s.statsQuery != 0) {
+        glDeleteQueries(1, &s.statsQuery);
+    }
+}
+
+int ColumnRenderer::spansPerPass() const { return impl_->spansPerPass; }
+
+std::string ColumnRenderer::glRenderer() const
+{
+    const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    return name ? name : "";
+}
+
+FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments)
+{
+    Impl& s = *impl_;
+    if (viewport.width <= 0 || viewport.height <= 0) {
+        throw Error(ExitCode::Usage, "viewport must be at least 1x1");
+    }
+    CameraPose clamped = pose;
+    clamped.pitchDegrees = std::clamp(pose.pitchDegrees, -89.0, 89.0);
+    const LocalCamera camera = makeLocalCamera(clamped, s.manifest.origin, viewport);
+    const float tanY = float(std::tan(glm::radians(kVerticalFovDegrees) / 2.0));
+    const float tanX = tanY * float(viewport.width) / float(viewport.height);
+    // The centre column's horizontal ray: forward's XZ, kept non-zero near pitch +-90 degrees.
+    const double yaw = glm::radians(clamped.yawDegrees);
+    const float horizontal = std::max(std::sqrt(camera.forward.x * camera.forward.x + camera.forward.z * camera.forward.z), 1e-3f);
+    const glm::vec2 columnBase = horizontal * glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
+    const glm::vec2 columnStep = tanX * glm::vec2(camera.right.x, camera.right.z);
+    const GridSpec& grid = s.manifest.grid;
+
+    const GLuint p = s.program;
+    glProgramUniform2f(p, s.location("uGridOrigin"), grid.originX, grid.originZ);
+    glProgramUniform1f(p, s.location("uCellSize"), grid.cellSize);
+    glProgramUniform2i(p, s.location("uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
+    glProgramUniform1i(p, s.location("uListWidth"), s.listWidth);
+    glProgramUniform1i(p, s.location("uRowSegments"), s.rowSegments);
+    glProgramUniformMatrix4fv(p, s.location("uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
+    glProgramUniform3fv(p, s.location("uEye"), 1, glm::value_ptr(camera.eye));
+    glProgramUniform3fv(p, s.location("uForward"), 1, glm::value_ptr(camera.forward));
+    glProgramUniform3fv(p, s.location("uRight"), 1, glm::value_ptr(camera.right));
+    glProgramUniform3fv(p, s.location("uUp"), 1, glm::value_ptr(camera.up));
+    glProgramUniform2f(p, s.location("uTanHalf"), tanX, tanY);
+    glProgramUniform2i(p, s.location("uViewport"), viewport.width, viewport.height);
+    glProgramUniform2fv(p, s.location("uColumnBase"), 1, glm::value_ptr(columnBase));
+    glProgramUniform2fv(p, s.location("uColumnStep"), 1, glm::value_ptr(columnStep));
+    glProgramUniform1f(p, s.location("uGroundHeight"), s.manifest.groundHeight);
+    glProgramUniform1f(p, s.location("uTallestWall"), s.manifest.tallestWall);
+    glProgramUniform1f(p, s.location("uGroundTile"), kGroundTileMetres);
+    glProgramUniform1f(p, s.location("uFarDistance"), kFarPlane * 0.99f);
+    glProgramUniform1i(p, s.location("uClassShading"), shading == Shading::Classes ? 1 : 0);
+    glProgramUniform1i(p, s.location("uFacadeLayers"), s.facadeLayers);
+    glProgramUniform1i(p, s.location("uShopLayers"), s.shopLayers);
+    glProgramUniform1i(p, s.location("uSpansPerPass"), s.spansPerPass);
+    const GLint passLocation = s.location("uPass");
+
+    glUseProgram(p);
+    glBindVertexArray(s.vao);
+    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky};
+    glBindTextures(0, GLsizei(std::size(units)), units);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.neededBuffer);
+    const uint32_t zero = 0;
+    glNamedBufferSubData(s.neededBuffer, 0, sizeof zero, &zero);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_CULL_FACE);
+
+    FrameStats stats;
+    glBeginQuery(GL_TIME_ELAPSED, s.timerQuery);
+    const bool statistics = countFragments && s.hasStatistics;
+    if (statistics) {
+        glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
+    }
+    uint32_t needed = 0;
+    for (int pass = 0;; ++pass) {
+        glProgramUniform1i(p, passLocation, pass);
+        glDrawArrays(GL_POINTS, 0, viewport.width);
+        ++stats.passes;
+        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+        glGetNamedBufferSubData(s.neededBuffer, 0, sizeof needed, &needed);
+        // Each pass stops a column one span past its window, so `needed` exceeds the windows drawn so
+        // far exactly when some column still has spans to draw.
+        if (needed <= uint32_t(pass + 1) * uint32_t(s.spansPerPass)) {
+            break;
+        }
+    }
+    stats.maxColumnSpans = needed;
+    if (statistics) {
+        glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
+    }
+    glEndQuery(GL_TIME_ELAPSED);
+    GLuint64 elapsed = 0;
+    glGetQueryObjectui64v(s.timerQuery, GL_QUERY_RESULT, &elapsed);
+    stats.gpuMilliseconds = double(elapsed) / 1e6;
+    if (statistics) {
+        GLuint64 invocations = 0;
+        glGetQueryObjectui64v(s.statsQuery, GL_QUERY_RESULT, &invocations);
+        stats.fragments = invocations;
+    }
+    glBindVertexArray(0);
+    glUseProgram(0);
+    checkGl("column rendering");
+    return stats;
+}
+
+} // namespace city

@@ -1,0 +1,73 @@
+#include "shader_program.h"
+
+#include "city/error.h"
+#include "embedded_shaders.h"
+
+#include <epoxy/gl.h>
+
+namespace city {
+namespace {
+
+std::string trimmed(std::string log)
+{
+    while (!log.empty() && (log.back() == '\n' || log.back() == ' ' || log.back() == '\0')) {
+        log.pop_back();
+    }
+    return log;
+}
+
+} // namespace
+
+unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines)
+{
+    const GLuint program = glCreateProgram();
+    std::vector<GLuint> shaders;
+    auto cleanUp = [&] {
+        for (GLuint shader : shaders) {
+            glDeleteShader(shader);
+        }
+    };
+    std::string names;
+    for (const ShaderStage& stage : stages) {
+        const EmbeddedShader* embedded = findEmbeddedShader(stage.file);
+        if (embedded == nullptr) {
+            cleanUp();
+            glDeleteProgram(program);
+            throw Error(ExitCode::Runtime, "shader '" + stage.file + "' is not embedded in this build");
+        }
+        const std::string source = "#version 450 core\n" + defines + embedded->source;
+        const char* text = source.c_str();
+        const GLuint shader = glCreateShader(stage.type);
+        shaders.push_back(shader);
+        glShaderSource(shader, 1, &text, nullptr);
+        glCompileShader(shader);
+        GLint ok = 0;
+        glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+        if (ok == GL_FALSE) {
+            GLint length = 0;
+            glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+            std::string log(size_t(std::max(length, 1)), '\0');
+            glGetShaderInfoLog(shader, length, nullptr, log.data());
+            cleanUp();
+            glDeleteProgram(program);
+            throw Error(ExitCode::Runtime, "shader " + stage.file + " failed to compile: " + trimmed(log));
+        }
+        glAttachShader(program, shader);
+        names += (names.empty() ? "" : ", ") + stage.file;
+    }
+    glLinkProgram(program);
+    cleanUp();
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (ok == GL_FALSE) {
+        GLint length = 0;
+        glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+        std::string log(size_t(std::max(length, 1)), '\0');
+        glGetProgramInfoLog(program, length, nullptr, log.data());
+        glDeleteProgram(program);
+        throw Error(ExitCode::Runtime, "shader program (" + names + ") failed to link: " + trimmed(log));
+    }
+    return program;
+}
+
+} // namespace city

@@ -1,0 +1,130 @@
+#include "scene_fixture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace city::test {
+
+std::vector<Segment> boxWalls(const std::vector<Box>& boxes)
+{
+    std::vector<Segment> segments;
+    for (const Box& b : boxes) {
+        // Outward normal of a->b is (-(z1 - z0), x1 - x0).
+        const float corners[4][4] = {
+            {b.x1, b.z0, b.x0, b.z0}, // z = z0, normal -Z
+            {b.x0, b.z1, b.x1, b.z1}, // z = z1, normal +Z
+            {b.x0, b.z0, b.x0, b.z1}, // x = x0, normal -X
+            {b.x1, b.z1, b.x1, b.z0}, // x = x1, normal +X
+        };
+        for (const auto& c : corners) {
+            Segment s;
+            s.x0 = c[0];
+            s.z0 = c[1];
+            s.x1 = c[2];
+            s.z1 = c[3];
+            s.ymin = 0;
+            s.ymax = b.height;
+            s.sRepeat = std::max(1.0f, std::round(std::hypot(c[2] - c[0], c[3] - c[1]) / 3.0f));
+            s.tRepeat = std::max(1.0f, std::round(b.height / 3.0f));
+            s.textureLayer = uint32_t(segments.size() / 4) % CITY_FACADE_TEXTURES;
+            s.flags = b.shop ? CITY_FLAG_SHOP : 0u;
+            segments.push_back(s);
+        }
+    }
+    return segments;
+}
+
+namespace {
+
+// Does segment (a, b) touch the closed box [lo, hi]? Liang-Barsky clipping in double.
+bool touches(const Segment& s, double lox, double loz, double hix, double hiz)
+{
+    double t0 = 0, t1 = 1;
+    const double dx = double(s.x1) - s.x0, dz = double(s.z1) - s.z0;
+    const double p[4] = {-dx, dx, -dz, dz};
+    const double q[4] = {s.x0 - lox, hix - s.x0, s.z0 - loz, hiz - s.z0};
+    for (int i = 0; i < 4; ++i) {
+        if (p[i] == 0) {
+            if (q[i] < 0) {
+                return false;
+            }
+        } else {
+            const double r = q[i] / p[i];
+            if (p[i] < 0) {
+                t0 = std::max(t0, r);
+            } else {
+                t1 = std::min(t1, r);
+            }
+        }
+    }
+    return t0 <= t1;
+}
+
+} // namespace
+
+BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::optional<GridSpec> grid)
+{
+    BakedCity city;
+    Manifest& m = city.manifest;
+    float minX = 1e30f, minZ = 1e30f, maxX = -1e30f, maxZ = -1e30f, top = 0;
+    for (const Segment& s : segments) {
+        minX = std::min({minX, s.x0, s.x1});
+        maxX = std::max({maxX, s.x0, s.x1});
+        minZ = std::min({minZ, s.z0, s.z1});
+        maxZ = std::max({maxZ, s.z0, s.z1});
+        top = std::max(top, s.ymax);
+    }
+    if (grid) {
+        m.grid = *grid;
+    } else {
+        m.grid.cellSize = cellSize;
+        m.grid.originX = std::floor(minX / cellSize) * cellSize - cellSize;
+        m.grid.originZ = std::floor(minZ / cellSize) * cellSize - cellSize;
+        m.grid.cellsX = uint32_t(std::ceil((maxX - m.grid.originX) / cellSize)) + 1;
+        m.grid.cellsZ = uint32_t(std::ceil((maxZ - m.grid.originZ) / cellSize)) + 1;
+    }
+    m.groundHeight = 0;
+    m.tallestWall = top;
+    m.sceneMin[0] = minX;
+    m.sceneMin[2] = minZ;
+    m.sceneMax[0] = maxX;
+    m.sceneMax[1] = top;
+    m.sceneMax[2] = maxZ;
+    m.segmentCount = segments.size();
+
+    const GridSpec& g = m.grid;
+    std::vector<uint32_t> ids;
+    city.grid = {g.cellsX, g.cellsZ, 2, std::vector<uint32_t>(size_t(g.cellsX) * g.cellsZ * 2, 0)};
+    for (uint32_t j = 0; j < g.cellsZ; ++j) {
+        for (uint32_t i = 0; i < g.cellsX; ++i) {
+            const double dilation = 1e-3;
+            const double lox = g.originX + double(i) * g.cellSize - dilation, hix = lox + g.cellSize + 2 * dilation;
+            const double loz = g.originZ + double(j) * g.cellSize - dilation, hiz = loz + g.cellSize + 2 * dilation;
+            const auto offset = uint32_t(ids.size());
+            float cellTop = 0;
+            for (uint32_t s = 0; s < segments.size(); ++s) {
+                if (touches(segments[s], lox, loz, hix, hiz)) {
+                    ids.push_back(s);
+                    cellTop = std::max(cellTop, segments[s].ymax);
+                }
+            }
+            const auto count = uint32_t(ids.size()) - offset;
+            m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, count);
+            const size_t texel = (size_t(j) * g.cellsX + i) * 2;
+            city.grid.texels[texel] = packCell(count, count == 0 ? 0 : offset);
+            city.grid.texels[texel + 1] = floatBits(cellTop);
+        }
+    }
+    m.listEntryCount = ids.size();
+    const auto listSize = listTextureSize(ids.size());
+    city.lists = {listSize[0], listSize[1], 1, std::vector<uint32_t>(size_t(listSize[0]) * listSize[1], 0)};
+    std::copy(ids.begin(), ids.end(), city.lists.texels.begin());
+    const auto segmentSize = segmentTextureSize(segments.size());
+    city.segments = {segmentSize[0], segmentSize[1], 4, std::vector<uint32_t>(size_t(segmentSize[0]) * segmentSize[1] * 4, 0)};
+    for (uint32_t s = 0; s < segments.size(); ++s) {
+        writeSegment(city.segments, s, segments[s]);
+    }
+    return city;
+}
+
+} // namespace city::test
