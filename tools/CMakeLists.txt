@@ -1,2 +1,3 @@
 add_subdirectory(bake)
 add_subdirectory(citybake)
+add_subdirectory(scenegen)

@@ -5,7 +5,9 @@
 
 #include "city/input_scene.h"
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 
 namespace city {
 
@@ -16,7 +18,36 @@ InputScene readBarcelona(const std::filesystem::path& file);
 // malformed lines as file:line (OpenMesh itself skips bad `v` lines and shifts later indices).
 InputScene readObj(const std::filesystem::path& file);
 
+// What readObj saw besides the scene: statement counts from the strict pre-pass and how OpenMesh's own
+// reading of the same file compared (OpenMesh may drop faces or duplicate vertices; the scene never does).
+struct ObjReadReport {
+    uint64_t vertexLines = 0, texcoordLines = 0, normalLines = 0, faceLines = 0;
+    uint64_t ignoredStatements = 0;        // `l`, `p`, `s`, `mtllib`: valid OBJ, not used
+    uint64_t facesWithRepeatedVertex = 0;  // kept in the scene (a degenerate face is WallExtractor's call)
+    bool uvsDropped = false;               // some faces had `v/vt` corners and some not: the scene has no UVs
+    bool openMeshChecked = false;          // false when ObjReadOptions::openMeshCheck was off
+    uint64_t openMeshVertices = 0, openMeshFaces = 0;
+    uint64_t openMeshDroppedFaces = 0;     // faces of the file OpenMesh did not create
+    uint64_t openMeshAlteredFaces = 0;     // faces OpenMesh created with other corners than the file's
+    uint64_t openMeshNonManifoldFaces = 0; // faces OpenMesh could only add by duplicating vertices (complex edges)
+    uint64_t openMeshDuplicatedVertices = 0;
+    std::string openMeshLog;               // OpenMesh's own messages (omerr/omlog/omout), captured, first 4 KB
+};
+
+struct ObjReadOptions {
+    // Also read the file with OpenMesh (PolyMesh) and compare it face by face with the pre-pass. Costs about
+    // as much time again as the pre-pass; the scene is the same either way.
+    bool openMeshCheck = true;
+};
+
+// readObj with its report and options.
+InputScene readObj(const std::filesystem::path& file, ObjReadReport& report, const ObjReadOptions& options = {});
+
 // Picks the reader by extension: .obj -> readObj, .bcn / .txt -> readBarcelona; anything else is an error.
 InputScene readInput(const std::filesystem::path& file);
+
+// readInput with the OBJ reader's options; `objReport`, when given, receives readObj's report (it is
+// left default for a Barcelona-style file).
+InputScene readInput(const std::filesystem::path& file, const ObjReadOptions& objOptions, ObjReadReport* objReport = nullptr);
 
 } // namespace city

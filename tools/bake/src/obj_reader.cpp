@@ -1,0 +1,388 @@
+// Wavefront OBJ: a strict pre-pass of our own, then OpenMesh 9.0 reading the same file as a PolyMesh,
+// compared face by face.
+//
+// Design decision: the pre-pass is authoritative and the InputScene is built from it alone.
+// OpenMesh's OBJ reader cannot be trusted to keep a file's faces (research/reliability.md section 2):
+// it skips `v` lines it cannot parse (shifting every later index), drops faces with bad indices or
+// repeated corners, and adds faces at complex edges (three walls sharing an edge, doubled faces, both
+// normal in cities) only by duplicating their vertices. Building the scene from OpenMesh's mesh would
+// therefore lose or rewire exactly the faces a city file is full of. So the pre-pass rejects every
+// malformed line with file:line, builds the scene in file order, and OpenMesh is used for what it is
+// good at: an independent second reading of the file whose topology (vertex handles, valences,
+// non-manifold flags) we compare with ours. Every disagreement is counted in ObjReadReport, never
+// silently resolved, and nothing the file defines is lost from the scene.
+#include "city/input_readers.h"
+
+#include "input_text_scanner.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <unordered_map>
+
+namespace city {
+
+namespace {
+
+using input_detail::LineScanner;
+
+constexpr uint32_t kNoIndex = std::numeric_limits<uint32_t>::max();
+
+// Double-precision points so that OpenMesh keeps what it parsed (its OBJ reader may still parse floats).
+struct DoubleTraits : public OpenMesh::DefaultTraits {
+    using Point = OpenMesh::Vec3d;
+    using Normal = OpenMesh::Vec3d;
+    using TexCoord2D = OpenMesh::Vec2d;
+    VertexAttributes(OpenMesh::Attributes::Status);
+    FaceAttributes(OpenMesh::Attributes::Status);
+};
+using ObjPolyMesh = OpenMesh::PolyMesh_ArrayKernelT<DoubleTraits>;
+
+// Everything the pre-pass collects beyond the scene itself.
+struct PrePass {
+    InputScene scene;
+    std::vector<glm::dvec2> texcoords;  // the file's `vt` list
+    std::vector<uint32_t> cornerTexcoord; // per corner: index into texcoords, kNoIndex when none
+    std::vector<uint32_t> faceObject, faceGroup; // interned `o` / `g` names per face (kNoIndex: none yet)
+    bool anyObject = false;
+    uint64_t facesWithUV = 0;
+};
+
+// Interns group names; kNoIndex stands for "before any statement of this kind".
+class NameTable {
+public:
+    uint32_t intern(std::string_view name) {
+        auto [it, inserted] = ids_.try_emplace(std::string(name), uint32_t(ids_.size()));
+        return it->second;
+    }
+    uint32_t size() const { return uint32_t(ids_.size()); }
+
+private:
+    std::unordered_map<std::string, uint32_t> ids_;
+};
+
+// Resolves one OBJ index (1-based, or negative relative to the current end) against `count` entries.
+uint32_t resolveIndex(const LineScanner& in, std::string_view token, int64_t index, std::size_t count, const char* kind,
+                      const char* plural) {
+    if (index == 0) in.failToken(token, std::string(kind) + " index 0 is invalid (OBJ indices start at 1) in corner");
+    int64_t resolved = index > 0 ? index - 1 : int64_t(count) + index;
+    if (resolved < 0 || resolved >= int64_t(count))
+        in.failToken(token, std::string(index < 0 ? "relative " : "") + kind + " index " + std::to_string(index) +
+                                " out of range (" + std::to_string(count) + " " + plural + " defined so far) in corner");
+    return uint32_t(resolved);
+}
+
+// Parses a signed integer prefix of [p, end) and advances p past it; fails the token otherwise.
+int64_t parseIndexPrefix(const LineScanner& in, std::string_view token, const char*& p, const char* end) {
+    int64_t value = 0;
+    auto [ptr, ec] = std::from_chars(p, end, value, 10);
+    if (ec == std::errc::result_out_of_range) in.failToken(token, "index out of range in face corner");
+    if (ec != std::errc()) in.failToken(token, "unparsable face corner");
+    p = ptr;
+    return value;
+}
+
+void parseVertexNumbers(LineScanner& in, double* out, int minCount, int maxCount, const char* statement,
+                        const char* const* names, int& count) {
+    count = 0;
+    for (;;) {
+        std::string_view tok = in.nextToken();
+        if (tok.empty()) break;
+        if (count == maxCount) in.failToken(tok, std::string("trailing garbage after '") + statement + "' numbers:");
+        out[count] = in.parseCoordinate(tok, names[count]);
+        ++count;
+    }
+    if (count < minCount)
+        in.fail(std::string("'") + statement + "' needs at least " + std::to_string(minCount) + " numbers, found " +
+                std::to_string(count));
+}
+
+PrePass prePass(const std::string& name, const std::string& data, ObjReadReport& report) {
+    PrePass pp;
+    InputScene& scene = pp.scene;
+    scene.sourceName = name;
+    LineScanner in(name, data);
+    NameTable objects, groups, materials;
+    uint32_t currentObject = kNoIndex, currentGroup = kNoIndex;
+    int32_t currentMaterial = -1;
+    std::size_t normalCount = 0;
+    std::vector<uint32_t> faceCorners;
+
+    const std::size_t estimate = data.size() / 32;
+    scene.vertices.reserve(estimate);
+    scene.faces.reserve(estimate / 2);
+    scene.cornerVertex.reserve(estimate * 2);
+
+    static const char* const kVNames[] = {"x coordinate", "y coordinate", "z coordinate", "w or red", "green", "blue"};
+    static const char* const kVtNames[] = {"u texture coordinate", "v texture coordinate", "w texture coordinate"};
+    static const char* const kVnNames[] = {"normal x", "normal y", "normal z"};
+
+    while (in.nextLine()) {
+        std::string_view key = in.nextToken();
+        if (key.empty()) continue;
+        if (key == "v") {
+            double c[6];
+            int n = 0;
+            parseVertexNumbers(in, c, 3, 6, "v", kVNames, n);
+            if (n == 5) in.fail("'v' takes 3 (x y z), 4 (x y z w) or 6 (x y z r g b) numbers, found 5");
+            scene.vertices.emplace_back(c[0], c[1], c[2]);
+            ++report.vertexLines;
+        } else if (key == "f") {
+            faceCorners.clear();
+            const std::size_t first = scene.cornerVertex.size();
+            int form = -1; // 0: v, 1: v/vt, 2: v//vn, 3: v/vt/vn
+            for (;;) {
+                std::string_view tok = in.nextToken();
+                if (tok.empty()) break;
+                const char* p = tok.data();
+                const char* end = p + tok.size();
+                int64_t ti = 0, ni = 0;
+                bool hasT = false, hasN = false;
+                const int64_t vi = parseIndexPrefix(in, tok, p, end);
+                if (p < end && *p == '/') {
+                    ++p;
+                    if (p < end && *p != '/') {
+                        ti = parseIndexPrefix(in, tok, p, end);
+                        hasT = true;
+                    }
+                    if (p < end && *p == '/') {
+                        ++p;
+                        ni = parseIndexPrefix(in, tok, p, end);
+                        hasN = true;
+                    }
+                    if (!hasT && !hasN) in.failToken(tok, "unparsable face corner");
+                }
+                if (p != end) in.failToken(tok, "unparsable face corner");
+                const int thisForm = (hasT ? 1 : 0) + (hasN ? 2 : 0);
+                if (form >= 0 && thisForm != form) in.failToken(tok, "face mixes corner forms (v, v/vt, v//vn, v/vt/vn) at corner");
+                form = thisForm;
+                const uint32_t v = resolveIndex(in, tok, vi, scene.vertices.size(), "vertex", "vertices");
+                const uint32_t t = hasT ? resolveIndex(in, tok, ti, pp.texcoords.size(), "texture coordinate", "texture coordinates") : kNoIndex;
+                if (hasN) resolveIndex(in, tok, ni, normalCount, "normal", "normals");
+                if (scene.cornerVertex.size() >= std::numeric_limits<uint32_t>::max() - 1)
+                    in.fail("too many face corners for one scene (more than 2^32)");
+                scene.cornerVertex.push_back(v);
+                pp.cornerTexcoord.push_back(t);
+            }
+            const std::size_t count = scene.cornerVertex.size() - first;
+            if (count < 3) in.fail("face needs at least 3 vertices, found " + std::to_string(count));
+            for (std::size_t a = first; a < scene.cornerVertex.size(); ++a)
+                for (std::size_t b = a + 1; b < scene.cornerVertex.size(); ++b)
+                    if (scene.cornerVertex[a] == scene.cornerVertex[b]) {
+                        ++report.facesWithRepeatedVertex;
+                        a = b = scene.cornerVertex.size(); // count the face once
+                    }
+            InputFace face;
+            face.firstCorner = uint32_t(first);
+            face.cornerCount = uint32_t(count);
+            face.texture = currentMaterial;
+            face.sourceLine = uint32_t(std::min<std::size_t>(in.lineNumber(), std::numeric_limits<uint32_t>::max()));
+            scene.faces.push_back(face);
+            pp.faceObject.push_back(currentObject);
+            pp.faceGroup.push_back(currentGroup);
+            if (form & 1) ++pp.facesWithUV;
+            ++report.faceLines;
+        } else if (key == "vt") {
+            double c[3] = {0, 0, 0};
+            int n = 0;
+            parseVertexNumbers(in, c, 1, 3, "vt", kVtNames, n);
+            pp.texcoords.emplace_back(c[0], c[1]);
+            ++report.texcoordLines;
+        } else if (key == "vn") {
+            double c[3];
+            int n = 0;
+            parseVertexNumbers(in, c, 3, 3, "vn", kVnNames, n);
+            ++normalCount;
+            ++report.normalLines;
+        } else if (key == "o") {
+            currentObject = objects.intern(in.rest());
+            pp.anyObject = true;
+        } else if (key == "g") {
+            currentGroup = groups.intern(in.rest());
+        } else if (key == "usemtl") {
+            std::string_view material = in.rest();
+            if (material.empty()) in.fail("'usemtl' needs a material name");
+            currentMaterial = int32_t(materials.intern(material));
+        } else if (key == "mtllib" || key == "s" || key == "l" || key == "p") {
+            in.rest();
+            ++report.ignoredStatements;
+        } else {
+            in.failToken(key, "unsupported OBJ statement");
+        }
+        if (!in.atEndOfLine()) in.failToken(in.nextToken(), "trailing garbage:");
+    }
+
+    // Buildings: the `o` objects when the file has any (then `g` only groups parts of a building),
+    // otherwise the `g` groups; numbered in order of their first face. A file without either is one building.
+    const std::vector<uint32_t>& key = pp.anyObject ? pp.faceObject : pp.faceGroup;
+    std::unordered_map<uint32_t, uint32_t> buildingOf;
+    for (std::size_t i = 0; i < scene.faces.size(); ++i) {
+        auto [it, inserted] = buildingOf.try_emplace(key[i], uint32_t(buildingOf.size()));
+        scene.faces[i].building = it->second;
+    }
+    scene.buildingCount = uint32_t(buildingOf.size());
+
+    // Per-corner UVs only when every face has them (the scene's UVs are all or nothing).
+    if (pp.facesWithUV > 0 && pp.facesWithUV == scene.faces.size()) {
+        scene.cornerUV.resize(scene.cornerVertex.size());
+        for (std::size_t c = 0; c < scene.cornerVertex.size(); ++c) scene.cornerUV[c] = pp.texcoords[pp.cornerTexcoord[c]];
+    } else if (pp.facesWithUV > 0) {
+        report.uvsDropped = true;
+    }
+    return pp;
+}
+
+// Redirects OpenMesh's global log streams into a string for the lifetime of the object. The streams are
+// process-wide, so reads through OpenMesh are serialised.
+class OpenMeshLogCapture {
+public:
+    OpenMeshLogCapture() : lock_(mutex()) {
+        errCerr_ = omerr().disconnect(std::cerr);
+        logCerr_ = omlog().disconnect(std::cerr);
+        logClog_ = omlog().disconnect(std::clog);
+        outCout_ = omout().disconnect(std::cout);
+        omerr().connect(text_);
+        omlog().connect(text_);
+        omout().connect(text_);
+    }
+    ~OpenMeshLogCapture() {
+        omerr().flush();
+        omlog().flush();
+        omout().flush();
+        omerr().disconnect(text_);
+        omlog().disconnect(text_);
+        omout().disconnect(text_);
+        if (errCerr_) omerr().connect(std::cerr);
+        if (logCerr_) omlog().connect(std::cerr);
+        if (logClog_) omlog().connect(std::clog);
+        if (outCout_) omout().connect(std::cout);
+    }
+    OpenMeshLogCapture(const OpenMeshLogCapture&) = delete;
+    OpenMeshLogCapture& operator=(const OpenMeshLogCapture&) = delete;
+
+    std::string text() {
+        omerr().flush();
+        omlog().flush();
+        omout().flush();
+        return text_.str();
+    }
+
+private:
+    static std::mutex& mutex() {
+        static std::mutex m;
+        return m;
+    }
+    std::lock_guard<std::mutex> lock_;
+    std::ostringstream text_;
+    bool errCerr_ = false, logCerr_ = false, logClog_ = false, outCout_ = false;
+};
+
+// Does OpenMesh's face `fh` have the corners of the file's face `f` (in cyclic order)? A corner matches
+// by vertex handle, or, for a vertex OpenMesh duplicated at a complex edge, by position.
+bool sameFace(const ObjPolyMesh& mesh, OpenMesh::FaceHandle fh, const InputScene& scene, const InputFace& f,
+              std::vector<int>& handles) {
+    handles.clear();
+    for (auto vh : mesh.fv_range(fh)) handles.push_back(vh.idx());
+    if (handles.size() != f.cornerCount) return false;
+    const std::size_t n = handles.size();
+    const int fileVertices = int(scene.vertices.size());
+    auto cornerMatches = [&](std::size_t omCorner, uint32_t k) {
+        const uint32_t expected = scene.cornerVertex[f.firstCorner + k];
+        const int h = handles[omCorner];
+        if (h == int(expected)) return true;
+        if (h < fileVertices) return false;
+        const auto p = mesh.point(OpenMesh::VertexHandle(h));
+        const glm::dvec3& q = scene.vertices[expected];
+        for (int a = 0; a < 3; ++a) // OpenMesh's OBJ reader parses floats: compare at float precision
+            if (std::fabs(p[a] - q[a]) > 2e-7 * std::max(1.0, std::fabs(q[a]))) return false;
+        return true;
+    };
+    for (std::size_t r = 0; r < n; ++r) {
+        bool all = true;
+        for (uint32_t k = 0; k < n && all; ++k) all = cornerMatches((r + k) % n, k);
+        if (all) return true;
+    }
+    return false;
+}
+
+void crossCheckWithOpenMesh(const std::string& name, const PrePass& pp, ObjReadReport& report) {
+    const InputScene& scene = pp.scene;
+    ObjPolyMesh mesh;
+    mesh.request_vertex_status();
+    mesh.request_face_status();
+    OpenMesh::IO::Options opt;
+    if (pp.facesWithUV > 0) {
+        mesh.request_halfedge_texcoords2D();
+        opt += OpenMesh::IO::Options::FaceTexCoord;
+    }
+    bool ok = false;
+    {
+        OpenMeshLogCapture capture;
+        ok = OpenMesh::IO::read_mesh(mesh, name, opt);
+        report.openMeshLog = capture.text().substr(0, 4096);
+    }
+    report.openMeshChecked = true;
+    report.openMeshVertices = mesh.n_vertices();
+    report.openMeshFaces = mesh.n_faces();
+    if (!ok) {
+        // Our pre-pass accepted the file; OpenMesh did not. The scene stands, the report says so.
+        report.openMeshDroppedFaces = scene.faces.size();
+        return;
+    }
+    for (auto fh : mesh.faces())
+        if (mesh.status(fh).fixed_nonmanifold()) ++report.openMeshNonManifoldFaces;
+    if (mesh.n_vertices() > scene.vertices.size()) report.openMeshDuplicatedVertices = mesh.n_vertices() - scene.vertices.size();
+
+    // Walk both face lists in file order. OpenMesh only ever drops faces or keeps them in order, so a
+    // mismatch is either a run of dropped faces (found again within a short lookahead) or an altered face.
+    constexpr std::size_t kLookahead = 16;
+    std::vector<int> handles;
+    std::size_t j = 0;
+    const std::size_t fileFaces = scene.faces.size();
+    for (auto fh : mesh.faces()) {
+        if (j >= fileFaces) {
+            ++report.openMeshAlteredFaces; // OpenMesh made more faces than the file has
+            continue;
+        }
+        if (sameFace(mesh, fh, scene, scene.faces[j], handles)) {
+            ++j;
+            continue;
+        }
+        std::size_t skip = 1;
+        while (skip <= kLookahead && j + skip < fileFaces && !sameFace(mesh, fh, scene, scene.faces[j + skip], handles)) ++skip;
+        if (skip <= kLookahead && j + skip < fileFaces) {
+            report.openMeshDroppedFaces += skip;
+            j += skip + 1;
+        } else {
+            ++report.openMeshAlteredFaces;
+            ++j;
+        }
+    }
+    if (j < fileFaces) report.openMeshDroppedFaces += fileFaces - j;
+}
+
+} // namespace
+
+InputScene readObj(const std::filesystem::path& file, ObjReadReport& report, const ObjReadOptions& options) {
+    report = ObjReadReport{};
+    const std::string name = file.string();
+    PrePass pp;
+    {
+        const std::string data = input_detail::readWholeFile(file);
+        pp = prePass(name, data, report);
+    }
+    if (options.openMeshCheck) crossCheckWithOpenMesh(name, pp, report);
+    return std::move(pp.scene);
+}
+
+InputScene readObj(const std::filesystem::path& file) {
+    ObjReadReport report;
+    return readObj(file, report);
+}
+
+} // namespace city
