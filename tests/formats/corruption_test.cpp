@@ -72,7 +72,7 @@ void writeHandMadeGridExr(const fs::path& path, const std::string& bakeId, const
 } // namespace
 
 // meshoptimizer's habit: every truncation length must be refused, each read from a fresh file.
-TEST(Truncation, EveryLengthOfEachBinaryFileRejected) {
+TEST(FormatsTruncation, EveryLengthOfEachBinaryFileRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     for (const char* name : {"grid.bin", "lists.bin", "segments.bin"}) {
         const std::string good = readBytes(folder / name);
@@ -88,7 +88,7 @@ TEST(Truncation, EveryLengthOfEachBinaryFileRejected) {
     EXPECT_NO_THROW(readBakedCity(folder));
 }
 
-TEST(Truncation, EveryLengthOfTheManifestRejected) {
+TEST(FormatsTruncation, EveryLengthOfTheManifestRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     const std::string good = readBytes(folder / "manifest.json");
     ASSERT_GT(good.size(), 500u);
@@ -99,7 +99,7 @@ TEST(Truncation, EveryLengthOfTheManifestRejected) {
     }
 }
 
-TEST(Truncation, EveryLengthOfAnExrRejected) {
+TEST(FormatsTruncation, EveryLengthOfAnExrRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     const std::string good = readBytes(folder / "segments.exr");
     for (size_t length = 0; length < good.size(); ++length) {
@@ -109,7 +109,7 @@ TEST(Truncation, EveryLengthOfAnExrRejected) {
     }
 }
 
-TEST(BitFlip, AnyBitOfABinaryPayloadRejected) {
+TEST(FormatsBitFlip, AnyBitOfABinaryPayloadRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     const std::string good = readBytes(folder / "segments.bin");
     for (size_t at = 56; at < good.size(); ++at)
@@ -119,7 +119,7 @@ TEST(BitFlip, AnyBitOfABinaryPayloadRejected) {
         }
 }
 
-TEST(BitFlip, BinaryHeaderFieldsChecked) {
+TEST(FormatsBitFlip, BinaryHeaderFieldsChecked) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     const std::string good = readBytes(folder / "grid.bin");
     // Every header byte except the minor version (10, 11): a newer minor version is compatible.
@@ -134,7 +134,7 @@ TEST(BitFlip, BinaryHeaderFieldsChecked) {
     EXPECT_NO_THROW(readBakedCity(folder));
 }
 
-TEST(BitFlip, UncompressedExrPixelFlipCaughtByCrc) {
+TEST(FormatsBitFlip, UncompressedExrPixelFlipCaughtByCrc) {
     const BakedCity city = smallCity();
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     // Replace grid.exr by an uncompressed one with the same content: it is accepted...
@@ -154,7 +154,7 @@ TEST(BitFlip, UncompressedExrPixelFlipCaughtByCrc) {
     }
 }
 
-TEST(BitFlip, CompressedExrFlipRejected) {
+TEST(FormatsBitFlip, CompressedExrFlipRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     const std::string good = readBytes(folder / "segments.exr");
     for (size_t back = 1; back <= 24; ++back) {
@@ -164,7 +164,7 @@ TEST(BitFlip, CompressedExrFlipRejected) {
     }
 }
 
-TEST(Swap, TextureFromAnotherBakeRejected) {
+TEST(FormatsSwap, TextureFromAnotherBakeRejected) {
     BakedCity other = smallCity();
     Segment s = readSegment(other.segments, 0);
     s.textureLayer = 5;
@@ -180,7 +180,7 @@ TEST(Swap, TextureFromAnotherBakeRejected) {
     }
 }
 
-TEST(Swap, EditedManifestRejected) {
+TEST(FormatsSwap, EditedManifestRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string text = readBytes(folder / "manifest.json");
     const std::string from = "\"cellSize\": 3.0";
@@ -190,7 +190,7 @@ TEST(Swap, EditedManifestRejected) {
     expectReadFails(folder, TextureFileFormat::Binary, "bake id");
 }
 
-TEST(Version, NewerManifestAsksForReBake) {
+TEST(FormatsVersion, NewerManifestAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string text = readBytes(folder / "manifest.json");
     const std::string from = "\"formatVersion\": 1,";
@@ -200,7 +200,7 @@ TEST(Version, NewerManifestAsksForReBake) {
     expectReadFails(folder, TextureFileFormat::Binary, "file v2, this program supports v1: re-bake");
 }
 
-TEST(Version, NewerBinaryMajorAsksForReBake) {
+TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string bytes = readBytes(folder / "lists.bin");
     bytes[8] = 2;
@@ -208,7 +208,7 @@ TEST(Version, NewerBinaryMajorAsksForReBake) {
     expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v2, this program supports v1: re-bake");
 }
 
-TEST(Version, NewerExrAsksForReBake) {
+TEST(FormatsVersion, NewerExrAsksForReBake) {
     const BakedCity city = smallCity();
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     ExrSpec spec;
@@ -217,7 +217,7 @@ TEST(Version, NewerExrAsksForReBake) {
     expectReadFails(folder, TextureFileFormat::Exr, "file v2, this program supports v1: re-bake");
 }
 
-TEST(Exr, HandMadeFileLikeOursIsReadThenCrcChecked) {
+TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {
     // The control for the tests below: the same hand-made file differs from ours only in its
     // (zero) pixels, which the CRC catches. Without this, a test could pass for the wrong reason.
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
@@ -225,7 +225,7 @@ TEST(Exr, HandMadeFileLikeOursIsReadThenCrcChecked) {
     expectReadFails(folder, TextureFileFormat::Exr, "grid.exr: pixels are corrupt");
 }
 
-TEST(Exr, ForeignLayoutsRejectedBeforeReadingPixels) {
+TEST(FormatsExr, ForeignLayoutsRejectedBeforeReadingPixels) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     const std::string id = computeBakeId(smallCity());
     struct Case {
@@ -259,7 +259,7 @@ TEST(Exr, ForeignLayoutsRejectedBeforeReadingPixels) {
     expectReadFails(folder, TextureFileFormat::Exr, "not an OpenEXR file");
 }
 
-TEST(Channels, WrongChannelCountInBinaryRejected) {
+TEST(FormatsChannels, WrongChannelCountInBinaryRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string bytes = readBytes(folder / "grid.bin");
     bytes[24] = 4;
@@ -267,7 +267,7 @@ TEST(Channels, WrongChannelCountInBinaryRejected) {
     expectReadFails(folder, TextureFileFormat::Binary, "texture is 3x2x4");
 }
 
-TEST(Manifest, HostileValuesRejectedWithTheirKey) {
+TEST(FormatsManifest, HostileValuesRejectedWithTheirKey) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     const std::string good = readBytes(folder / "manifest.json");
     auto withReplaced = [&](const std::string& from, const std::string& to) {
@@ -299,7 +299,7 @@ TEST(Manifest, HostileValuesRejectedWithTheirKey) {
     expectReadFails(folder, TextureFileFormat::Binary, "format");
 }
 
-TEST(Missing, FolderOrFileIsNoInput) {
+TEST(FormatsMissing, FolderOrFileIsNoInput) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     expectError([&] { readBakedCity(folder / "nope"); }, ExitCode::NoInput, "nope");
     expectError([&] { readBakedCity(folder / "grid.bin"); }, ExitCode::NoInput, "not a folder");

@@ -35,14 +35,14 @@ BakedCity biggerCity() {
 
 } // namespace
 
-TEST(Output, MissingParentIsOutputErrorAndCreatesNothing) {
+TEST(FormatsOutput, MissingParentIsOutputErrorAndCreatesNothing) {
     const fs::path base = freshFolder();
     expectError([&] { writeBakedCity(smallCity(), base / "no" / "such" / "baked", TextureFileFormat::Both); },
                 ExitCode::Output, "No such file or directory");
     EXPECT_TRUE(fs::is_empty(base));
 }
 
-TEST(Output, ParentIsAFileIsOutputError) {
+TEST(FormatsOutput, ParentIsAFileIsOutputError) {
     const fs::path base = freshFolder();
     writeBytes(base / "file", "x");
     expectError([&] { writeBakedCity(smallCity(), base / "file" / "baked", TextureFileFormat::Both); },
@@ -50,7 +50,7 @@ TEST(Output, ParentIsAFileIsOutputError) {
     EXPECT_EQ(namesIn(base), std::vector<std::string>{"file"});
 }
 
-TEST(Output, RefusesToReplaceAFolderThatIsNotABake) {
+TEST(FormatsOutput, RefusesToReplaceAFolderThatIsNotABake) {
     const fs::path base = freshFolder();
     fs::create_directories(base / "home");
     writeBytes(base / "home" / "notes.txt", "precious");
@@ -64,7 +64,7 @@ TEST(Output, RefusesToReplaceAFolderThatIsNotABake) {
     expectError([&] { writeBakedCity(smallCity(), "/", TextureFileFormat::Both); }, ExitCode::Output, "");
 }
 
-TEST(Output, ReplacesAnEarlierBakeCompletely) {
+TEST(FormatsOutput, ReplacesAnEarlierBakeCompletely) {
     const fs::path base = freshFolder();
     writeBakedCity(smallCity(), base / "baked", TextureFileFormat::Both);
     EXPECT_EQ(namesIn(base / "baked").size(), 7u);
@@ -81,7 +81,7 @@ TEST(Output, ReplacesAnEarlierBakeCompletely) {
 
 // A write that fails half way (here: the file size limit, EFBIG; works even as root, unlike a
 // read-only folder) must leave the earlier bake untouched and no temporary folder behind.
-TEST(Output, FailedWriteLeavesEarlierBakeAndNoTemporary) {
+TEST(FormatsOutput, FailedWriteLeavesEarlierBakeAndNoTemporary) {
     const fs::path base = freshFolder();
     const BakedCity small = smallCity();
     writeBakedCity(small, base / "baked", TextureFileFormat::Binary);
@@ -108,7 +108,7 @@ TEST(Output, FailedWriteLeavesEarlierBakeAndNoTemporary) {
     std::signal(SIGXFSZ, SIG_DFL);
 }
 
-TEST(Output, FullDiskIsAnError) {
+TEST(FormatsOutput, FullDiskIsAnError) {
     if (!fs::exists("/dev/full"))
         GTEST_SKIP() << "no /dev/full";
     auto file = detail::OutputFile::openExisting("/dev/full");

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using namespace city;
 using namespace city::test;
 
-TEST(RoundTrip, Binary) {
+TEST(FormatsRoundTrip, Binary) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Binary);
@@ -36,7 +36,7 @@ TEST(RoundTrip, Binary) {
     EXPECT_EQ(bitsFloat(back.grid.at(1, 0, 1)), 12.25f);
 }
 
-TEST(RoundTrip, Exr) {
+TEST(FormatsRoundTrip, Exr) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Exr);
@@ -47,7 +47,7 @@ TEST(RoundTrip, Exr) {
     expectSameCity(city, readBakedCity(folder, TextureFileFormat::Exr));
 }
 
-TEST(RoundTrip, BothFormatsReadEitherWay) {
+TEST(FormatsRoundTrip, BothFormatsReadEitherWay) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Both);
@@ -60,14 +60,14 @@ TEST(RoundTrip, BothFormatsReadEitherWay) {
     expectError([&] { readBakedCity(folder, TextureFileFormat::Both); }, ExitCode::Input, "lists.bin");
 }
 
-TEST(RoundTrip, TrailingSlashAndRelativeNames) {
+TEST(FormatsRoundTrip, TrailingSlashAndRelativeNames) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder();
     writeBakedCity(city, folder.string() + "/baked/", TextureFileFormat::Binary);
     expectSameCity(city, readBakedCity(folder / "baked"));
 }
 
-TEST(Manifest, UtmOriginDoublesSurviveExactly) {
+TEST(FormatsManifest, UtmOriginDoublesSurviveExactly) {
     BakedCity city = smallCity();
     // Values whose shortest decimal form needs all 17 significant digits, and neighbours one ulp apart.
     const double x = std::nextafter(412345.678901234567, 1e9);
@@ -86,7 +86,7 @@ TEST(Manifest, UtmOriginDoublesSurviveExactly) {
     EXPECT_EQ(floatBits(back.manifest.groundHeight), floatBits(-1.0f / 3.0f));
 }
 
-TEST(Manifest, ProvenanceAndOptionsObject) {
+TEST(FormatsManifest, ProvenanceAndOptionsObject) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Binary);
@@ -99,7 +99,7 @@ TEST(Manifest, ProvenanceAndOptionsObject) {
     EXPECT_EQ(back.manifest.inputName, "hand-built.obj");
 }
 
-TEST(Determinism, SameCitySameBytes) {
+TEST(FormatsDeterminism, SameCitySameBytes) {
     const BakedCity city = smallCity();
     const fs::path a = freshFolder() / "a";
     const fs::path b = freshFolder("-b") / "b";
@@ -117,7 +117,7 @@ TEST(Determinism, SameCitySameBytes) {
     EXPECT_EQ(files, 7u);
 }
 
-TEST(Determinism, ExrCarriesOnlyKnownAttributes) {
+TEST(FormatsDeterminism, ExrCarriesOnlyKnownAttributes) {
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(smallCity(), folder, TextureFileFormat::Exr);
     Imf::InputFile in((folder / "grid.exr").c_str());
@@ -133,7 +133,7 @@ TEST(Determinism, ExrCarriesOnlyKnownAttributes) {
 
 // DESIGN "Input you cannot trust": 0, 255, 2^24-1 and float bit patterns a float path would change
 // must survive both file formats bit for bit.
-TEST(Boundaries, TexelValuesSurviveBothFileFormats) {
+TEST(FormatsBoundaries, TexelValuesSurviveBothFileFormats) {
     const fs::path folder = freshFolder();
     const std::vector<uint32_t> values = {0u,          255u,        0xFFFFFFu,  255u << 24 | 0xFFFFFFu,
                                           0xFFFFFFFFu, 0x7FC00001u, 0x7F800001u, 0x00000001u,
@@ -148,7 +148,7 @@ TEST(Boundaries, TexelValuesSurviveBothFileFormats) {
     EXPECT_EQ(detail::readExrTexture(folder / "u.exr", info).texels, values);
 }
 
-TEST(Boundaries, FullCellAndLargestOffset) {
+TEST(FormatsBoundaries, FullCellAndLargestOffset) {
     // One cell holding 255 segments, and a cell whose list starts at entry 2^24 - 1 (the last one).
     std::vector<Segment> segments(255);
     for (uint32_t s = 0; s < 255; ++s)
@@ -183,7 +183,7 @@ TEST(Boundaries, FullCellAndLargestOffset) {
 }
 
 // The binary header, field by field at the offsets FORMAT.md documents.
-TEST(BinaryFile, HeaderLayoutIsPinned) {
+TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
     const BakedCity city = smallCity();
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Binary);

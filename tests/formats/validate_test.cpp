@@ -28,9 +28,9 @@ void setSegment(BakedCity& city, uint32_t id, const std::function<void(Segment&)
 
 } // namespace
 
-TEST(Validate, SmallCityIsValid) { EXPECT_NO_THROW(validateBakedCity(smallCity(), "small")); }
+TEST(FormatsValidate, SmallCityIsValid) { EXPECT_NO_THROW(validateBakedCity(smallCity(), "small")); }
 
-TEST(Validate, EmptyCellsAndEmptySceneAreValid) {
+TEST(FormatsValidate, EmptyCellsAndEmptySceneAreValid) {
     // A cell with count 0 may point at the end of the list texture.
     BakedCity city = smallCity();
     city.grid.texels[4 * 2] = packCell(0, uint32_t(city.manifest.listEntryCount));
@@ -40,7 +40,7 @@ TEST(Validate, EmptyCellsAndEmptySceneAreValid) {
     EXPECT_EQ(empty.segments.width, 3u); // textures for zero entries still hold one (zero) element
 }
 
-TEST(Validate, CellRangeOutsideLists) {
+TEST(FormatsValidate, CellRangeOutsideLists) {
     BakedCity city = smallCity(); // 9 list entries
     city.grid.texels[4 * 2] = packCell(1, 9);
     expectInvalid(city, "cell (1,1): list range 9+1 outside the 9 list entries");
@@ -50,7 +50,7 @@ TEST(Validate, CellRangeOutsideLists) {
     expectInvalid(city, "cell (1,1): list range 16777215+255");
 }
 
-TEST(Validate, ListEntryNamesMissingSegment) {
+TEST(FormatsValidate, ListEntryNamesMissingSegment) {
     BakedCity city = smallCity(); // 4 segments
     city.lists.texels[3] = 4;
     expectInvalid(city, "list entry 3 names segment 4, but there are 4");
@@ -58,7 +58,7 @@ TEST(Validate, ListEntryNamesMissingSegment) {
     expectInvalid(city, "high 8 bits set");
 }
 
-TEST(Validate, ListPaddingMustBeZero) {
+TEST(FormatsValidate, ListPaddingMustBeZero) {
     BakedCity city = buildCity(1, 1, {{0, 0, 1, 0, 0, 1, 1, 1, 0, 0}}, {{0}});
     ASSERT_EQ(city.lists.texels.size(), 1u);
     city.manifest.listEntryCount = 0;
@@ -71,7 +71,7 @@ TEST(Validate, ListPaddingMustBeZero) {
     EXPECT_NO_THROW(validateBakedCity(city, "x"));
 }
 
-TEST(Validate, SegmentValues) {
+TEST(FormatsValidate, SegmentValues) {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
     struct Case {
@@ -102,7 +102,7 @@ TEST(Validate, SegmentValues) {
     expectInvalid(city, "segment 1: texel 2 channels B, A must be zero");
 }
 
-TEST(Validate, CellHeights) {
+TEST(FormatsValidate, CellHeights) {
     BakedCity city = smallCity();
     city.grid.texels[1 * 2 + 1] = floatBits(std::numeric_limits<float>::quiet_NaN());
     expectInvalid(city, "cell (1,0) height is not finite");
@@ -110,7 +110,7 @@ TEST(Validate, CellHeights) {
     expectInvalid(city, "cell (1,0): height 12.000000 below its segment's top 12.250000");
 }
 
-TEST(Validate, MaxSegmentsPerCellMustMatch) {
+TEST(FormatsValidate, MaxSegmentsPerCellMustMatch) {
     BakedCity city = smallCity();
     city.manifest.maxSegmentsPerCell = 3;
     expectInvalid(city, "maxSegmentsPerCell is 3 but the fullest cell holds 2");
@@ -118,7 +118,7 @@ TEST(Validate, MaxSegmentsPerCellMustMatch) {
     expectInvalid(city, "maxSegmentsPerCell 256 exceeds 255");
 }
 
-TEST(Validate, TextureSizesFollowTheManifest) {
+TEST(FormatsValidate, TextureSizesFollowTheManifest) {
     BakedCity city = smallCity();
     city.grid.channels = 4;
     expectInvalid(city, "grid texture is 3x2x4, the manifest's counts need 3x2x2");
@@ -130,7 +130,7 @@ TEST(Validate, TextureSizesFollowTheManifest) {
     expectInvalid(city, "segments texture is 12x1x4, the manifest's counts need 15x1x4");
 }
 
-TEST(Validate, ManifestValues) {
+TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
     city.manifest.formatVersion = 2;
     expectInvalid(city, "file v2, this program supports v1: re-bake");
@@ -145,7 +145,7 @@ TEST(Validate, ManifestValues) {
     expectInvalid(city, "scene bounds min > max on axis 1");
 }
 
-TEST(Validate, WriterRefusesInvalidCity) {
+TEST(FormatsValidate, WriterRefusesInvalidCity) {
     BakedCity city = smallCity();
     city.lists.texels[0] = 99;
     const auto folder = freshFolder() / "baked";
