@@ -1,0 +1,22 @@
+// The bake benchmark behind citybake-bench.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+namespace city {
+
+struct BakeBenchmarkOptions {
+    std::filesystem::path linz = "../shared/data/linz/linz_a_00_10.obj";
+    uint64_t segments = 1000000;
+    unsigned repeats = 3;
+    std::filesystem::path work = "/tmp/citybake-bench";
+    std::filesystem::path out; // empty: report on stdout only
+};
+
+// Runs the benchmark, logs progress on `log`, returns the Markdown report.
+std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& log);
+
+} // namespace city
