@@ -26,7 +26,9 @@ std::string computeBakeId(const BakedCity& city);
 
 // Writes `city` into `folder` (created if missing; its parent must exist). Files are written under
 // temporary names and renamed only when all of them are complete, so a failure leaves no partial
-// output behind. Throws city::Error(ExitCode::Output) on any write failure.
+// output behind. Throws city::Error(ExitCode::Output) on any write failure. An existing `folder` is
+// replaced only if it holds nothing but baked-city file names (else Output, untouched). A city that
+// fails validateBakedCity is refused with ExitCode::Runtime before anything is created.
 void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, TextureFileFormat format);
 
 // Reads and fully validates a baked folder: format version, texture sizes and channel layouts against
