@@ -127,8 +127,9 @@ uint listEntry(uint index)
 }
 
 // Ray against segment `id`; a hit counts only inside [tEnter, tExit] (hard case 2).
-// key orders equal distances deterministically (hard case 4): front faces first, then lower walls
-// (so stacked parts of one facade fill bottom-up), then the segment id.
+// key orders equal distances deterministically (hard cases 4 and 5): back faces first (leaving one
+// building through a party wall before entering its neighbour: its roof, then the taller neighbour's
+// wall above it), then lower walls (stacked parts of one facade fill bottom-up), then the segment id.
 bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint key)
 {
     vec4 p = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
@@ -149,11 +150,17 @@ bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint 
     }
     float ymin = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).r);
     uint heightOrder = uint(clamp(ymin - uGroundHeight, 0.0, 255.0)); // whole metres are enough
-    key = (denom > 0.0 ? 0u : 1u) << 31 | heightOrder << 23 | (id & 0x7FFFFFu); // id: ties only
+    key = (denom > 0.0 ? 1u : 0u) << 31 | heightOrder << 23 | (id & 0x7FFFFFu); // id: ties only
     return true;
 }
 
-bool before(float ta, uint ka, float tb, uint kb) { return ta < tb || (ta == tb && ka < kb); }
+// Distances within a few ulps are ties: back-to-back walls are stored with swapped ends, and their hit
+// distances differ by rounding only.
+bool before(float ta, uint ka, float tb, uint kb)
+{
+    float tie = 1e-5 + 1e-6 * abs(ta);
+    return abs(ta - tb) <= tie ? ka < kb : ta < tb;
+}
 
 void generateLines(uint id, float t, uint key)
 {
@@ -163,7 +170,7 @@ void generateLines(uint id, float t, uint key)
     float ymax = uintBitsToFloat(heights.g);
     uint flags = texelFetch(uSegments, segmentTexel(id, 2), 0).g;
     int rowMax = ndcToRow(projectNdcY(hit, ymax));
-    if ((key >> 31) == 0u) {
+    if ((key >> 31) != 0u) { // front facing
         uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
         // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall
         // (nothing stacked below it) its own facade continued downwards.

@@ -1,2 +1,171 @@
-// cityplay: placeholder until the player lands.
-int main() { return 0; }
+// cityplay: plays a baked city in a window, or renders it offscreen. Parses options, calls the library.
+#include "city/error.h"
+#include "city/player.h"
+
+#include <cxxopts.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#ifndef CITY_VERSION
+#define CITY_VERSION "unknown"
+#endif
+
+namespace {
+
+[[noreturn]] void usage(const std::string& what)
+{
+    throw city::Error(city::ExitCode::Usage, what + " (see cityplay --help)");
+}
+
+std::vector<double> numbers(const std::string& text, size_t count, const std::string& option)
+{
+    std::vector<double> values;
+    std::stringstream in(text);
+    std::string item;
+    while (std::getline(in, item, ',')) {
+        size_t used = 0;
+        double value = 0;
+        try {
+            value = std::stod(item, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != item.size()) {
+            usage("--" + option + " '" + text + "': '" + item + "' is not a number");
+        }
+        values.push_back(value);
+    }
+    if (values.size() != count) {
+        usage("--" + option + " '" + text + "': expected " + std::to_string(count) + " comma-separated numbers");
+    }
+    return values;
+}
+
+const char* kEpilog = R"(
+Camera: positions are world coordinates of the input (as the baked manifest's origin records them, UTM
+for real tiles); yaw 0 looks along +X, yaw 90 along +Z, pitch > 0 looks up; vertical field of view 60
+degrees. Without --camera: on the ground (eye 1.7 m) outside the city's min-x, min-z corner, looking
+at its centre.
+
+Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks, '#' starts a comment,
+blank lines are ignored. Frames cycle through the poses (--frames defaults to the number of poses).
+
+Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers
+from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
+azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
+
+Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
+R reset view, P or F12 screenshot, C class view, Esc quit. The title shows ms per frame and fps.
+
+Exit codes: 0 success, 64 bad command line, 65 malformed baked folder / path / texture, 66 missing
+input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output cannot be written.
+)";
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    try {
+        cxxopts::Options options("cityplay", "Renders a baked city (citybake output) with the thesis' column renderer.");
+        options.positional_help("BAKED");
+        options.add_options()
+            ("baked", "baked city folder (manifest.json and textures)", cxxopts::value<std::string>())
+            ("offscreen", "render without a window (EGL) and exit")
+            ("size", "image or window size WxH", cxxopts::value<std::string>()->default_value("1280x720"))
+            ("camera", "eye position x,y,z in world coordinates", cxxopts::value<std::string>())
+            ("yaw", "yaw in degrees (0 = +X, 90 = +Z)", cxxopts::value<double>())
+            ("pitch", "pitch in degrees (positive looks up, clamped to +-89)", cxxopts::value<double>())
+            ("screenshot", "PNG of the last offscreen frame (window: name used by P / F12)", cxxopts::value<std::string>())
+            ("shading", "textured or classes (flat class colours)", cxxopts::value<std::string>()->default_value("textured"))
+            ("frames", "offscreen frames to render", cxxopts::value<int>())
+            ("path", "camera path file, one 'x y z yaw pitch' a line", cxxopts::value<std::string>())
+            ("stats", "write frame statistics as JSON (offscreen)", cxxopts::value<std::string>())
+            ("format", "texture files to read when both exist: exr or bin", cxxopts::value<std::string>()->default_value("bin"))
+            ("textures", "folder of facade_XX.png, shop_XX.png, ground.png, sky.png", cxxopts::value<std::string>())
+            ("fly", "start the window in fly mode")
+            ("version", "print the version")
+            ("h,help", "show this help");
+        options.parse_positional({"baked"});
+        const cxxopts::ParseResult args = options.parse(argc, argv);
+        if (args.count("help")) {
+            std::cout << options.help() << kEpilog;
+            return 0;
+        }
+        if (args.count("version")) {
+            std::cout << "cityplay " << CITY_VERSION << "\n";
+            return 0;
+        }
+        if (!args.count("baked")) {
+            usage("missing the baked city folder");
+        }
+        if (!args.unmatched().empty()) {
+            usage("unexpected argument '" + args.unmatched().front() + "'");
+        }
+        city::PlayerSettings settings;
+        settings.baked = args["baked"].as<std::string>();
+        settings.offscreen = args.count("offscreen") > 0;
+        {
+            const std::string size = args["size"].as<std::string>();
+            int width = 0, height = 0;
+            char x = 0, extra = 0;
+            if (std::sscanf(size.c_str(), "%d%c%d%c", &width, &x, &height, &extra) != 3 || (x != 'x' && x != 'X') ||
+                width < 1 || height < 1 || width > 16384 || height > 16384) {
+                usage("--size '" + size + "': expected WxH, e.g. 1280x720");
+            }
+            settings.size = {width, height};
+        }
+        if (args.count("camera")) {
+            const auto v = numbers(args["camera"].as<std::string>(), 3, "camera");
+            settings.camera = glm::dvec3(v[0], v[1], v[2]);
+        }
+        if (args.count("yaw")) settings.yawDegrees = args["yaw"].as<double>();
+        if (args.count("pitch")) settings.pitchDegrees = args["pitch"].as<double>();
+        const std::string shading = args["shading"].as<std::string>();
+        if (shading == "classes") {
+            settings.shading = city::Shading::Classes;
+        } else if (shading != "textured") {
+            usage("--shading '" + shading + "': expected textured or classes");
+        }
+        if (args.count("frames")) {
+            settings.frames = args["frames"].as<int>();
+            if (*settings.frames < 1) usage("--frames must be at least 1");
+        }
+        if (args.count("path")) settings.path = args["path"].as<std::string>();
+        if (args.count("screenshot")) settings.screenshot = args["screenshot"].as<std::string>();
+        if (args.count("stats")) settings.stats = args["stats"].as<std::string>();
+        if (args.count("textures")) settings.textures = args["textures"].as<std::string>();
+        const std::string format = args["format"].as<std::string>();
+        if (format == "exr") {
+            settings.format = city::TextureFileFormat::Exr;
+        } else if (format != "bin") {
+            usage("--format '" + format + "': expected exr or bin");
+        }
+        settings.fly = args.count("fly") > 0;
+        if (!settings.offscreen && (args.count("stats") || args.count("frames") || args.count("path"))) {
+            usage("--stats, --frames and --path need --offscreen");
+        }
+
+        if (settings.offscreen) {
+            const city::OffscreenReport report = city::runOffscreen(settings);
+            std::printf("cityplay: %d frame(s) %dx%d on %s: %.2f ms median (GPU %.2f ms), %.4f fragments/pixel, %u pass(es)\n",
+                        report.frames, settings.size.width, settings.size.height, report.renderer.c_str(),
+                        report.wallMsMedian, report.gpuMsMedian, report.fragmentsPerPixel, report.passesMax);
+        } else {
+            city::runWindow(settings);
+        }
+        return 0;
+    } catch (const city::Error& error) {
+        std::fprintf(stderr, "cityplay: %s\n", error.what());
+        return static_cast<int>(error.code());
+    } catch (const cxxopts::exceptions::exception& error) {
+        std::fprintf(stderr, "cityplay: %s (see cityplay --help)\n", error.what());
+        return static_cast<int>(city::ExitCode::Usage);
+    } catch (const std::exception& error) {
+        std::fprintf(stderr, "cityplay: internal error: %s\n", error.what());
+        return static_cast<int>(city::ExitCode::Runtime);
+    }
+}

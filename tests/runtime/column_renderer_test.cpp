@@ -215,6 +215,26 @@ TEST_F(ColumnRendererTest, SharedPartyWallsLeaveNoCracks)
     }
 }
 
+TEST_F(ColumnRendererTest, BackToBackPartyWallsShowTheLowerRoof)
+{
+    // Hard case 5: two lots share a boundary at x = 14, each with its own wall there (back to back, ends
+    // swapped). Seen from above, the ray leaves the 6 m lot through its back face and meets the 12 m
+    // lot's front face at the same distance: the lower roof (ceiling) must come before the taller wall.
+    const BakedCity city = test::makeCity(test::boxWalls({Box{10, -2, 14, 2, 6}, Box{14, -2, 18, 2, 12}}), 1.0f);
+    ColumnRenderer renderer(city);
+    const Frame frame = render(renderer, pose(0, 25, 0, 0, -45), 160, 180);
+    expectOneFragmentPerPixel(frame, "party walls from above");
+    std::vector<uint32_t> runs; // class runs of the centre column, bottom to top
+    for (int row = 179; row >= 0; --row) {
+        const uint32_t c = frame.color.rgb(80, row);
+        if (runs.empty() || runs.back() != c) {
+            runs.push_back(c);
+        }
+    }
+    const std::vector<uint32_t> expected = {kGround, kWall, kCeiling, kWall, kCeiling, kGround};
+    EXPECT_EQ(runs, expected);
+}
+
 // Many thin walls behind each other whose tops, seen from (0, 1, 0), rise by half a degree each (3 pixel
 // rows at 360 rows for 60 degrees): the centre columns need about one span per wall, more than one
 // geometry-shader invocation can emit. 8 m cells hold 16 walls, so a cell has more hits than the

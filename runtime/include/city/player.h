@@ -1,0 +1,58 @@
+// cityplay as a library: the offscreen batch renderer (screenshots, camera paths, timing statistics) and
+// the interactive GLFW window. The executable only parses options into PlayerSettings.
+#pragma once
+
+#include "city/baked_io.h"
+#include "city/camera.h"
+#include "city/column_renderer.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace city {
+
+struct PlayerSettings {
+    std::filesystem::path baked;
+    TextureFileFormat format = TextureFileFormat::Binary; // preferred when the folder has both
+    bool offscreen = false;
+    Viewport size{1280, 720};
+    std::optional<glm::dvec3> camera; // world coordinates; default: defaultPose()
+    std::optional<double> yawDegrees, pitchDegrees;
+    Shading shading = Shading::Textured;
+    std::optional<int> frames;         // offscreen: frames to render (default 1, or one per path pose)
+    std::filesystem::path path;        // camera path file (see readCameraPath)
+    std::filesystem::path screenshot;  // offscreen: PNG of the last frame; window: name for P / F12
+    std::filesystem::path stats;       // JSON statistics (offscreen)
+    std::filesystem::path textures;    // folder of PNGs instead of the procedural set
+    bool fly = false;                  // window: start in fly mode
+};
+
+// On the ground (eye height 1.7 m above groundHeight) outside the south-west (min x, min z) corner of the
+// walls' bounds, 15% of their extent back (10..60 m), looking at their centre. World coordinates.
+CameraPose defaultPose(const Manifest& manifest);
+
+// A camera path: one pose a line, "x y z yaw pitch" (world coordinates, degrees), separated by blanks;
+// '#' starts a comment; blank lines are ignored. Throws city::Error(ExitCode::NoInput) when the file is
+// missing, ExitCode::Input with "file:line: what" for a malformed line or an empty path.
+std::vector<CameraPose> readCameraPath(const std::filesystem::path& file);
+
+struct OffscreenReport {
+    std::string renderer;
+    int frames = 0;
+    double wallMsMin = 0, wallMsMedian = 0, wallMsMax = 0;
+    double gpuMsMin = 0, gpuMsMedian = 0, gpuMsMax = 0;
+    double fragmentsPerPixel = 0, fragmentsPerPixelMin = 0, fragmentsPerPixelMax = 0; // exact counts
+    uint64_t fragmentShaderInvocations = 0; // pipeline-statistics cross-check, all frames
+    uint32_t passesMax = 0;
+    uint32_t maxColumnSpans = 0;
+};
+
+// Renders offscreen, writes the screenshot and the statistics JSON if asked. Throws city::Error.
+OffscreenReport runOffscreen(const PlayerSettings& settings);
+
+// Opens the window and runs until it is closed. Throws city::Error(ExitCode::Runtime) without a display.
+void runWindow(const PlayerSettings& settings);
+
+} // namespace city

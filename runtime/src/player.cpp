@@ -1,0 +1,196 @@
+// The offscreen side of cityplay: camera path, frames, screenshot and statistics.
+#include "city/player.h"
+
+#include "city/error.h"
+#include "city/gl_context.h"
+#include "city/render_target.h"
+
+#include <epoxy/gl.h>
+#include <glm/trigonometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace city {
+
+CameraPose defaultPose(const Manifest& m)
+{
+    // Outside the south-west corner of the walls' bounds, looking at their centre: two facades in
+    // perspective, the street and the sky, and never inside a wall.
+    const double centreX = 0.5 * (double(m.sceneMin[0]) + double(m.sceneMax[0]));
+    const double centreZ = 0.5 * (double(m.sceneMin[2]) + double(m.sceneMax[2]));
+    const double extent = std::max(double(m.sceneMax[0]) - m.sceneMin[0], double(m.sceneMax[2]) - m.sceneMin[2]);
+    const double back = std::clamp(0.15 * extent, 10.0, 60.0);
+    const double localX = double(m.sceneMin[0]) - back;
+    const double localZ = double(m.sceneMin[2]) - back;
+    CameraPose pose;
+    pose.position = {m.origin[0] + localX, m.origin[1] + double(m.groundHeight) + 1.7, m.origin[2] + localZ};
+    pose.yawDegrees = glm::degrees(std::atan2(centreZ - localZ, centreX - localX));
+    pose.pitchDegrees = 0;
+    return pose;
+}
+
+std::vector<CameraPose> readCameraPath(const std::filesystem::path& file)
+{
+    std::ifstream in(file);
+    if (!in) {
+        throw Error(ExitCode::NoInput, "cannot open camera path '" + file.string() + "'");
+    }
+    std::vector<CameraPose> poses;
+    std::string line;
+    for (size_t number = 1; std::getline(in, line); ++number) {
+        line = line.substr(0, line.find('#'));
+        std::istringstream fields(line);
+        double values[5];
+        int count = 0;
+        std::string token;
+        while (fields >> token) {
+            if (count == 5) {
+                throwInputError(file.string(), number, "more than 5 numbers (expected: x y z yaw pitch)");
+            }
+            size_t used = 0;
+            try {
+                values[count] = std::stod(token, &used);
+            } catch (const std::exception&) {
+                used = 0;
+            }
+            if (used != token.size() || !std::isfinite(values[count])) {
+                throwInputError(file.string(), number, "'" + token + "' is not a finite number");
+            }
+            ++count;
+        }
+        if (count == 0) {
+            continue;
+        }
+        if (count != 5) {
+            throwInputError(file.string(), number, "expected 5 numbers (x y z yaw pitch), found " + std::to_string(count));
+        }
+        CameraPose pose;
+        pose.position = {values[0], values[1], values[2]};
+        pose.yawDegrees = values[3];
+        pose.pitchDegrees = values[4];
+        poses.push_back(pose);
+    }
+    if (poses.empty()) {
+        throw Error(ExitCode::Input, file.string() + ": the camera path holds no pose");
+    }
+    return poses;
+}
+
+namespace {
+
+struct Summary {
+    double min = 0, median = 0, max = 0;
+};
+
+Summary summarize(std::vector<double> values)
+{
+    std::sort(values.begin(), values.end());
+    const size_t n = values.size();
+    return {values.front(), n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]), values.back()};
+}
+
+} // namespace
+
+OffscreenReport runOffscreen(const PlayerSettings& settings)
+{
+    const BakedCity city = readBakedCity(settings.baked, settings.format);
+    std::vector<CameraPose> poses;
+    if (!settings.path.empty()) {
+        poses = readCameraPath(settings.path);
+    } else {
+        CameraPose pose = defaultPose(city.manifest);
+        if (settings.camera) {
+            pose.position = *settings.camera;
+        }
+        pose.yawDegrees = settings.yawDegrees.value_or(pose.yawDegrees);
+        pose.pitchDegrees = settings.pitchDegrees.value_or(pose.pitchDegrees);
+        poses.push_back(pose);
+    }
+    const int frames = settings.frames.value_or(settings.path.empty() ? 1 : int(poses.size()));
+    if (frames < 1) {
+        throw Error(ExitCode::Usage, "--frames must be at least 1");
+    }
+
+    OffscreenContext context;
+    ColumnRendererOptions options;
+    if (!settings.textures.empty()) {
+        options.textures = loadTextureSet(settings.textures);
+    }
+    ColumnRenderer renderer(city, std::move(options));
+    RenderTarget target(settings.size.width, settings.size.height);
+    const double pixels = double(settings.size.width) * double(settings.size.height);
+
+    OffscreenReport report;
+    report.renderer = context.renderer();
+    report.frames = frames;
+    std::vector<double> wall, gpu, perPixel;
+    for (int frame = 0; frame < frames; ++frame) {
+        target.bind();
+        const auto start = std::chrono::steady_clock::now();
+        const FrameStats stats = renderer.render(poses[size_t(frame) % poses.size()], settings.size, settings.shading, true);
+        glFinish();
+        const auto end = std::chrono::steady_clock::now();
+        wall.push_back(std::chrono::duration<double, std::milli>(end - start).count());
+        gpu.push_back(stats.gpuMilliseconds);
+        perPixel.push_back(double(target.countFragments()) / pixels);
+        report.fragmentShaderInvocations += stats.fragments;
+        report.passesMax = std::max(report.passesMax, stats.passes);
+        report.maxColumnSpans = std::max(report.maxColumnSpans, stats.maxColumnSpans);
+    }
+    const Summary w = summarize(wall), g = summarize(gpu), f = summarize(perPixel);
+    report.wallMsMin = w.min;
+    report.wallMsMedian = w.median;
+    report.wallMsMax = w.max;
+    report.gpuMsMin = g.min;
+    report.gpuMsMedian = g.median;
+    report.gpuMsMax = g.max;
+    double total = 0;
+    for (double value : perPixel) {
+        total += value;
+    }
+    report.fragmentsPerPixel = total / double(perPixel.size());
+    report.fragmentsPerPixelMin = f.min;
+    report.fragmentsPerPixelMax = f.max;
+
+    if (!settings.screenshot.empty()) {
+        writePng(target.readColor(), settings.screenshot);
+    }
+    if (!settings.stats.empty()) {
+        nlohmann::json json = {
+            {"renderer", report.renderer},
+            {"width", settings.size.width},
+            {"height", settings.size.height},
+            {"shading", settings.shading == Shading::Classes ? "classes" : "textured"},
+            {"frames", report.frames},
+            {"ms_per_frame_wall", {{"min", w.min}, {"median", w.median}, {"max", w.max}}},
+            {"ms_per_frame_gpu", {{"min", g.min}, {"median", g.median}, {"max", g.max}}},
+            {"fragments_per_pixel", report.fragmentsPerPixel},
+            {"fragments_per_pixel_per_frame", {{"min", f.min}, {"max", f.max}}},
+            {"fragment_shader_invocations_query", report.fragmentShaderInvocations},
+            {"passes", report.passesMax},
+            {"max_column_spans", report.maxColumnSpans},
+            {"spans_per_pass", renderer.spansPerPass()},
+        };
+        const std::filesystem::path temporary = settings.stats.string() + ".tmp";
+        {
+            std::ofstream out(temporary);
+            out << json.dump(2) << "\n";
+            if (!out) {
+                throw Error(ExitCode::Output, "cannot write statistics '" + settings.stats.string() + "'");
+            }
+        }
+        std::error_code ec;
+        std::filesystem::rename(temporary, settings.stats, ec);
+        if (ec) {
+            throw Error(ExitCode::Output, "cannot write statistics '" + settings.stats.string() + "': " + ec.message());
+        }
+    }
+    return report;
+}
+
+} // namespace city
