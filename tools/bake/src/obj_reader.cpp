@@ -111,7 +111,6 @@ PrePass prePass(const std::string& name, const std::string& data, ObjReadReport&
     uint32_t currentObject = kNoIndex, currentGroup = kNoIndex;
     int32_t currentMaterial = -1;
     std::size_t normalCount = 0;
-    std::vector<uint32_t> faceCorners;
 
     const std::size_t estimate = data.size() / 32;
     scene.vertices.reserve(estimate);
@@ -130,10 +129,10 @@ PrePass prePass(const std::string& name, const std::string& data, ObjReadReport&
             int n = 0;
             parseVertexNumbers(in, c, 3, 6, "v", kVNames, n);
             if (n == 5) in.fail("'v' takes 3 (x y z), 4 (x y z w) or 6 (x y z r g b) numbers, found 5");
+            if (scene.vertices.size() >= std::numeric_limits<uint32_t>::max()) in.fail("too many vertices (more than 2^32)");
             scene.vertices.emplace_back(c[0], c[1], c[2]);
             ++report.vertexLines;
         } else if (key == "f") {
-            faceCorners.clear();
             const std::size_t first = scene.cornerVertex.size();
             int form = -1; // 0: v, 1: v/vt, 2: v//vn, 3: v/vt/vn
             for (;;) {
@@ -191,6 +190,7 @@ PrePass prePass(const std::string& name, const std::string& data, ObjReadReport&
             double c[3] = {0, 0, 0};
             int n = 0;
             parseVertexNumbers(in, c, 1, 3, "vt", kVtNames, n);
+            if (pp.texcoords.size() >= std::numeric_limits<uint32_t>::max()) in.fail("too many texture coordinates (more than 2^32)");
             pp.texcoords.emplace_back(c[0], c[1]);
             ++report.texcoordLines;
         } else if (key == "vn") {
@@ -237,40 +237,29 @@ PrePass prePass(const std::string& name, const std::string& data, ObjReadReport&
     return pp;
 }
 
-// Redirects OpenMesh's global log streams into a string for the lifetime of the object. The streams are
-// process-wide, so reads through OpenMesh are serialised.
+// Redirects OpenMesh's global log streams (omerr, omlog, omout) into a string for the lifetime of the
+// object, by pointing the streams themselves at our buffer. OpenMesh's own connect()/disconnect() is not
+// used: disconnect() leaks the target it removes, on every call. The streams are process-wide, so reads
+// through OpenMesh are serialised.
 class OpenMeshLogCapture {
 public:
     OpenMeshLogCapture() : lock_(mutex()) {
-        errCerr_ = omerr().disconnect(std::cerr);
-        logCerr_ = omlog().disconnect(std::cerr);
-        logClog_ = omlog().disconnect(std::clog);
-        outCout_ = omout().disconnect(std::cout);
-        omerr().connect(text_);
-        omlog().connect(text_);
-        omout().connect(text_);
-    }
-    ~OpenMeshLogCapture() {
         omerr().flush();
         omlog().flush();
         omout().flush();
-        omerr().disconnect(text_);
-        omlog().disconnect(text_);
-        omout().disconnect(text_);
-        if (errCerr_) omerr().connect(std::cerr);
-        if (logCerr_) omlog().connect(std::cerr);
-        if (logClog_) omlog().connect(std::clog);
-        if (outCout_) omout().connect(std::cout);
+        err_ = omerr().rdbuf(text_.rdbuf());
+        log_ = omlog().rdbuf(text_.rdbuf());
+        out_ = omout().rdbuf(text_.rdbuf());
+    }
+    ~OpenMeshLogCapture() {
+        omerr().rdbuf(err_);
+        omlog().rdbuf(log_);
+        omout().rdbuf(out_);
     }
     OpenMeshLogCapture(const OpenMeshLogCapture&) = delete;
     OpenMeshLogCapture& operator=(const OpenMeshLogCapture&) = delete;
 
-    std::string text() {
-        omerr().flush();
-        omlog().flush();
-        omout().flush();
-        return text_.str();
-    }
+    std::string text() const { return text_.str(); }
 
 private:
     static std::mutex& mutex() {
@@ -279,7 +268,9 @@ private:
     }
     std::lock_guard<std::mutex> lock_;
     std::ostringstream text_;
-    bool errCerr_ = false, logCerr_ = false, logClog_ = false, outCout_ = false;
+    std::streambuf* err_ = nullptr;
+    std::streambuf* log_ = nullptr;
+    std::streambuf* out_ = nullptr;
 };
 
 // Does OpenMesh's face `fh` have the corners of the file's face `f` (in cyclic order)? A corner matches
