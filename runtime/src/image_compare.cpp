@@ -79,6 +79,8 @@ std::vector<uint8_t> classify(const ImageRGBA8& test, const ImageRGBA8& referenc
             if (isOpen(kt) && isSurface(kr)) {
                 ++s.seeThrough;
                 kind[i] = 3;
+                if (s.seeThroughAt.size() < 8)
+                    s.seeThroughAt.push_back({int(i % size_t(w)), int(i / size_t(w))});
             }
         }
     }
@@ -127,7 +129,13 @@ std::string describe(const ImageComparison& s) {
                   static_cast<unsigned long long>(s.interior), static_cast<unsigned long long>(s.seeThrough),
                   static_cast<unsigned long long>(s.unclassifiedTest),
                   static_cast<unsigned long long>(s.unclassifiedReference));
-    return line;
+    std::string out = line;
+    if (!s.seeThroughAt.empty()) {
+        out += ", see-through at";
+        for (const auto& p : s.seeThroughAt)
+            out += " (" + std::to_string(p[0]) + "," + std::to_string(p[1]) + ")";
+    }
+    return out;
 }
 
 void writeComparisonPng(const ImageRGBA8& test, const ImageRGBA8& reference, const std::filesystem::path& file) {

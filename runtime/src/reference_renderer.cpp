@@ -198,6 +198,35 @@ std::array<float, 16> viewProjection(const CameraPose& pose, const std::array<do
     return m;
 }
 
+// The ground plane as square rings around the eye, each 10 times wider than the one inside, out to
+// twice `farPlane` (which clips it). One huge quad would do in exact arithmetic, but clipping a
+// triangle with corners kilometres away against a near plane millimetres from the eye loses the
+// ground under the eye on llvmpipe (a wedge of sky appeared below the horizon).
+constexpr int kGroundRings = 8;
+constexpr GLsizei kGroundVertices = 6 + kGroundRings * 4 * 6;
+
+std::vector<Vertex> groundRings(const glm::dvec3& eye, float y, float farPlane) {
+    std::vector<Vertex> v;
+    v.reserve(size_t(kGroundVertices));
+    const uint32_t g = CITY_CLASS_GROUND;
+    auto at = [&](double dx, double dz) { return Vertex{float(eye.x + dx), y, float(eye.z + dz), g}; };
+    auto quad = [&](const Vertex& a, const Vertex& b, const Vertex& c, const Vertex& d) {
+        v.insert(v.end(), {a, b, c, a, c, d});
+    };
+    const double outer = 2.0 * double(farPlane);
+    double r = outer / std::pow(10.0, kGroundRings); // the innermost square's half side
+    quad(at(-r, -r), at(r, -r), at(r, r), at(-r, r));
+    for (int k = 0; k < kGroundRings; ++k) {
+        const double R = r * 10.0;
+        quad(at(-R, -R), at(R, -R), at(r, -r), at(-r, -r)); // the four trapezoids between r and R
+        quad(at(R, -R), at(R, R), at(r, r), at(r, -r));
+        quad(at(R, R), at(-R, R), at(-r, r), at(r, r));
+        quad(at(-R, R), at(-R, -R), at(-r, -r), at(-r, r));
+        r = R;
+    }
+    return v;
+}
+
 } // namespace
 
 struct ReferenceRenderer::Impl {
@@ -230,8 +259,8 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
             v.push_back({p.x, p.y, p.z, CITY_CLASS_CEILING});
     }
     impl_->sceneVertices = GLsizei(v.size());
-    // Six vertices after the scene are the ground quad, rewritten around the eye every frame.
-    v.resize(v.size() + 6, Vertex{0, 0, 0, CITY_CLASS_GROUND});
+    // The ground is rewritten around the eye every frame, after the scene.
+    v.resize(v.size() + kGroundVertices, Vertex{0, 0, 0, CITY_CLASS_GROUND});
 
     impl_->program = link(kVertexShader, kFragmentShader);
     impl_->locViewProjection = glGetUniformLocation(impl_->program, "viewProjection");
@@ -259,21 +288,16 @@ ReferenceRenderer::~ReferenceRenderer() {
     glDeleteProgram(impl_->program);
 }
 
-uint64_t ReferenceRenderer::triangleCount() const { return uint64_t(impl_->sceneVertices) / 3 + 2; }
+uint64_t ReferenceRenderer::triangleCount() const { return uint64_t(impl_->sceneVertices + kGroundVertices) / 3; }
 uint32_t ReferenceRenderer::badRoofPolygons() const { return impl_->badRoofs; }
 
 void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport) {
     const ReferenceScene& scene = impl_->scene;
-    // The ground: a square around the eye larger than the far plane, which clips it exactly where the
-    // column renderer's horizon is (a ground point at the far distance).
     {
         const glm::dvec3 eye = pose.position - glm::dvec3(scene.origin[0], scene.origin[1], scene.origin[2]);
-        const double r = 2.0 * double(impl_->options.farPlane);
-        const float x0 = float(eye.x - r), x1 = float(eye.x + r), z0 = float(eye.z - r), z1 = float(eye.z + r);
-        const float y = scene.groundHeight;
-        const uint32_t g = CITY_CLASS_GROUND;
-        const Vertex quad[6] = {{x0, y, z0, g}, {x1, y, z0, g}, {x1, y, z1, g}, {x0, y, z0, g}, {x1, y, z1, g}, {x0, y, z1, g}};
-        glNamedBufferSubData(impl_->buffer, GLintptr(size_t(impl_->sceneVertices) * sizeof(Vertex)), sizeof quad, quad);
+        const std::vector<Vertex> ground = groundRings(eye, scene.groundHeight, impl_->options.farPlane);
+        glNamedBufferSubData(impl_->buffer, GLintptr(size_t(impl_->sceneVertices) * sizeof(Vertex)),
+                             GLsizeiptr(ground.size() * sizeof(Vertex)), ground.data());
     }
     const std::array<float, 16> vp = viewProjection(pose, scene.origin, viewport, impl_->options);
 
@@ -297,7 +321,7 @@ void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport)
     glUseProgram(impl_->program);
     glProgramUniformMatrix4fv(impl_->program, impl_->locViewProjection, 1, GL_FALSE, vp.data());
     glBindVertexArray(impl_->vao);
-    glDrawArrays(GL_TRIANGLES, 0, impl_->sceneVertices + 6);
+    glDrawArrays(GL_TRIANGLES, 0, impl_->sceneVertices + kGroundVertices);
     glBindVertexArray(0);
     glUseProgram(0);
 

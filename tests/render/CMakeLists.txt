@@ -1,2 +1,5 @@
 # The reference renderer and the image comparison, tested on their own (no column renderer needed).
 city_add_test(reference_test SOURCES reference_test.cpp test_scenes.cpp LIBS city_runtime city_bake LABELS gl)
+
+# The column renderer against the reference. Needs the column renderer and the wall extractor.
+city_add_test(render_test SOURCES render_test.cpp test_scenes.cpp LIBS city_runtime city_bake LABELS gl)

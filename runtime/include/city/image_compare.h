@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace city {
 
@@ -38,6 +39,8 @@ struct ImageComparison {
     // the renderer looked through a surface.
     uint64_t seeThrough = 0;
     uint64_t unclassifiedTest = 0, unclassifiedReference = 0; // pixels of neither of the five colours
+    // Where the first see-through pixels are (x, y from the top left), up to 8, for failure messages.
+    std::vector<std::array<int, 2>> seeThroughAt;
     // Interior differences by class: confusion[reference class][test class].
     std::array<std::array<uint64_t, 5>, 5> confusion{};
 
@@ -53,7 +56,8 @@ ImageComparison compareClassImages(const ImageRGBA8& test, const ImageRGBA8& ref
 // unclassified colours white.
 ImageRGBA8 diffImage(const ImageRGBA8& test, const ImageRGBA8& reference);
 
-// One line for test logs: "differing 1.23% (edge 1.10%, interior 0.13%), see-through 0, unclassified 0/0".
+// One line for test logs: "differing 1.23% (edge 1.10%, interior 0.13% = 75 px), see-through 0,
+// unclassified 0/0", followed by the first see-through pixels when there are any.
 std::string describe(const ImageComparison& comparison);
 
 // Writes test, reference and diff side by side (three panels, left to right) as one PNG.

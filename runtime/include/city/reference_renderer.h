@@ -38,7 +38,11 @@ struct ReferenceOptions {
     // viewport). Depth is reversed float Z, so a tiny near plane costs nothing: walls a few millimetres
     // from the eye are drawn, as the column renderer draws them, instead of being clipped away.
     float nearPlane = 1e-3f;
-    float farPlane = kFarPlane; // the ground ends here; beyond is sky
+    // The ground ends here; beyond is sky. Much farther than the camera's kFarPlane: the column
+    // renderer's horizon is the vanishing line of horizontal directions (an endless ground), not the
+    // thesis' "0-height point at the far plane", which lies atan(h / far) lower: 1.3 rows at 181 rows
+    // from 150 m up. At 1e7 m it is within a thousandth of a row of the vanishing line below 1 km.
+    float farPlane = 1e7f;
 };
 
 // Renders a ReferenceScene. Needs a current GL 4.5 core context.
