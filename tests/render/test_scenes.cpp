@@ -69,6 +69,10 @@ InputScene boxScene(const std::vector<Box>& boxes, const std::array<double, 3>& 
     return scene;
 }
 
+void addWall(InputScene& scene, glm::dvec2 p0, glm::dvec2 p1, double ymin, double ymax) {
+    addFace(scene, {{p0.x, ymin, p0.y}, {p1.x, ymin, p1.y}, {p1.x, ymax, p1.y}, {p0.x, ymax, p0.y}}, scene.buildingCount++);
+}
+
 std::vector<std::vector<glm::vec3>> upFacingPolygons(const InputScene& scene, const std::array<double, 3>& origin) {
     const glm::dvec3 o(origin[0], origin[1], origin[2]);
     std::vector<std::vector<glm::vec3>> polygons;

@@ -26,6 +26,10 @@ std::vector<Box> boxGrid(int rows, int cols, double x, double z, double size, do
 // vertex, in double.
 InputScene boxScene(const std::vector<Box>& boxes, const std::array<double, 3>& offset = {0, 0, 0});
 
+// Appends one wall quad from (p0, ymin) to (p1, ymax) as its own building, facing (-dz, dx) as
+// gpu_layout.h orients segments (counter-clockwise seen from outside).
+void addWall(InputScene& scene, glm::dvec2 p0, glm::dvec2 p1, double ymin, double ymax);
+
 // The polygons of `scene` whose unit normal has y > 0.98 (flat roofs and other up-facing faces), in
 // the local frame of `origin` (subtracted in double, then rounded to float).
 std::vector<std::vector<glm::vec3>> upFacingPolygons(const InputScene& scene, const std::array<double, 3>& origin);
