@@ -6,6 +6,7 @@ packages=(
   libopenmesh-dev libglm-dev libopenexr-dev zlib1g-dev libpng-dev nlohmann-json3-dev libcxxopts-dev
   libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev
+  gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do
