@@ -1,0 +1,72 @@
+// citybench: the column renderer against the renderer a user would pick instead (depth-buffered
+// rasterization of the original mesh), on the same GL context, over camera paths and parameter sweeps.
+// Writes report.md, CSV files and gnuplot PNGs into an output folder. See tools/citybench/README.md.
+#pragma once
+
+#include "city/camera.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace city {
+
+struct BenchSceneSource {
+    std::filesystem::path file; // .obj / .bcn / .txt input; empty when generated
+    std::string generate;       // "boxes", "eixample", "city" (scene_generator.h) when file is empty
+    uint32_t blocks = 100;      // generated: blocks (boxes: a near-square grid of this many boxes)
+    uint64_t seed = 1;
+    std::string name() const;   // file stem, or "<kind>-<blocks>"
+};
+
+// Parses a scene argument: a file path, or "gen:KIND[:BLOCKS]" (e.g. gen:city:10000).
+BenchSceneSource parseBenchScene(const std::string& text, uint32_t defaultBlocks = 100);
+
+struct BenchOptions {
+    std::vector<BenchSceneSource> scenes;
+    std::filesystem::path out;      // report folder (created)
+    std::filesystem::path path;     // camera path file (cityplay --path format) replacing the generated walk
+    double cellSize = 0;            // bake cell size, metres; 0 = the baker's automatic choice
+    double shopHeight = 4.0;
+    Viewport viewport{1280, 720};
+    int walkFrames = 16, flyFrames = 8;
+    // Seconds of rendering one scene's walk and fly-over may take (0 = no limit): the frame counts are
+    // reduced (poses spread over the whole path) after timing a first frame. Sweeps are not limited.
+    double sceneSeconds = 0;
+    // Sweeps to run: any of "cell", "resolution", "pitch", "budget". Empty = none.
+    std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget"};
+    // Scenes (by name) that get the cell, resolution and budget sweeps; empty = every scene. The pitch
+    // sweep runs on every scene (it is a target).
+    std::vector<std::string> sweepScenes;
+    int sweepFrames = 3; // walk poses per sweep value
+    std::vector<double> cellSizes{1, 2, 4, 8, 16};
+    std::vector<Viewport> resolutions{{320, 180}, {640, 360}, {960, 540}, {1280, 720}};
+    std::vector<double> pitches{-60, -45, -30, -15, 0, 15, 30, 45, 60};
+    std::vector<int> budgets{0, 32, 16, 8, 4};
+    uint64_t maxSweepCells = uint64_t(1) << 25; // cell-size sweep: grids larger than this are skipped
+    bool plots = true;  // run gnuplot on the generated .gp scripts
+    bool images = true; // comparison PNGs (column | reference | diff) of one walk frame per scene
+};
+
+// What the report's headline says about one scene's walk, for tests and the main's exit line.
+struct BenchSceneSummary {
+    std::string name;
+    int frames = 0;
+    double columnWallMsMedian = 0, referenceWallMsMedian = 0;
+    double columnFragmentsPerPixelMin = 0, columnFragmentsPerPixelMax = 0;
+    double referenceFragmentsPerPixelMedian = 0;
+    double mismatchModelledMax = 0, mismatchOriginalMax = 0; // differing pixel fractions
+};
+
+struct BenchResult {
+    std::vector<BenchSceneSummary> scenes;
+    std::filesystem::path report; // out/report.md
+};
+
+// Runs the benchmark; logs progress on `log`. Needs an EGL offscreen GL 4.5 context (creates one).
+// Throws city::Error on unreadable input, an unusable output folder or a GL failure.
+BenchResult runCityBench(const BenchOptions& options, std::ostream& log);
+
+} // namespace city

@@ -1,0 +1,543 @@
+#include "bench_report.h"
+#include "city/error.h"
+#include "city/image_compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+namespace city {
+
+namespace fs = std::filesystem;
+
+std::string formatNumber(double value, int decimals) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(decimals) << value;
+    return s.str();
+}
+
+namespace {
+
+struct Range {
+    double min = 0, median = 0, max = 0;
+    size_t count = 0;
+};
+
+Range range(std::vector<double> v) {
+    Range r;
+    r.count = v.size();
+    if (v.empty())
+        return r;
+    std::sort(v.begin(), v.end());
+    r.min = v.front();
+    r.max = v.back();
+    r.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    return r;
+}
+
+using Field = std::function<double(const BenchFrame&)>;
+
+Range over(const std::vector<BenchFrame>& frames, const Field& field) {
+    std::vector<double> v;
+    for (const BenchFrame& f : frames)
+        v.push_back(field(f));
+    return range(v);
+}
+
+const Field kColumnWall = [](const BenchFrame& f) { return f.columnWallMs; };
+const Field kReferenceWall = [](const BenchFrame& f) { return f.referenceWallMs; };
+const Field kColumnGpu = [](const BenchFrame& f) { return f.columnGpuMs; };
+const Field kReferenceGpu = [](const BenchFrame& f) { return f.referenceGpuMs; };
+const Field kRatioWall = [](const BenchFrame& f) { return f.ratioWall(); };
+const Field kRatioGpu = [](const BenchFrame& f) { return f.ratioGpu(); };
+const Field kColumnFpp = [](const BenchFrame& f) { return f.columnFragmentsPerPixel; };
+const Field kReferenceFpp = [](const BenchFrame& f) { return f.referenceFragmentsPerPixel; };
+const Field kMismatchModelled = [](const BenchFrame& f) { return 100.0 * f.mismatchModelled; };
+const Field kInteriorModelled = [](const BenchFrame& f) { return 100.0 * f.interiorModelled; };
+const Field kMismatchOriginal = [](const BenchFrame& f) { return 100.0 * f.mismatchOriginal; };
+const Field kInteriorOriginal = [](const BenchFrame& f) { return 100.0 * f.interiorOriginal; };
+const Field kPasses = [](const BenchFrame& f) { return double(f.passes); };
+
+std::string med(const Range& r, int d) { return formatNumber(r.median, d); }
+std::string mmm(const Range& r, int d) {
+    return formatNumber(r.median, d) + " [" + formatNumber(r.min, d) + "–" + formatNumber(r.max, d) + "]";
+}
+
+std::string bytesText(uint64_t bytes) {
+    if (bytes >= (uint64_t(1) << 20))
+        return formatNumber(double(bytes) / double(1 << 20), 1) + " MiB";
+    return formatNumber(double(bytes) / 1024.0, 1) + " KiB";
+}
+
+void writeFile(const fs::path& file, const std::string& text) {
+    const fs::path tmp = file.string() + ".tmp";
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        out << text;
+        if (!out)
+            throw Error(ExitCode::Output, file.string() + ": cannot write");
+    }
+    fs::rename(tmp, file);
+}
+
+std::vector<const BenchSweepRow*> rowsOf(const BenchData& data, const std::string& sweep, const std::string& scene = "") {
+    std::vector<const BenchSweepRow*> rows;
+    for (const BenchSweepRow& r : data.sweeps)
+        if (r.sweep == sweep && (scene.empty() || r.scene == scene))
+            rows.push_back(&r);
+    return rows;
+}
+
+std::vector<std::string> scenesOf(const BenchData& data, const std::string& sweep) {
+    std::vector<std::string> names;
+    for (const BenchSweepRow& r : data.sweeps)
+        if (r.sweep == sweep && std::find(names.begin(), names.end(), r.scene) == names.end())
+            names.push_back(r.scene);
+    return names;
+}
+
+void framesCsv(std::ostringstream& c, const std::string& scene, const std::string& path, const std::vector<BenchFrame>& frames) {
+    for (size_t k = 0; k < frames.size(); ++k) {
+        const BenchFrame& f = frames[k];
+        c << scene << ',' << path << ',' << k << ',' << f.width << ',' << f.height << ',' << std::setprecision(10)
+          << f.pose.position.x << ',' << f.pose.position.y << ',' << f.pose.position.z << ',' << std::setprecision(6)
+          << f.pose.yawDegrees << ',' << f.pose.pitchDegrees << ',' << f.columnGpuMs << ',' << f.columnWallMs << ','
+          << f.referenceGpuMs << ',' << f.referenceWallMs << ',' << f.ratioGpu() << ',' << f.ratioWall() << ','
+          << f.columnFragmentsPerPixel << ',' << f.referenceFragmentsPerPixel << ',' << f.passes << ',' << f.maxColumnSpans
+          << ',' << f.mismatchModelled << ',' << f.interiorModelled << ',' << f.seeThroughModelled << ','
+          << f.mismatchOriginal << ',' << f.interiorOriginal << ",,\n";
+    }
+}
+
+const char* kFrameCsvHeader =
+    "scene,path,frame,width,height,x,y,z,yaw,pitch,column_gpu_ms,column_wall_ms,reference_gpu_ms,reference_wall_ms,"
+    "ratio_gpu,ratio_wall,column_fragments_per_pixel,reference_fragments_per_pixel,column_passes,column_max_spans,"
+    "mismatch_modelled,interior_modelled,see_through_modelled,mismatch_original,interior_original,"
+    "cells_visited_per_column,segment_tests_per_column\n";
+
+// The headline table over one path of every scene.
+void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
+    md << "| scene | frames | column ms | reference ms | column / reference | column faster | column GPU ms | reference GPU ms "
+          "| fragments/pixel column | fragments/pixel reference | mismatch vs modelled % | vs original % | passes |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const BenchSceneData& s : data.scenes) {
+        const std::vector<BenchFrame>& frames = walk ? s.walk : s.fly;
+        if (frames.empty())
+            continue;
+        size_t faster = 0;
+        for (const BenchFrame& f : frames)
+            faster += f.columnWallMs < f.referenceWallMs;
+        const Range cf = over(frames, kColumnFpp);
+        md << "| " << s.name << " | " << frames.size() << " | " << mmm(over(frames, kColumnWall), 1) << " | "
+           << mmm(over(frames, kReferenceWall), 1) << " | " << mmm(over(frames, kRatioWall), 2) << " | " << faster << "/"
+           << frames.size() << " | " << med(over(frames, kColumnGpu), 1) << " | " << med(over(frames, kReferenceGpu), 1) << " | "
+           << (cf.min == cf.max ? formatNumber(cf.min, 4) : formatNumber(cf.min, 4) + "–" + formatNumber(cf.max, 4)) << " | "
+           << mmm(over(frames, kReferenceFpp), 2) << " | " << mmm(over(frames, kMismatchModelled), 2) << " | "
+           << mmm(over(frames, kMismatchOriginal), 2) << " | " << formatNumber(over(frames, kPasses).max, 0) << " |\n";
+    }
+}
+
+std::string runGnuplot(const fs::path& out, const std::string& script) {
+    const std::string command = "cd '" + out.string() + "' && gnuplot '" + script + "' 2>&1";
+    FILE* pipe = popen(command.c_str(), "r");
+    if (!pipe)
+        return "cannot run gnuplot";
+    std::string output;
+    char buffer[512];
+    while (fgets(buffer, sizeof buffer, pipe))
+        output += buffer;
+    const int status = pclose(pipe);
+    return status == 0 ? "" : (output.empty() ? "gnuplot failed (is it installed? scripts/install-deps.sh)" : output);
+}
+
+constexpr const char* kPlotHeader = "set terminal pngcairo size 960,600 font ',11'\nset grid\nset key outside right top\n";
+
+} // namespace
+
+BenchSceneSummary summarise(const BenchSceneData& s) {
+    BenchSceneSummary r;
+    r.name = s.name;
+    r.frames = int(s.walk.size());
+    r.columnWallMsMedian = over(s.walk, kColumnWall).median;
+    r.referenceWallMsMedian = over(s.walk, kReferenceWall).median;
+    const Range cf = over(s.walk, kColumnFpp);
+    r.columnFragmentsPerPixelMin = cf.min;
+    r.columnFragmentsPerPixelMax = cf.max;
+    r.referenceFragmentsPerPixelMedian = over(s.walk, kReferenceFpp).median;
+    r.mismatchModelledMax = over(s.walk, kMismatchModelled).max / 100.0;
+    r.mismatchOriginalMax = over(s.walk, kMismatchOriginal).max / 100.0;
+    return r;
+}
+
+fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, std::ostream& log) {
+    const fs::path& out = options.out;
+    std::ostringstream md;
+    const std::string size = std::to_string(data.viewport.width) + "x" + std::to_string(data.viewport.height);
+    md << "# citybench: column renderer against conventional rasterization\n\n"
+       << "GL renderer: `" << data.glRenderer << "`. Frames " << size << ", class view, both renderers in one GL context, "
+       << "alternating frame by frame (the order swaps every frame). **column** = the thesis' geometry-shader column "
+          "renderer on the baked city; **reference** = depth-buffered rasterization of the original input mesh (every "
+          "face, sloped roofs included; `runtime/src/mesh_renderer.cpp`), what a user would pick instead. "
+       << "`ms` is wall-clock time between two glFinish calls; GPU ms are GL timer queries (on llvmpipe both measure the "
+          "same CPU work, timer queries less reliably). Each cell reads median [min–max] over the frames. "
+       << "**Mismatch vs modelled** is the share of pixels whose class differs between the column renderer and a "
+          "depth-buffered rasterization of the modelled scene (the kept walls as baked + the input's flat roofs, "
+          "`ReferenceRenderer`): the algorithm's error, mostly 1-pixel boundary differences. **vs original** compares "
+          "against the original-mesh rasterization: modelling error (sloped roofs, dropped faces) included. Fragments "
+          "per pixel are exact (RenderTarget's counter attachment).\n\n";
+    md << "Cells visited and segment tests per column: the column renderer exposes no GPU counters yet; the CSV columns "
+          "`cells_visited_per_column`, `segment_tests_per_column` stay empty until it does.\n\n";
+
+    // Scenes and bake.
+    md << "## Scenes and bake\n\n"
+       << "| scene | input faces | walls kept | grid | cell m | max/cell | mean/non-empty cell | bake s | read s | grid+lists+segments "
+          "| reference triangles (walls) | modelled triangles | spans/pass K |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    std::ostringstream scenesCsv;
+    scenesCsv << "scene,input_faces,walls_kept,cells_x,cells_z,cell_size,max_segments_per_cell,mean_segments_per_nonempty_cell,"
+                 "bake_s,read_s,grid_bytes,list_bytes,segment_bytes,reference_triangles,reference_wall_triangles,"
+                 "modelled_triangles,spans_per_pass,walk_frames,fly_frames\n";
+    for (const BenchSceneData& s : data.scenes) {
+        const BakeReport& b = s.report;
+        md << "| " << s.name << " | " << s.inputFaces << " | " << b.wallsKept << " | " << b.cellsX << "x" << b.cellsZ << " | "
+           << formatNumber(b.cellSize, 2) << " | " << b.maxSegmentsPerCell << " | " << formatNumber(b.meanSegmentsPerNonEmptyCell, 1)
+           << " | " << formatNumber(s.bakeSeconds, 2) << " | " << formatNumber(s.readSeconds, 2) << " | "
+           << bytesText(b.gridBytes + b.listBytes + b.segmentBytes) << " | " << s.meshTriangles << " (" << s.meshWallTriangles
+           << ") | " << s.modelledTriangles << " | " << s.spansPerPass << " |\n";
+        scenesCsv << s.name << ',' << s.inputFaces << ',' << b.wallsKept << ',' << b.cellsX << ',' << b.cellsZ << ','
+                  << b.cellSize << ',' << b.maxSegmentsPerCell << ',' << b.meanSegmentsPerNonEmptyCell << ',' << s.bakeSeconds
+                  << ',' << s.readSeconds << ',' << b.gridBytes << ',' << b.listBytes << ',' << b.segmentBytes << ','
+                  << s.meshTriangles << ',' << s.meshWallTriangles << ',' << s.modelledTriangles << ',' << s.spansPerPass << ','
+                  << s.walk.size() << ',' << s.fly.size() << '\n';
+    }
+    md << "\nBake s = bakeScene in process (extract, rasterize, pack; no file writing). Modelled triangles include the ground "
+          "rings.\n\n";
+    for (const BenchSceneData& s : data.scenes)
+        for (const std::string& n : s.notes)
+            md << "- " << s.name << ": " << n << "\n";
+
+    // Headline.
+    md << "\n## Street-level walk (" << size << ")\n\n";
+    for (const BenchSceneData& s : data.scenes)
+        md << "- " << s.name << ": " << s.walkDescription << "\n";
+    md << "\n";
+    pathTable(md, data, true);
+    {
+        size_t frames = 0, faster = 0;
+        double worst = 0;
+        std::string worstScene;
+        double fppMin = 1e9, fppMax = 0;
+        for (const BenchSceneData& s : data.scenes)
+            for (const BenchFrame& f : s.walk) {
+                ++frames;
+                faster += f.columnWallMs < f.referenceWallMs;
+                if (f.ratioWall() > worst) {
+                    worst = f.ratioWall();
+                    worstScene = s.name;
+                }
+                fppMin = std::min(fppMin, f.columnFragmentsPerPixel);
+                fppMax = std::max(fppMax, f.columnFragmentsPerPixel);
+            }
+        md << "\nReading: the column renderer was faster than the original-mesh rasterizer on " << faster << " of " << frames
+           << " walk frames; its worst frame took " << formatNumber(worst, 2) << "x the reference's time (" << worstScene
+           << "). Column fragments per pixel ranged " << formatNumber(fppMin, 4) << "–" << formatNumber(fppMax, 4)
+           << " (the design's limit is exactly 1.0); the reference's overdraw is its median fragments per pixel.\n";
+    }
+    md << "\n## Fly-over (" << size << ", pitch -25°, twice the tallest wall)\n\n";
+    pathTable(md, data, false);
+
+    // Pitch sweep.
+    const std::vector<std::string> pitchScenes = scenesOf(data, "pitch");
+    if (!pitchScenes.empty()) {
+        md << "\n## Pitch sweep (" << size << ")\n\nTwo poses per pitch: the walk's middle pose (eye 1.7 m) and the first "
+              "fly-over pose. Mismatch against the modelled scene, % of pixels, `street / fly`; then column ms / reference ms "
+              "(medians of the two).\n\n| pitch |";
+        for (const std::string& n : pitchScenes)
+            md << ' ' << n << " mismatch | " << n << " ms |";
+        md << "\n|---|";
+        for (size_t k = 0; k < pitchScenes.size(); ++k)
+            md << "---|---|";
+        md << "\n";
+        std::vector<double> pitches;
+        for (const BenchSweepRow* r : rowsOf(data, "pitch"))
+            if (std::find(pitches.begin(), pitches.end(), r->x) == pitches.end())
+                pitches.push_back(r->x);
+        double worst = 0, worstPitch = 0;
+        std::string worstScene;
+        for (double p : pitches) {
+            md << "| " << formatNumber(p, 0) << " |";
+            for (const std::string& n : pitchScenes) {
+                const BenchSweepRow* row = nullptr;
+                for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
+                    if (r->x == p)
+                        row = r;
+                if (!row || row->frames.size() < 2) {
+                    md << " | |";
+                    continue;
+                }
+                for (const BenchFrame& f : row->frames)
+                    if (f.mismatchModelled > worst) {
+                        worst = f.mismatchModelled;
+                        worstPitch = p;
+                        worstScene = n;
+                    }
+                md << ' ' << formatNumber(100 * row->frames[0].mismatchModelled, 2) << " / "
+                   << formatNumber(100 * row->frames[1].mismatchModelled, 2) << " | "
+                   << med(over(row->frames, kColumnWall), 1) << " / " << med(over(row->frames, kReferenceWall), 1) << " |";
+            }
+            md << "\n";
+        }
+        md << "\nReading: the largest mismatch against the modelled scene was " << formatNumber(100 * worst, 2) << "% ("
+           << worstScene << ", pitch " << formatNumber(worstPitch, 0)
+           << "°); the issue's target is at most 0.5% at any pitch within ±60°. The thesis' projection (hit points through "
+              "the full view-projection matrix) is exact only at pitch 0: away from it vertical edges lean in the true "
+              "perspective but stay screen columns here, so the error grows with |pitch| and with the wall edges in view.\n";
+    }
+
+    // Resolution sweep.
+    const std::vector<std::string> resolutionScenes = scenesOf(data, "resolution");
+    if (!resolutionScenes.empty()) {
+        md << "\n## Resolution sweep\n\n"
+           << options.sweepFrames << " walk poses per row.\n\n| scene | size | column ms | reference ms | column / reference | "
+              "column µs per screen column | mismatch vs modelled % | vs original % |\n|---|---|---|---|---|---|---|---|\n";
+        for (const std::string& n : resolutionScenes)
+            for (const BenchSweepRow* r : rowsOf(data, "resolution", n)) {
+                const Range c = over(r->frames, kColumnWall);
+                md << "| " << n << " | " << r->value << " | " << med(c, 1) << " | " << med(over(r->frames, kReferenceWall), 1)
+                   << " | " << med(over(r->frames, kRatioWall), 2) << " | " << formatNumber(1000.0 * c.median / r->x, 1)
+                   << " | " << med(over(r->frames, kMismatchModelled), 2) << " | " << med(over(r->frames, kMismatchOriginal), 2)
+                   << " |\n";
+            }
+        md << "\nReading: the column renderer runs one geometry-shader invocation per screen column, so its time grows with "
+              "the width (and with the rows each span covers), while the reference's grows with its triangles and its "
+              "overdrawn pixels. A roughly constant µs per column means the per-column walk and line emission dominate, "
+              "not the fragments.\n";
+    }
+
+    // Budget sweep.
+    const std::vector<std::string> budgetScenes = scenesOf(data, "budget");
+    if (!budgetScenes.empty()) {
+        md << "\n## Geometry-shader budget (spans per invocation and pass)\n\n| scene | K | passes (max) | column ms | "
+              "column / reference | mismatch vs modelled % |\n|---|---|---|---|---|---|\n";
+        for (const std::string& n : budgetScenes)
+            for (const BenchSweepRow* r : rowsOf(data, "budget", n))
+                md << "| " << n << " | " << r->value << " | " << formatNumber(over(r->frames, kPasses).max, 0) << " | "
+                   << med(over(r->frames, kColumnWall), 1) << " | " << med(over(r->frames, kRatioWall), 2) << " | "
+                   << med(over(r->frames, kMismatchModelled), 2) << " |\n";
+        md << "\nReading: a smaller K forces further passes, each of which walks every column's grid again from the start; "
+              "the image must not change (mismatch constant across K). The cost of a pass is the difference between rows.\n";
+    }
+
+    // Cell-size sweep.
+    const std::vector<std::string> cellScenes = scenesOf(data, "cell");
+    if (!cellScenes.empty()) {
+        md << "\n## Cell size\n\n| scene | cell m | cells | max/cell | mean/non-empty cell | bytes | bake s | column ms | column / "
+              "reference | mismatch vs modelled % | vs original % |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const std::string& n : cellScenes)
+            for (const BenchSweepRow* r : rowsOf(data, "cell", n))
+                md << "| " << n << " | " << r->value << " | " << r->cells << " | " << r->maxSegmentsPerCell << " | "
+                   << formatNumber(r->meanSegmentsPerCell, 1) << " | " << bytesText(r->bakeBytes) << " | "
+                   << formatNumber(r->bakeSeconds, 2) << " | " << med(over(r->frames, kColumnWall), 1) << " | "
+                   << med(over(r->frames, kRatioWall), 2) << " | " << med(over(r->frames, kMismatchModelled), 2) << " | "
+                   << med(over(r->frames, kMismatchOriginal), 2) << " |\n";
+        md << "\nReading: small cells mean many cell steps per ray (and a big grid texture), large cells many segment tests "
+              "per cell; the column time has its minimum in between. The image should not depend on the cell size (the "
+              "traversal is exact); a mismatch that changes with it is an algorithm error.\n";
+    }
+
+    // Where the time goes.
+    md << "\n## Where the time goes\n\n";
+    for (const std::string& n : resolutionScenes) {
+        const auto rows = rowsOf(data, "resolution", n);
+        if (rows.size() < 2)
+            continue;
+        // Least squares fit ms = a + b * width over the sweep.
+        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        for (const BenchSweepRow* r : rows) {
+            const double x = r->x, y = over(r->frames, kColumnWall).median;
+            sx += x;
+            sy += y;
+            sxx += x * x;
+            sxy += x * y;
+        }
+        const double count = double(rows.size());
+        const double b = (count * sxy - sx * sy) / std::max(1e-12, count * sxx - sx * sx), a = (sy - b * sx) / count;
+        md << "- " << n << ": column ms ≈ " << formatNumber(a, 1) << " + " << formatNumber(1000.0 * b, 1)
+           << " µs × width (fit over the resolution sweep).\n";
+    }
+    md << "- The geometry shader runs one invocation per screen column: on llvmpipe (" << data.glRenderer
+       << ") geometry shaders execute on the CPU threads without the SIMD width the fragment stage gets, and every emitted "
+          "vertex is stored and re-read by the rasterizer; DESIGN's calibration measured ~78 ms for 1280 columns of 2000 "
+          "texel fetches and 16 lines, against ~23 ms for the same loop in a compute shader.\n"
+       << "- The reference rasterizes whole triangles with llvmpipe's vectorised fragment path: its cost follows triangles "
+          "(vertex work, binning) plus overdrawn fragments (its fragments per pixel above).\n";
+
+    md << "\n## Files\n\n`frames.csv` (every frame of every path), `sweeps.csv` (every sweep frame), `scenes.csv`, plots "
+          "`walk_ms.png`, `error_vs_ms.png`, `ms_vs_pitch.png`, `mismatch_vs_pitch.png`, `ms_vs_resolution.png`, "
+          "`cells_vs_cellsize.png`, and `<scene>_vs_modelled.png` / `<scene>_vs_original.png` (column | reference | "
+          "differences: red interior, grey 1-pixel edges, magenta see-through) for the walk's middle frame.\n";
+
+    // Plots.
+    std::vector<std::string> plots;
+    {
+        std::ostringstream dat, gp;
+        gp << kPlotHeader << "set output 'walk_ms.png'\nset title 'Walk, " << size
+           << ": wall ms per frame (solid: column, dashed: reference)'\nset xlabel 'frame'\nset ylabel 'ms'\nset logscale y\nplot ";
+        int index = 0;
+        for (const BenchSceneData& s : data.scenes) {
+            dat << "# " << s.name << "\n";
+            for (size_t k = 0; k < s.walk.size(); ++k)
+                dat << k << ' ' << s.walk[k].columnWallMs << ' ' << s.walk[k].referenceWallMs << '\n';
+            dat << "\n\n";
+            gp << (index ? ", " : "") << "'walk.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
+               << " title '" << s.name << " column', '' index " << index << " using 1:3 with linespoints dt 2 lw 2 lc "
+               << index + 1 << " title '" << s.name << " reference'";
+            ++index;
+        }
+        gp << "\n";
+        writeFile(out / "walk.dat", dat.str());
+        writeFile(out / "walk_ms.gp", gp.str());
+        plots.push_back("walk_ms.gp");
+    }
+    {
+        std::ostringstream dat, gp;
+        gp << kPlotHeader << "set output 'error_vs_ms.png'\nset title 'Speed against error (sweeps; labels: sweep value)'\n"
+           << "set xlabel 'column renderer wall ms (median)'\nset ylabel 'mismatch vs modelled scene, % of pixels'\nplot ";
+        int index = 0;
+        for (const std::string& sweep : {std::string("cell"), std::string("resolution"), std::string("budget")})
+            for (const std::string& n : scenesOf(data, sweep)) {
+                dat << "# " << sweep << ' ' << n << "\n";
+                for (const BenchSweepRow* r : rowsOf(data, sweep, n))
+                    dat << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kMismatchModelled).median << ' '
+                        << (sweep == "cell" ? r->value + "m" : r->value) << '\n';
+                dat << "\n\n";
+                gp << (index ? ", " : "") << "'error.dat' index " << index << " using 1:2 with linespoints lw 2 pt 7 title '" << n
+                   << " " << sweep << "', '' index " << index << " using 1:2:3 with labels offset 1,0.6 notitle";
+                ++index;
+            }
+        if (index) {
+            gp << "\n";
+            writeFile(out / "error.dat", dat.str());
+            writeFile(out / "error_vs_ms.gp", gp.str());
+            plots.push_back("error_vs_ms.gp");
+        }
+    }
+    if (!cellScenes.empty()) {
+        std::ostringstream dat, gp;
+        gp << kPlotHeader << "set output 'cells_vs_cellsize.png'\nset multiplot layout 1,2 title 'Cell size (cells visited per "
+              "column: no GPU counters yet; grid size and time instead)'\nset logscale x 2\nset xlabel 'cell size, m'\n"
+              "set key bottom left\nset ylabel 'cells in the grid'\nset logscale y\nplot ";
+        int index = 0;
+        for (const std::string& n : cellScenes) {
+            dat << "# " << n << "\n";
+            for (const BenchSweepRow* r : rowsOf(data, "cell", n))
+                dat << r->x << ' ' << r->cells << ' ' << over(r->frames, kColumnWall).median << ' '
+                    << over(r->frames, kReferenceWall).median << ' ' << r->meanSegmentsPerCell << '\n';
+            dat << "\n\n";
+            gp << (index ? ", " : "") << "'cells.dat' index " << index << " using 1:2 with linespoints lw 2 title '" << n << "'";
+            ++index;
+        }
+        gp << "\nunset logscale y\nset ylabel 'column wall ms (dashed: reference)'\nplot ";
+        for (int k = 0; k < index; ++k)
+            gp << (k ? ", " : "") << "'cells.dat' index " << k << " using 1:3 with linespoints lw 2 lc " << k + 1 << " title '"
+               << cellScenes[size_t(k)] << "', '' index " << k << " using 1:4 with lines dt 2 lc " << k + 1 << " notitle";
+        gp << "\nunset multiplot\n";
+        writeFile(out / "cells.dat", dat.str());
+        writeFile(out / "cells_vs_cellsize.gp", gp.str());
+        plots.push_back("cells_vs_cellsize.gp");
+    }
+    if (!pitchScenes.empty()) {
+        std::ostringstream dat, ms, mm;
+        ms << kPlotHeader << "set output 'ms_vs_pitch.png'\nset title 'Wall ms against pitch, street pose (solid: column, "
+              "dashed: reference)'\nset xlabel 'pitch, degrees'\nset ylabel 'ms'\nset logscale y\nplot ";
+        mm << kPlotHeader << "set output 'mismatch_vs_pitch.png'\nset title 'Column renderer vs modelled scene (solid: street "
+              "pose, dashed: fly-over pose)'\nset xlabel 'pitch, degrees'\nset ylabel '% of pixels differing'\n"
+              "set arrow from -60,0.5 to 60,0.5 nohead dt 3 lc rgb 'red'\nplot ";
+        int index = 0;
+        for (const std::string& n : pitchScenes) {
+            dat << "# " << n << "\n";
+            for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
+                if (r->frames.size() >= 2)
+                    dat << r->x << ' ' << r->frames[0].columnWallMs << ' ' << r->frames[0].referenceWallMs << ' '
+                        << 100 * r->frames[0].mismatchModelled << ' ' << 100 * r->frames[1].mismatchModelled << ' '
+                        << r->frames[1].columnWallMs << ' ' << r->frames[1].referenceWallMs << '\n';
+            dat << "\n\n";
+            ms << (index ? ", " : "") << "'pitch.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
+               << " title '" << n << "', '' index " << index << " using 1:3 with linespoints dt 2 lc " << index + 1 << " notitle";
+            mm << (index ? ", " : "") << "'pitch.dat' index " << index << " using 1:4 with linespoints lw 2 lc " << index + 1
+               << " title '" << n << "', '' index " << index << " using 1:5 with linespoints dt 2 lc " << index + 1 << " notitle";
+            ++index;
+        }
+        ms << "\n";
+        mm << "\n";
+        writeFile(out / "pitch.dat", dat.str());
+        writeFile(out / "ms_vs_pitch.gp", ms.str());
+        writeFile(out / "mismatch_vs_pitch.gp", mm.str());
+        plots.push_back("ms_vs_pitch.gp");
+        plots.push_back("mismatch_vs_pitch.gp");
+    }
+    if (!resolutionScenes.empty()) {
+        std::ostringstream dat, gp;
+        gp << kPlotHeader << "set output 'ms_vs_resolution.png'\nset title 'Wall ms against image width (16:9; solid: column, "
+              "dashed: reference)'\nset xlabel 'width, pixels'\nset ylabel 'ms'\nset logscale y\nplot ";
+        int index = 0;
+        for (const std::string& n : resolutionScenes) {
+            dat << "# " << n << "\n";
+            for (const BenchSweepRow* r : rowsOf(data, "resolution", n))
+                dat << r->x << ' ' << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kReferenceWall).median << '\n';
+            dat << "\n\n";
+            gp << (index ? ", " : "") << "'resolution.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
+               << " title '" << n << "', '' index " << index << " using 1:3 with linespoints dt 2 lc " << index + 1 << " notitle";
+            ++index;
+        }
+        gp << "\n";
+        writeFile(out / "resolution.dat", dat.str());
+        writeFile(out / "ms_vs_resolution.gp", gp.str());
+        plots.push_back("ms_vs_resolution.gp");
+    }
+
+    // CSV.
+    std::ostringstream frames;
+    frames << kFrameCsvHeader;
+    for (const BenchSceneData& s : data.scenes) {
+        framesCsv(frames, s.name, "walk", s.walk);
+        framesCsv(frames, s.name, "fly", s.fly);
+    }
+    std::ostringstream sweeps;
+    sweeps << "sweep,value,bake_s,bake_bytes,cells,max_segments_per_cell," << std::string(kFrameCsvHeader);
+    for (const BenchSweepRow& r : data.sweeps) {
+        std::ostringstream rows;
+        framesCsv(rows, r.scene, r.sweep, r.frames);
+        std::istringstream in(rows.str());
+        for (std::string line; std::getline(in, line);)
+            sweeps << r.sweep << ',' << r.value << ',' << r.bakeSeconds << ',' << r.bakeBytes << ',' << r.cells << ','
+                   << r.maxSegmentsPerCell << ',' << line << '\n';
+    }
+    writeFile(out / "frames.csv", frames.str());
+    writeFile(out / "sweeps.csv", sweeps.str());
+    writeFile(out / "scenes.csv", scenesCsv.str());
+    writeFile(out / "report.md", md.str());
+
+    for (const BenchSceneData& s : data.scenes)
+        if (s.images.column.width > 0) {
+            writeComparisonPng(s.images.column, s.images.modelled, out / (s.name + "_vs_modelled.png"));
+            writeComparisonPng(s.images.column, s.images.mesh, out / (s.name + "_vs_original.png"));
+        }
+    if (options.plots)
+        for (const std::string& script : plots) {
+            const std::string error = runGnuplot(out, script);
+            if (!error.empty())
+                log << "citybench: warning: " << script << ": " << error << "\n";
+        }
+    log << "citybench: wrote " << (out / "report.md").string() << "\n";
+    return out / "report.md";
+}
+
+} // namespace city

@@ -1,0 +1,73 @@
+// citybench's measurements and the report writer (report.md, CSV, gnuplot scripts and PNGs).
+#pragma once
+
+#include "city/bake.h"
+#include "city/camera.h"
+#include "city/citybench.h"
+#include "city/image.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace city {
+
+struct BenchFrame {
+    CameraPose pose;
+    int width = 0, height = 0;
+    double columnGpuMs = 0, columnWallMs = 0;       // column renderer: timer query, glFinish wall clock
+    double referenceGpuMs = 0, referenceWallMs = 0; // original-mesh rasterizer
+    double columnFragmentsPerPixel = 0, referenceFragmentsPerPixel = 0;
+    uint32_t passes = 0, maxColumnSpans = 0;
+    double mismatchModelled = 0, interiorModelled = 0, seeThroughModelled = 0; // fractions of pixels
+    double mismatchOriginal = 0, interiorOriginal = 0;
+    double ratioWall() const { return referenceWallMs > 0 ? columnWallMs / referenceWallMs : 0.0; }
+    double ratioGpu() const { return referenceGpuMs > 0 ? columnGpuMs / referenceGpuMs : 0.0; }
+};
+
+struct BenchImages {
+    ImageRGBA8 column, mesh, modelled;
+};
+
+struct BenchSweepRow {
+    std::string sweep, scene, value; // value as printed
+    double x = 0;                    // value as plotted
+    std::vector<BenchFrame> frames;
+    // cell sweep only
+    double bakeSeconds = 0;
+    uint64_t bakeBytes = 0, cells = 0;
+    uint32_t maxSegmentsPerCell = 0;
+    double meanSegmentsPerCell = 0;
+};
+
+struct BenchSceneData {
+    std::string name;
+    uint64_t inputFaces = 0;
+    double readSeconds = 0, bakeSeconds = 0;
+    BakeReport report;
+    int spansPerPass = 0;
+    uint64_t meshTriangles = 0, meshWallTriangles = 0, meshBadPolygons = 0, modelledTriangles = 0;
+    std::string walkDescription;
+    std::vector<BenchFrame> walk, fly;
+    BenchImages images;
+    std::vector<std::string> notes;
+};
+
+struct BenchData {
+    std::string glRenderer;
+    Viewport viewport;
+    std::vector<BenchSceneData> scenes;
+    std::vector<BenchSweepRow> sweeps;
+};
+
+std::string formatNumber(double value, int decimals);
+
+// Writes report.md, frames.csv, scenes.csv, sweeps.csv, the .gp scripts and (gnuplot permitting) the
+// PNG plots into options.out. Returns the report's path.
+std::filesystem::path writeBenchReport(const BenchData& data, const BenchOptions& options, std::ostream& log);
+
+BenchSceneSummary summarise(const BenchSceneData& scene);
+
+} // namespace city

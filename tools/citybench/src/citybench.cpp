@@ -1,0 +1,390 @@
+#include "city/citybench.h"
+#include "bench_report.h"
+#include "city/bake.h"
+#include "city/camera_paths.h"
+#include "city/column_renderer.h"
+#include "city/error.h"
+#include "city/gl_context.h"
+#include "city/image_compare.h"
+#include "city/input_readers.h"
+#include "city/mesh_renderer.h"
+#include "city/player.h"
+#include "city/reference_renderer.h"
+#include "city/render_target.h"
+#include "city/scene_generator.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <ostream>
+
+namespace city {
+
+namespace fs = std::filesystem;
+
+std::string BenchSceneSource::name() const {
+    if (!file.empty())
+        return file.stem().string();
+    return generate + "-" + std::to_string(blocks);
+}
+
+BenchSceneSource parseBenchScene(const std::string& text, uint32_t defaultBlocks) {
+    BenchSceneSource s;
+    if (text.rfind("gen:", 0) != 0) {
+        s.file = text;
+        return s;
+    }
+    const std::string rest = text.substr(4);
+    const size_t colon = rest.find(':');
+    s.generate = rest.substr(0, colon);
+    parseSceneKind(s.generate); // throws Error(Usage) for an unknown kind
+    s.blocks = defaultBlocks;
+    if (colon != std::string::npos) {
+        size_t used = 0;
+        unsigned long blocks = 0;
+        try {
+            blocks = std::stoul(rest.substr(colon + 1), &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != rest.size() - colon - 1 || blocks == 0 || blocks > 1000000)
+            throw Error(ExitCode::Usage, "scene '" + text + "': blocks must be a number from 1 to 1000000");
+        s.blocks = uint32_t(blocks);
+    }
+    return s;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+InputScene loadScene(const BenchSceneSource& source) {
+    if (!source.file.empty()) {
+        ObjReadOptions objOptions;
+        objOptions.openMeshCheck = false; // the strict pre-pass builds the scene; OpenMesh only cross-checks
+        return readInput(source.file, objOptions);
+    }
+    SceneSpec spec;
+    spec.kind = parseSceneKind(source.generate);
+    spec.seed = source.seed;
+    spec.blocks = source.blocks;
+    if (spec.kind == SceneKind::Boxes) {
+        const auto side = uint32_t(std::max(1.0, std::round(std::sqrt(double(source.blocks)))));
+        spec.boxesX = side;
+        spec.boxesZ = std::max<uint32_t>(1, (source.blocks + side - 1) / side);
+    }
+    InputScene scene = generateScene(spec);
+    scene.sourceName = source.name();
+    return scene;
+}
+
+// Flat roofs of the modelled scene: the input's polygons whose unit normal has y > 0.98, in local
+// coordinates (what the column renderer's ceiling spans stand for).
+std::vector<std::vector<glm::vec3>> flatRoofs(const InputScene& scene, const std::array<double, 3>& origin) {
+    std::vector<std::vector<glm::vec3>> roofs;
+    for (const InputFace& f : scene.faces) {
+        if (f.cornerCount < 3)
+            continue;
+        const glm::dvec3 p0 = scene.corner(f, 0);
+        glm::dvec3 n(0.0);
+        for (uint32_t k = 0; k < f.cornerCount; ++k) {
+            const glm::dvec3 a = scene.corner(f, k) - p0, b = scene.corner(f, (k + 1) % f.cornerCount) - p0;
+            n += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+        }
+        const double length = glm::length(n);
+        if (!(length > 0) || n.y / length <= 0.98)
+            continue;
+        std::vector<glm::vec3> polygon;
+        for (uint32_t k = 0; k < f.cornerCount; ++k) {
+            const glm::dvec3 c = scene.corner(f, k);
+            polygon.emplace_back(float(c.x - origin[0]), float(c.y - origin[1]), float(c.z - origin[2]));
+        }
+        roofs.push_back(std::move(polygon));
+    }
+    return roofs;
+}
+
+std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const BakedCity& baked, double shopHeight) {
+    MeshRendererOptions o;
+    o.origin = baked.manifest.origin;
+    o.groundHeight = baked.manifest.groundHeight;
+    o.shopHeight = shopHeight;
+    auto mesh = std::make_unique<MeshRenderer>(o);
+    std::vector<glm::dvec3> corners;
+    for (const InputFace& f : scene.faces) {
+        corners.clear();
+        for (uint32_t k = 0; k < f.cornerCount; ++k)
+            corners.push_back(scene.corner(f, k));
+        mesh->addPolygon(corners);
+    }
+    return mesh;
+}
+
+struct Renderers {
+    std::unique_ptr<ColumnRenderer> column;
+    std::unique_ptr<MeshRenderer> mesh;
+    std::unique_ptr<ReferenceRenderer> modelled;
+    std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
+
+    RenderTarget& target(const Viewport& v) {
+        auto& t = targets[{v.width, v.height}];
+        if (!t)
+            t = std::make_unique<RenderTarget>(v.width, v.height);
+        return *t;
+    }
+};
+
+BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewport, bool columnFirst, bool keepImages,
+                   BenchImages* images) {
+    BenchFrame f;
+    f.pose = pose;
+    f.width = viewport.width;
+    f.height = viewport.height;
+    RenderTarget& target = r.target(viewport);
+    const double pixels = double(viewport.width) * double(viewport.height);
+    ImageRGBA8 columnImage, meshImage, modelledImage;
+    auto runColumn = [&] {
+        target.bind();
+        glFinish();
+        const auto t = Clock::now();
+        const FrameStats stats = r.column->render(pose, viewport, Shading::Classes, false);
+        glFinish();
+        f.columnWallMs = msSince(t);
+        f.columnGpuMs = stats.gpuMilliseconds;
+        f.passes = stats.passes;
+        f.maxColumnSpans = stats.maxColumnSpans;
+        f.columnFragmentsPerPixel = double(target.countFragments()) / pixels;
+        columnImage = target.readColor();
+    };
+    auto runMesh = [&] {
+        target.bind();
+        glFinish();
+        const auto t = Clock::now();
+        const MeshFrameStats stats = r.mesh->render(pose, viewport);
+        glFinish();
+        f.referenceWallMs = msSince(t);
+        f.referenceGpuMs = stats.gpuMilliseconds;
+        f.referenceFragmentsPerPixel = double(target.countFragments()) / pixels;
+        meshImage = target.readColor();
+    };
+    if (columnFirst) {
+        runColumn();
+        runMesh();
+    } else {
+        runMesh();
+        runColumn();
+    }
+    target.bind();
+    r.modelled->render(pose, viewport);
+    modelledImage = target.readColor();
+    const ImageComparison m = compareClassImages(columnImage, modelledImage);
+    const ImageComparison o = compareClassImages(columnImage, meshImage);
+    f.mismatchModelled = m.differingFraction();
+    f.interiorModelled = m.interiorFraction();
+    f.seeThroughModelled = m.pixels ? double(m.seeThrough) / double(m.pixels) : 0.0;
+    f.mismatchOriginal = o.differingFraction();
+    f.interiorOriginal = o.interiorFraction();
+    if (keepImages && images) {
+        images->column = std::move(columnImage);
+        images->mesh = std::move(meshImage);
+        images->modelled = std::move(modelledImage);
+    }
+    return f;
+}
+
+ColumnRendererOptions columnOptions(int spansPerPass) {
+    ColumnRendererOptions o;
+    o.spansPerPass = spansPerPass;
+    return o;
+}
+
+BenchSweepRow summariseSweep(const std::string& sweep, const std::string& scene, const std::string& value, double x,
+                             const std::vector<BenchFrame>& frames) {
+    BenchSweepRow row;
+    row.sweep = sweep;
+    row.scene = scene;
+    row.value = value;
+    row.x = x;
+    row.frames = frames;
+    return row;
+}
+
+} // namespace
+
+BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
+    if (options.scenes.empty())
+        throw Error(ExitCode::Usage, "citybench: no scene given");
+    if (options.out.empty())
+        throw Error(ExitCode::Usage, "citybench: no output folder given (--out)");
+    std::error_code ec;
+    fs::create_directories(options.out, ec);
+    if (ec || !fs::is_directory(options.out))
+        throw Error(ExitCode::Output, "citybench: cannot create output folder '" + options.out.string() + "'");
+    std::vector<CameraPose> filePath;
+    if (!options.path.empty())
+        filePath = readCameraPath(options.path);
+
+    OffscreenContext context;
+    BenchData data;
+    data.glRenderer = context.renderer();
+    data.viewport = options.viewport;
+    auto wants = [&](const std::string& sweep) {
+        return std::find(options.sweeps.begin(), options.sweeps.end(), sweep) != options.sweeps.end();
+    };
+
+    for (const BenchSceneSource& source : options.scenes) {
+        BenchSceneData sd;
+        sd.name = source.name();
+        log << "citybench: " << sd.name << ": reading\n" << std::flush;
+        auto t = Clock::now();
+        const InputScene input = loadScene(source);
+        sd.readSeconds = msSince(t) / 1000.0;
+        BakeOptions bakeOptions;
+        bakeOptions.cellSize = options.cellSize;
+        bakeOptions.shopHeight = options.shopHeight;
+        t = Clock::now();
+        BakeReport report;
+        BakedCity baked = bakeScene(input, bakeOptions, report);
+        sd.bakeSeconds = msSince(t) / 1000.0;
+        sd.report = report;
+        sd.inputFaces = input.faces.size();
+        log << "citybench: " << sd.name << ": baked " << report.wallsKept << " walls of " << report.inputFaces << " faces into "
+            << report.cellsX << "x" << report.cellsZ << " cells of " << report.cellSize << " m in " << sd.bakeSeconds << " s\n"
+            << std::flush;
+
+        Renderers r;
+        r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+        sd.spansPerPass = r.column->spansPerPass();
+        r.mesh = makeMeshRenderer(input, baked, options.shopHeight);
+        sd.meshTriangles = r.mesh->triangleCount();
+        sd.meshWallTriangles = r.mesh->wallTriangles();
+        sd.meshBadPolygons = r.mesh->badPolygons();
+        ReferenceScene modelled = referenceSceneFromBaked(baked);
+        modelled.roofs = flatRoofs(input, baked.manifest.origin);
+        r.modelled = std::make_unique<ReferenceRenderer>(modelled);
+        sd.modelledTriangles = r.modelled->triangleCount();
+
+        std::vector<CameraPose> walk = filePath.empty() ? streetWalk(baked, options.walkFrames) : filePath;
+        std::vector<CameraPose> fly = flyOver(baked, options.flyFrames);
+        const StreetLine street = findStreet(baked);
+        sd.walkDescription = !filePath.empty() ? "camera path " + options.path.filename().string()
+                             : street.found   ? std::string("street walk along ") + (street.alongX ? "+X" : "+Z") +
+                                                  ", " + formatNumber(street.to - street.from, 0) + " m, street " +
+                                                  formatNumber(street.widthMetres, 0) + " m wide, eye 1.7 m"
+                                              : "walk along the grid's middle line (no empty street found), eye 1.7 m";
+
+        // Warm-up (shader compilation, first uploads), untimed; it also sizes the frame budget.
+        t = Clock::now();
+        measure(r, walk[walk.size() / 2], options.viewport, true, false, nullptr);
+        const double warm = msSince(t) / 1000.0;
+        t = Clock::now();
+        measure(r, walk[walk.size() / 2], options.viewport, false, false, nullptr);
+        const double perFrame = msSince(t) / 1000.0;
+        log << "citybench: " << sd.name << ": warm-up " << warm << " s, one frame (both renderers, comparisons) " << perFrame
+            << " s\n"
+            << std::flush;
+        if (options.sceneSeconds > 0) {
+            const double total = double(walk.size() + fly.size());
+            if (perFrame * total > options.sceneSeconds) {
+                const double share = options.sceneSeconds / (perFrame * total);
+                walk = subsample(walk, std::max(2, int(double(walk.size()) * share)));
+                fly = subsample(fly, std::max(2, int(double(fly.size()) * share)));
+                sd.notes.push_back("frames reduced to fit " + formatNumber(options.sceneSeconds, 0) + " s: " +
+                                   std::to_string(walk.size()) + " walk, " + std::to_string(fly.size()) + " fly-over");
+            }
+        }
+        for (size_t k = 0; k < walk.size(); ++k) {
+            const bool keep = options.images && k == walk.size() / 2;
+            sd.walk.push_back(measure(r, walk[k], options.viewport, k % 2 == 0, keep, &sd.images));
+        }
+        for (size_t k = 0; k < fly.size(); ++k)
+            sd.fly.push_back(measure(r, fly[k], options.viewport, k % 2 == 0, false, nullptr));
+        log << "citybench: " << sd.name << ": " << sd.walk.size() << " walk + " << sd.fly.size() << " fly-over frames\n"
+            << std::flush;
+
+        // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied.
+        if (wants("pitch")) {
+            for (double pitch : options.pitches) {
+                std::vector<BenchFrame> frames;
+                for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
+                    pose.pitchDegrees = pitch;
+                    frames.push_back(measure(r, pose, options.viewport, frames.empty(), false, nullptr));
+                }
+                data.sweeps.push_back(summariseSweep("pitch", sd.name, formatNumber(pitch, 0), pitch, frames));
+            }
+            log << "citybench: " << sd.name << ": pitch sweep done\n" << std::flush;
+        }
+        const bool sweepScene = options.sweepScenes.empty() || std::find(options.sweepScenes.begin(), options.sweepScenes.end(),
+                                                                         sd.name) != options.sweepScenes.end();
+        const std::vector<CameraPose> sweepPoses = subsample(walk, options.sweepFrames);
+        auto sweepFramesAt = [&](const Viewport& viewport) {
+            std::vector<BenchFrame> frames;
+            for (size_t k = 0; k < sweepPoses.size(); ++k)
+                frames.push_back(measure(r, sweepPoses[k], viewport, k % 2 == 0, false, nullptr));
+            return frames;
+        };
+        if (sweepScene && wants("resolution")) {
+            for (const Viewport& v : options.resolutions)
+                data.sweeps.push_back(summariseSweep("resolution", sd.name, std::to_string(v.width) + "x" + std::to_string(v.height),
+                                                     double(v.width), sweepFramesAt(v)));
+            log << "citybench: " << sd.name << ": resolution sweep done\n" << std::flush;
+        }
+        if (sweepScene && wants("budget")) {
+            for (int budget : options.budgets) {
+                r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(budget));
+                const int k = r.column->spansPerPass();
+                data.sweeps.push_back(summariseSweep("budget", sd.name, std::to_string(k), double(k), sweepFramesAt(options.viewport)));
+            }
+            r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+            log << "citybench: " << sd.name << ": budget sweep done\n" << std::flush;
+        }
+        if (sweepScene && wants("cell")) {
+            for (double cell : options.cellSizes) {
+                const double cellsX = (double(baked.manifest.sceneMax[0]) - double(baked.manifest.sceneMin[0])) / cell + 2;
+                const double cellsZ = (double(baked.manifest.sceneMax[2]) - double(baked.manifest.sceneMin[2])) / cell + 2;
+                if (cellsX * cellsZ > double(options.maxSweepCells)) {
+                    sd.notes.push_back("cell size " + formatNumber(cell, 1) + " m skipped: about " +
+                                       formatNumber(cellsX * cellsZ / 1e6, 1) + "M cells");
+                    continue;
+                }
+                BakeOptions o = bakeOptions;
+                o.cellSize = cell;
+                BakeReport cellReport;
+                BakedCity cellBaked;
+                t = Clock::now();
+                try {
+                    cellBaked = bakeScene(input, o, cellReport);
+                } catch (const Error& e) {
+                    sd.notes.push_back("cell size " + formatNumber(cell, 1) + " m: bake failed: " + e.what());
+                    continue;
+                }
+                const double seconds = msSince(t) / 1000.0;
+                r.column = std::make_unique<ColumnRenderer>(cellBaked, columnOptions(0));
+                BenchSweepRow row = summariseSweep("cell", sd.name, formatNumber(cell, 1), cell, sweepFramesAt(options.viewport));
+                row.bakeSeconds = seconds;
+                row.bakeBytes = cellReport.gridBytes + cellReport.listBytes + cellReport.segmentBytes;
+                row.cells = uint64_t(cellReport.cellsX) * cellReport.cellsZ;
+                row.maxSegmentsPerCell = cellReport.maxSegmentsPerCell;
+                row.meanSegmentsPerCell = cellReport.meanSegmentsPerNonEmptyCell;
+                data.sweeps.push_back(std::move(row));
+            }
+            r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+            log << "citybench: " << sd.name << ": cell-size sweep done\n" << std::flush;
+        }
+        data.scenes.push_back(std::move(sd));
+    }
+
+    BenchResult result;
+    result.report = writeBenchReport(data, options, log);
+    for (const BenchSceneData& sd : data.scenes)
+        result.scenes.push_back(summarise(sd));
+    return result;
+}
+
+} // namespace city
