@@ -87,6 +87,11 @@ int main(int argc, char** argv)
             ("format", "texture files to read when both exist: exr or bin", cxxopts::value<std::string>()->default_value("bin"))
             ("textures", "folder of facade_XX.png, shop_XX.png, ground.png, sky.png", cxxopts::value<std::string>())
             ("fly", "start the window in fly mode")
+            ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
+             cxxopts::value<std::string>()->default_value("exact"))
+            ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
+            ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
+             cxxopts::value<std::string>())
             ("version", "print the version")
             ("h,help", "show this help");
         options.parse_positional({"baked"});
@@ -145,6 +150,32 @@ int main(int argc, char** argv)
             usage("--format '" + format + "': expected exr or bin");
         }
         settings.fly = args.count("fly") > 0;
+        {
+            const std::string projection = args["projection"].as<std::string>();
+            if (projection == "thesis") {
+                settings.renderer.projection = city::Projection::Thesis;
+            } else if (projection != "exact") {
+                usage("--projection '" + projection + "': expected exact or thesis");
+            }
+        }
+        settings.renderer.gpuCounters = args.count("counters") > 0;
+        if (args.count("disable")) {
+            std::stringstream list(args["disable"].as<std::string>());
+            std::string item;
+            while (std::getline(list, item, ',')) {
+                if (item == "cells") {
+                    settings.renderer.skipLowCells = false;
+                } else if (item == "segments") {
+                    settings.renderer.skipLowSegments = false;
+                } else if (item == "exit") {
+                    settings.renderer.earlyExit = false;
+                } else if (item == "empty") {
+                    settings.renderer.emptySpaceSkipping = false;
+                } else {
+                    usage("--disable '" + item + "': expected cells, segments, exit or empty");
+                }
+            }
+        }
         if (!settings.offscreen && (args.count("stats") || args.count("frames") || args.count("path"))) {
             usage("--stats, --frames and --path need --offscreen");
         }

@@ -102,14 +102,71 @@ GLuint uploadColor(const ImageRGBA8& image, bool repeat)
     return name;
 }
 
+GLuint uploadDistance(const std::vector<uint16_t>& distance, uint32_t width, uint32_t height)
+{
+    GLuint name = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &name);
+    glTextureStorage2D(name, 1, GL_R16UI, GLsizei(width), GLsizei(height));
+    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
+    glTextureSubImage2D(name, 0, 0, 0, GLsizei(width), GLsizei(height), GL_RED_INTEGER, GL_UNSIGNED_SHORT, distance.data());
+    return name;
+}
+
+constexpr int kCounterCount = 5;
+
 } // namespace
+
+std::vector<uint16_t> emptyCellDistance(const Texture& grid)
+{
+    const size_t width = grid.width, height = grid.height;
+    static constexpr uint32_t kCap = 65535;
+    std::vector<uint32_t> d(width * height, kCap);
+    for (size_t j = 0; j < height; ++j) {
+        for (size_t i = 0; i < width; ++i) {
+            if (cellCount(grid.at(uint32_t(i), uint32_t(j), 0)) != 0) {
+                d[j * width + i] = 0;
+            }
+        }
+    }
+    // Chamfer passes with unit weights on all 8 neighbours: exact for the Chebyshev (L-infinity) metric.
+    auto relax = [&](size_t i, size_t j, long di, long dj) {
+        const long ni = long(i) + di, nj = long(j) + dj;
+        if (ni < 0 || nj < 0 || ni >= long(width) || nj >= long(height)) {
+            return;
+        }
+        uint32_t& here = d[j * width + i];
+        here = std::min(here, d[size_t(nj) * width + size_t(ni)] + 1);
+    };
+    for (size_t j = 0; j < height; ++j) {
+        for (size_t i = 0; i < width; ++i) {
+            relax(i, j, -1, 0);
+            relax(i, j, -1, -1);
+            relax(i, j, 0, -1);
+            relax(i, j, 1, -1);
+        }
+    }
+    for (size_t j = height; j-- > 0;) {
+        for (size_t i = width; i-- > 0;) {
+            relax(i, j, 1, 0);
+            relax(i, j, 1, 1);
+            relax(i, j, 0, 1);
+            relax(i, j, -1, 1);
+        }
+    }
+    std::vector<uint16_t> out(d.size());
+    std::transform(d.begin(), d.end(), out.begin(), [](uint32_t v) { return uint16_t(std::min(v, kCap)); });
+    return out;
+}
 
 struct ColumnRenderer::Impl {
     Manifest manifest;
     int listWidth = 1, rowSegments = 1;
     int spansPerPass = 0;
-    GLuint program = 0, vao = 0, neededBuffer = 0;
-    GLuint grid = 0, lists = 0, segments = 0;
+    ColumnRendererOptions options;
+    GLuint program = 0, vao = 0, neededBuffer = 0, counterBuffer = 0;
+    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0;
     GLuint facades = 0, shops = 0, ground = 0, sky = 0;
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
@@ -149,10 +206,17 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.grid = uploadIntegerTexture(city.grid, GL_RG32UI, GL_RG_INTEGER, "grid", maxTexture);
     s.lists = uploadIntegerTexture(city.lists, GL_R32UI, GL_RED_INTEGER, "lists", maxTexture);
     s.segments = uploadIntegerTexture(city.segments, GL_RGBA32UI, GL_RGBA_INTEGER, "segments", maxTexture);
+    {
+        const uint32_t width = std::max(city.grid.width, 1u), height = std::max(city.grid.height, 1u);
+        std::vector<uint16_t> distance = city.grid.width == 0 ? std::vector<uint16_t>{65535} : emptyCellDistance(city.grid);
+        s.emptyDistance = uploadDistance(distance, width, height);
+    }
     s.listWidth = int(std::max(city.lists.width, 1u));
     s.rowSegments = int(std::max(city.segments.width / CITY_SEGMENT_TEXELS, 1u));
 
     const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
+    options.textures.reset();
+    s.options = options;
     s.facades = uploadColorArray(textures.facades);
     s.shops = uploadColorArray(textures.shops);
     s.ground = uploadColor(textures.ground, true);
@@ -160,14 +224,28 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.facadeLayers = int(textures.facades.size());
     s.shopLayers = int(textures.shops.size());
 
-    const std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
+    std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
+    const std::pair<bool, const char*> flags[] = {
+        {options.gpuCounters, "CITY_COUNTERS"},      {options.skipLowCells, "CITY_SKIP_CELLS"},
+        {options.skipLowSegments, "CITY_SKIP_SEGMENTS"}, {options.earlyExit, "CITY_EARLY_EXIT"},
+        {options.emptySpaceSkipping, "CITY_EMPTY_SPACE"},
+    };
+    for (const auto& [on, name] : flags) {
+        if (on) {
+            defines += std::string("#define ") + name + "\n";
+        }
+    }
     s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
-                              {GL_GEOMETRY_SHADER, "column.geom.glsl"},
+                              {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.trace.glsl"}},
                               {GL_FRAGMENT_SHADER, "column.frag.glsl"}},
                              defines);
     glCreateVertexArrays(1, &s.vao);
     glCreateBuffers(1, &s.neededBuffer);
     glNamedBufferStorage(s.neededBuffer, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    if (options.gpuCounters) {
+        glCreateBuffers(1, &s.counterBuffer);
+        glNamedBufferStorage(s.counterBuffer, kCounterCount * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    }
     glCreateQueries(GL_TIME_ELAPSED, 1, &s.timerQuery);
     s.hasStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
     if (s.hasStatistics) {
@@ -179,9 +257,12 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky};
+    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.neededBuffer);
+    if (s.counterBuffer != 0) {
+        glDeleteBuffers(1, &s.counterBuffer);
+    }
     glDeleteVertexArrays(1, &s.vao);
     glDeleteProgram(s.program);
     glDeleteQueries(1, &s.timerQuery);
@@ -243,11 +324,16 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
 
     glUseProgram(p);
     glBindVertexArray(s.vao);
-    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky};
+    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance};
     glBindTextures(0, GLsizei(std::size(units)), units);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.neededBuffer);
     const uint32_t zero = 0;
     glNamedBufferSubData(s.neededBuffer, 0, sizeof zero, &zero);
+    if (s.counterBuffer != 0) {
+        const uint32_t zeros[kCounterCount] = {};
+        glNamedBufferSubData(s.counterBuffer, 0, sizeof zeros, zeros);
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.counterBuffer);
+    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glDisable(GL_CULL_FACE);
@@ -272,6 +358,16 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         }
     }
     stats.maxColumnSpans = needed;
+    if (s.counterBuffer != 0) {
+        uint32_t counts[kCounterCount] = {};
+        glGetNamedBufferSubData(s.counterBuffer, 0, sizeof counts, counts);
+        stats.counters.valid = true;
+        stats.counters.cellsVisited = counts[0];
+        stats.counters.segmentTests = counts[1];
+        stats.counters.hitsAccepted = counts[2];
+        stats.counters.spansEmitted = counts[3];
+        stats.counters.rays = counts[4];
+    }
     if (statistics) {
         glEndQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB);
     }

@@ -117,7 +117,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
     }
 
     OffscreenContext context;
-    ColumnRendererOptions options;
+    ColumnRendererOptions options = settings.renderer;
     if (!settings.textures.empty()) {
         options.textures = loadTextureSet(settings.textures);
     }
@@ -141,6 +141,15 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
         report.fragmentShaderInvocations += stats.fragments;
         report.passesMax = std::max(report.passesMax, stats.passes);
         report.maxColumnSpans = std::max(report.maxColumnSpans, stats.maxColumnSpans);
+        if (stats.counters.valid) {
+            GpuCounters& c = report.counters;
+            c.valid = true;
+            c.cellsVisited += stats.counters.cellsVisited;
+            c.segmentTests += stats.counters.segmentTests;
+            c.hitsAccepted += stats.counters.hitsAccepted;
+            c.spansEmitted += stats.counters.spansEmitted;
+            c.rays += stats.counters.rays;
+        }
     }
     const Summary w = summarize(wall), g = summarize(gpu), f = summarize(perPixel);
     report.wallMsMin = w.min;
@@ -175,7 +184,31 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             {"passes", report.passesMax},
             {"max_column_spans", report.maxColumnSpans},
             {"spans_per_pass", renderer.spansPerPass()},
+            {"projection", settings.renderer.projection == Projection::Thesis ? "thesis" : "exact"},
+            {"traversal",
+             {{"skip_low_cells", settings.renderer.skipLowCells},
+              {"skip_low_segments", settings.renderer.skipLowSegments},
+              {"early_exit", settings.renderer.earlyExit},
+              {"empty_space_skipping", settings.renderer.emptySpaceSkipping}}},
         };
+        if (report.counters.valid) {
+            // Totals over all frames, and per frame; per ray is what the traversal costs a screen line.
+            const GpuCounters& c = report.counters;
+            const double perFrame = 1.0 / double(frames), perRay = c.rays ? 1.0 / double(c.rays) : 0.0;
+            json["gpu_counters"] = {
+                {"frames", frames},
+                {"total",
+                 {{"cells_visited", c.cellsVisited}, {"segment_tests", c.segmentTests}, {"hits_accepted", c.hitsAccepted},
+                  {"spans_emitted", c.spansEmitted}, {"rays", c.rays}}},
+                {"per_frame",
+                 {{"cells_visited", double(c.cellsVisited) * perFrame}, {"segment_tests", double(c.segmentTests) * perFrame},
+                  {"hits_accepted", double(c.hitsAccepted) * perFrame}, {"spans_emitted", double(c.spansEmitted) * perFrame},
+                  {"rays", double(c.rays) * perFrame}}},
+                {"per_ray",
+                 {{"cells_visited", double(c.cellsVisited) * perRay}, {"segment_tests", double(c.segmentTests) * perRay},
+                  {"hits_accepted", double(c.hitsAccepted) * perRay}, {"spans_emitted", double(c.spansEmitted) * perRay}}},
+            };
+        }
         const std::filesystem::path temporary = settings.stats.string() + ".tmp";
         {
             std::ofstream out(temporary);

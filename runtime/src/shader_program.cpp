@@ -35,7 +35,18 @@ unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string&
             glDeleteProgram(program);
             throw Error(ExitCode::Runtime, "shader '" + stage.file + "' is not embedded in this build");
         }
-        const std::string source = "#version 450 core\n" + defines + embedded->source;
+        std::string source = "#version 450 core\n" + defines;
+        for (const std::string& file : stage.prefix) {
+            const EmbeddedShader* shared = findEmbeddedShader(file);
+            if (shared == nullptr) {
+                cleanUp();
+                glDeleteProgram(program);
+                throw Error(ExitCode::Runtime, "shader '" + file + "' is not embedded in this build");
+            }
+            source += shared->source;
+            source += "\n";
+        }
+        source += embedded->source;
         const char* text = source.c_str();
         const GLuint shader = glCreateShader(stage.type);
         shaders.push_back(shader);

@@ -114,7 +114,7 @@ void runWindow(const PlayerSettings& settings)
     glfwSetInputMode(window, GLFW_CURSOR, GLFW_CURSOR_DISABLED);
 
     {
-        ColumnRendererOptions options;
+        ColumnRendererOptions options = settings.renderer;
         if (!settings.textures.empty()) {
             options.textures = loadTextureSet(settings.textures);
         }

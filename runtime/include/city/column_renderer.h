@@ -8,12 +8,26 @@
 #include "city/camera.h"
 #include "city/texture_set.h"
 
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace city {
 
 enum class Shading { Textured, Classes };
+
+// How hit points reach the screen (DESIGN hard case 8).
+enum class Projection {
+    // One 2D ray per screen line through the vertical vanishing point: vertical world lines are exactly
+    // those screen lines, so the image is exact at any pitch within +-60 degrees (beyond, and at
+    // |pitch| < 1e-4 degrees, screen columns: exact at pitch 0).
+    Exact,
+    // The thesis: one ray per screen column, hit points projected with the view-projection matrix;
+    // exact only at pitch 0.
+    Thesis,
+};
 
 struct ColumnRendererOptions {
     // Spans one geometry-shader invocation may emit per pass; 0 = the most the GL output limit allows.
@@ -21,6 +35,25 @@ struct ColumnRendererOptions {
     int spansPerPass = 0;
     // Textures for Shading::Textured; empty = makeProceduralTextures().
     std::optional<TextureSet> textures;
+
+    Projection projection = Projection::Exact;
+    // Per-frame work counters from the shader (FrameStats::counters). Off: compiled out, no cost.
+    bool gpuCounters = false;
+    // The thesis' future work (chapter 6); each leaves the image unchanged and only saves work.
+    bool skipLowCells = true;    // a cell whose tallest wall (grid G channel) cannot rise above the filled rows is not opened
+    bool skipLowSegments = true; // a segment whose top cannot rise above the filled rows is not intersected
+    bool earlyExit = true;       // the walk stops once the ray is above the tallest wall (manifest tallestWall) for good
+    bool emptySpaceSkipping = true; // the walk jumps over empty cells (distance texture derived at upload)
+};
+
+// Work done by the shader in one frame (all passes; ColumnRendererOptions::gpuCounters).
+struct GpuCounters {
+    bool valid = false;        // false when the renderer was built without counters
+    uint64_t cellsVisited = 0; // grid cells looked at (a jump over empty space visits one)
+    uint64_t segmentTests = 0; // segments whose intersection with a ray was computed
+    uint64_t hitsAccepted = 0; // intersections inside their cell, passed on to line generation
+    uint64_t spansEmitted = 0; // quads drawn: spans, or pieces of spans (exact projection splits them)
+    uint64_t rays = 0;         // rays traced: screen columns, or screen lines through the vanishing point
 };
 
 struct FrameStats {
@@ -29,8 +62,14 @@ struct FrameStats {
     // cross-check; the exact count is RenderTarget::countFragments.
     uint64_t fragments = 0;
     uint32_t passes = 0;        // geometry-shader passes drawn (more than 1 when a column overflowed)
-    uint32_t maxColumnSpans = 0; // the most spans any column needed
+    uint32_t maxColumnSpans = 0; // the most spans (strip quads) any column needed
+    GpuCounters counters;
 };
+
+// Empty-space skipping's distance field, derived from a baked grid (RG32UI, cellsX x cellsZ): for each
+// cell, the Chebyshev distance in cells to the nearest non-empty cell (0 for a non-empty cell; capped at
+// 65535, also when no cell holds a segment). Two-pass distance transform, O(cells).
+std::vector<uint16_t> emptyCellDistance(const Texture& grid);
 
 class ColumnRenderer {
 public:

@@ -27,6 +27,8 @@ struct PlayerSettings {
     std::filesystem::path stats;       // JSON statistics (offscreen)
     std::filesystem::path textures;    // folder of PNGs instead of the procedural set
     bool fly = false;                  // window: start in fly mode
+    // Projection, traversal flags and GPU counters (textures come from `textures` above).
+    ColumnRendererOptions renderer;
 };
 
 // On the ground (eye height 1.7 m above groundHeight) outside the south-west (min x, min z) corner of the
@@ -47,6 +49,7 @@ struct OffscreenReport {
     uint64_t fragmentShaderInvocations = 0; // pipeline-statistics cross-check, all frames
     uint32_t passesMax = 0;
     uint32_t maxColumnSpans = 0;
+    GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
 };
 
 // Renders offscreen, writes the screenshot and the statistics JSON if asked. Throws city::Error.

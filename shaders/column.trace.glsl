@@ -1,0 +1,404 @@
+// Column renderer, the traversal shared by the geometry-shader and the compute-shader pipelines
+// (thesis 4.2.3 and 4.2.5). The renderer compiles it in front of column.geom.glsl or column.comp.glsl.
+// One ray per screen column:
+//   1. build the column's 2D ray (XZ) from the eye, clip it to the grid box;
+//   2. walk the grid cell by cell (Amanatides & Woo), read each cell's segment list, intersect, keep only
+//      hits inside the cell's [tEnter, tExit] (a segment listed in several cells is met in each of them),
+//      sort them near to far;
+//   3. per hit, project ymin / ymax and fill the column upwards from lastPoint (the first pixel row not
+//      yet covered): front face -> ground up to ymin, then wall/shop up to ymax; back face -> ceiling
+//      up to ymax;
+//   4. finish with ground up to the horizon and sky up to the top.
+// The including stage provides the output of spans:
+//   void outputQuad(int bottom, int top, uint info, vec2 hit): rows [bottom, top) of the ray's column;
+//   bool outputFull(): no more quads are wanted from this invocation (the GS pass window is used up).
+//
+// Options (compile-time, so a disabled one costs nothing), set by ColumnRendererOptions:
+//   CITY_SKIP_CELLS      a cell whose tallest wall cannot rise above lastPoint is not opened (thesis ch. 6)
+//   CITY_SKIP_SEGMENTS   a segment whose top cannot rise above lastPoint is not intersected
+//   CITY_EARLY_EXIT      the walk stops once the ray is above the tallest wall for good (thesis ch. 6)
+//   CITY_EMPTY_SPACE     the walk jumps over empty cells with the distance texture (see traverse())
+//   CITY_COUNTERS        per-frame work counters (SSBO binding 1)
+
+layout(binding = 0) uniform usampler2D uGrid;
+layout(binding = 1) uniform usampler2D uLists;
+layout(binding = 2) uniform usampler2D uSegments;
+layout(binding = 7) uniform usampler2D uEmptyDistance; // Chebyshev distance to the nearest non-empty cell
+
+#ifdef CITY_COUNTERS
+layout(std430, binding = 1) buffer Counters
+{
+    uint uCellsVisited;  // cells whose list was looked at (one texelFetch of the grid each)
+    uint uSegmentTests;  // segments whose intersection with the ray was computed
+    uint uHitsAccepted;  // intersections inside the current cell, passed on to line generation
+    uint uSpansEmitted;  // quads (spans, or pieces of spans) drawn
+    uint uRays;          // rays traced (first pass only)
+};
+uint gCountCells = 0u, gCountTests = 0u, gCountHits = 0u;
+#define CITY_COUNT(counter) ++counter
+#else
+#define CITY_COUNT(counter)
+#endif
+
+uniform vec2 uGridOrigin;
+uniform float uCellSize;
+uniform ivec2 uCells;
+uniform int uListWidth;
+uniform int uRowSegments;
+uniform mat4 uViewProj;
+uniform vec3 uEye;
+uniform ivec2 uViewport;
+uniform vec2 uColumnBase; // horizontal ray of the centre column (never zero)
+uniform vec2 uColumnStep; // added per unit of NDC x
+uniform float uGroundHeight;
+uniform float uTallestWall;
+
+const float kBig = 4.0;        // NDC beyond the screen: clamped projections of near / behind points
+const float kInf = 1e30;
+const float kHitSlack = 1e-3;  // metres: segment ends and cell bounds, so no crack opens at corners
+const int kMaxHits = 16;       // hits sorted in registers; more fall back to repeated selection
+
+int gLast = 0;      // lastPoint: first pixel row of the column not yet covered
+int gHorizonRow;
+vec2 gEye = vec2(0.0), gDir = vec2(1.0, 0.0);
+
+void outputQuad(int bottom, int top, uint info, vec2 hit);
+bool outputFull();
+
+float rowToNdc(int row) { return 2.0 * float(row) / float(uViewport.y) - 1.0; }
+
+int ndcToRow(float ndc)
+{
+    // Rows whose pixel centres lie below ndc: the span boundary nearest to the projected point.
+    return clamp(int(floor((ndc + 1.0) * 0.5 * float(uViewport.y) + 0.5)), 0, uViewport.y);
+}
+
+// NDC y of the point (xz.x, y, xz.y), clamped (hard case 7): behind the eye plane a point is below or
+// above every row depending on its height against the eye, which keeps the projection monotonic.
+float projectNdcY(vec2 xz, float y)
+{
+    vec4 c = uViewProj * vec4(xz.x, y, xz.y, 1.0);
+    if (c.w <= 1e-6) {
+        return y > uEye.y ? kBig : -kBig;
+    }
+    return clamp(c.y / c.w, -kBig, kBig);
+}
+
+int rowAt(float t, float y) { return ndcToRow(projectNdcY(gEye + gDir * t, y)); }
+
+// Fills rows [gLast, top) with one span, if top is above gLast.
+void span(int top, uint cls, uint segment, vec2 hit)
+{
+    top = min(top, uViewport.y);
+    if (top <= gLast) {
+        return;
+    }
+    outputQuad(gLast, top, (cls << 24) | segment, hit);
+    gLast = top;
+}
+
+bool columnDone() { return gLast >= uViewport.y || outputFull(); }
+
+ivec2 segmentTexel(uint id, int k)
+{
+    return ivec2(CITY_SEGMENT_TEXELS * int(id % uint(uRowSegments)) + k, int(id / uint(uRowSegments)));
+}
+
+uint listEntry(uint index)
+{
+    return texelFetch(uLists, ivec2(int(index % uint(uListWidth)), int(index / uint(uListWidth))), 0).r;
+}
+
+// Can a wall top at height y, met anywhere in [tEnter, tExit] (with the hit slack), rise above
+// lastPoint? Projections of a fixed height are monotonic along the ray, so the two ends bound them.
+bool canRise(float y, float tEnter, float tExit)
+{
+    float slack = 2.0 * kHitSlack;
+    return max(rowAt(max(tEnter - slack, 0.0), y), rowAt(tExit + slack + 1e-6 * tExit, y)) > gLast;
+}
+
+// Ray against segment `id`; a hit counts only inside [tEnter, tExit] (hard case 2).
+// key orders equal distances deterministically (hard cases 4 and 5): back faces first (leaving one
+// building through a party wall before entering its neighbour: its roof, then the taller neighbour's
+// wall above it), then lower walls (stacked parts of one facade fill bottom-up), then the segment id.
+bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint key)
+{
+    vec2 heights = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).rg);
+#ifdef CITY_SKIP_SEGMENTS
+    if (!canRise(heights.y, tEnter, tExit)) {
+        return false; // its top stays below what the column already shows
+    }
+#endif
+    CITY_COUNT(gCountTests);
+    vec4 p = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+    vec2 a = p.xy;
+    vec2 s = p.zw - p.xy;
+    float len = length(s);
+    float denom = gDir.x * s.y - gDir.y * s.x; // cross(dir, s); > 0 means front facing
+    if (abs(denom) <= 1e-9 * len) {
+        return false; // parallel: grazing rays see the wall's neighbours instead
+    }
+    vec2 ae = a - gEye;
+    t = (ae.x * s.y - ae.y * s.x) / denom;
+    float u = (ae.x * gDir.y - ae.y * gDir.x) / denom;
+    float uSlack = kHitSlack / len;
+    float tSlack = kHitSlack + 1e-6 * abs(t);
+    if (u < -uSlack || u > 1.0 + uSlack || t < tEnter - tSlack || t > tExit + tSlack) {
+        return false;
+    }
+    uint heightOrder = uint(clamp(heights.x - uGroundHeight, 0.0, 255.0)); // whole metres are enough
+    key = (denom > 0.0 ? 1u : 0u) << 31 | heightOrder << 23 | (id & 0x7FFFFFu); // id: ties only
+    return true;
+}
+
+// Distances within a few ulps are ties: back-to-back walls are stored with swapped ends, and their hit
+// distances differ by rounding only.
+bool before(float ta, uint ka, float tb, uint kb)
+{
+    float tie = 1e-5 + 1e-6 * abs(ta);
+    return abs(ta - tb) <= tie ? ka < kb : ta < tb;
+}
+
+void generateLines(uint id, float t, uint key)
+{
+    CITY_COUNT(gCountHits);
+    vec2 hit = gEye + gDir * t;
+    uvec4 heights = texelFetch(uSegments, segmentTexel(id, 1), 0);
+    float ymin = uintBitsToFloat(heights.r);
+    float ymax = uintBitsToFloat(heights.g);
+    uint flags = texelFetch(uSegments, segmentTexel(id, 2), 0).g;
+    int rowMax = ndcToRow(projectNdcY(hit, ymax));
+    if ((key >> 31) != 0u) { // front facing
+        // The shop class comes from the baker's flag only (no height threshold here, thesis ch. 6).
+        uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
+        // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall
+        // (nothing stacked below it) its own facade continued downwards.
+        uint gapClass = ymin <= uGroundHeight + 0.01 ? uint(CITY_CLASS_GROUND) : wallClass;
+        span(ndcToRow(projectNdcY(hit, ymin)), gapClass, gapClass == uint(CITY_CLASS_GROUND) ? 0u : id, hit);
+        span(rowMax, wallClass, id, hit);
+    } else {
+        span(rowMax, uint(CITY_CLASS_CEILING), id, hit);
+    }
+}
+
+void processCell(uvec2 g, float tEnter, float tExit)
+{
+    uint count = g.r >> CITY_CELL_OFFSET_BITS;
+    if (count == 0u) {
+        return;
+    }
+#ifdef CITY_SKIP_CELLS
+    // Thesis ch. 6: nothing in the cell can rise above lastPoint.
+    if (!canRise(uintBitsToFloat(g.g), tEnter, tExit)) {
+        return;
+    }
+#endif
+    uint offset = g.r & CITY_CELL_OFFSET_MASK;
+
+    float hitT[kMaxHits];
+    uint hitKey[kMaxHits];
+    uint hitId[kMaxHits];
+    int n = 0;
+    bool overflow = false;
+    for (uint i = 0u; i < count; ++i) {
+        uint id = listEntry(offset + i);
+        float t;
+        uint key;
+        if (!intersectSegment(id, tEnter, tExit, t, key)) {
+            continue;
+        }
+        if (n == kMaxHits) {
+            overflow = true;
+            break;
+        }
+        int j = n++;
+        while (j > 0 && before(t, key, hitT[j - 1], hitKey[j - 1])) { // insertion sort, near to far
+            hitT[j] = hitT[j - 1];
+            hitKey[j] = hitKey[j - 1];
+            hitId[j] = hitId[j - 1];
+            --j;
+        }
+        hitT[j] = t;
+        hitKey[j] = key;
+        hitId[j] = id;
+    }
+    if (!overflow) {
+        for (int j = 0; j < n && !columnDone(); ++j) {
+            generateLines(hitId[j], hitT[j], hitKey[j]);
+        }
+        return;
+    }
+    // More hits than registers: select the next nearest hit repeatedly (order is the same).
+    float lastT = -kInf;
+    uint lastKey = 0u;
+    for (uint round = 0u; round <= count && !columnDone(); ++round) {
+        float bestT = kInf;
+        uint bestKey = 0xFFFFFFFFu, bestId = 0u;
+        bool found = false;
+        for (uint i = 0u; i < count; ++i) {
+            uint id = listEntry(offset + i);
+            float t;
+            uint key;
+            if (intersectSegment(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
+                (!found || before(t, key, bestT, bestKey))) {
+                bestT = t;
+                bestKey = key;
+                bestId = id;
+                found = true;
+            }
+        }
+        if (!found) {
+            break;
+        }
+        generateLines(bestId, bestT, bestKey);
+        lastT = bestT;
+        lastKey = bestKey;
+    }
+}
+
+// Axis-wise next grid line crossing along the ray, in absolute ray distance.
+float nextCrossing(int axis, ivec2 cell, ivec2 stepDir)
+{
+    if (stepDir[axis] == 0) {
+        return kInf;
+    }
+    float line = uGridOrigin[axis] + float(cell[axis] + (stepDir[axis] > 0 ? 1 : 0)) * uCellSize;
+    return (line - gEye[axis]) / gDir[axis];
+}
+
+#ifdef CITY_EMPTY_SPACE
+// Does the cell walk, in the cell whose axis-`axis` index is k, step along that axis before it crosses
+// the other axis' line at tOther? The walk's own tie rule: at equal distances it steps x first.
+bool stepsFirst(int axis, int k, ivec2 cell, ivec2 stepDir, float tOther)
+{
+    ivec2 c = cell;
+    c[axis] = k;
+    float t = nextCrossing(axis, c, stepDir);
+    return axis == 0 ? t <= tOther : t < tOther;
+}
+
+// Empty-space skipping. The cell is empty and every cell within Chebyshev distance d - 1 of it is empty
+// (d = its distance-texture value): the ray cannot meet a segment before it leaves that (2d-1)-cell
+// square. Returns the cell the walk would be in right after leaving the square, and the distance at
+// which it enters it; the result is exactly what the cell-by-cell walk reaches (the same grid lines,
+// the same crossing distances, the same tie rule), so the image cannot change.
+void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
+{
+    ivec2 far = cell + stepDir * (d - 1); // the square's last cell along the ray on each axis
+    float tx = nextCrossing(0, far, stepDir);
+    float tz = nextCrossing(1, far, stepDir);
+    int a = tx <= tz ? 0 : 1; // the axis through which the walk leaves the square (ties: x)
+    int b = 1 - a;
+    float tLeave = a == 0 ? tx : tz;
+    ivec2 next = cell;
+    next[a] = cell[a] + stepDir[a] * d;
+    if (stepDir[b] != 0) {
+        // The walk's index along b when it crosses the a-line at tLeave: the first k (from cell[b], in
+        // the step direction) where it does not step b first. Start from the point's own cell and
+        // correct by comparisons, which are monotonic in k.
+        float p = gEye[b] + gDir[b] * tLeave;
+        int lo = min(cell[b], far[b]), hi = max(cell[b], far[b]);
+        int k = clamp(int(floor((p - uGridOrigin[b]) / uCellSize)), lo, hi);
+        for (int i = 0; i < 4 * d + 4 && k != far[b] && stepsFirst(b, k, cell, stepDir, tLeave); ++i) {
+            k += stepDir[b];
+        }
+        for (int i = 0; i < 4 * d + 4 && k != cell[b] && !stepsFirst(b, k - stepDir[b], cell, stepDir, tLeave); ++i) {
+            k -= stepDir[b];
+        }
+        next[b] = k;
+    }
+    cell = next;
+    tEnter = max(tEnter, tLeave);
+}
+#endif
+
+void traverse()
+{
+    vec2 lo = uGridOrigin;
+    vec2 hi = uGridOrigin + vec2(uCells) * uCellSize;
+    float t0 = 0.0, t1 = kInf;
+    ivec2 stepDir = ivec2(0);
+    for (int axis = 0; axis < 2; ++axis) {
+        if (gDir[axis] == 0.0) { // exactly parallel to the axis: inside the slab or never
+            if (gEye[axis] < lo[axis] || gEye[axis] > hi[axis]) {
+                return;
+            }
+        } else {
+            stepDir[axis] = gDir[axis] > 0.0 ? 1 : -1;
+            float ta = (lo[axis] - gEye[axis]) / gDir[axis];
+            float tb = (hi[axis] - gEye[axis]) / gDir[axis];
+            t0 = max(t0, min(ta, tb));
+            t1 = min(t1, max(ta, tb));
+        }
+    }
+    if (t0 > t1) {
+        return; // the ray misses the grid (eye outside, looking away)
+    }
+    vec2 start = gEye + gDir * t0;
+    ivec2 cell = clamp(ivec2(floor((start - lo) / uCellSize)), ivec2(0), uCells - 1);
+    // A start exactly on a grid line going backwards begins in the cell behind the line.
+    for (int axis = 0; axis < 2; ++axis) {
+        if (stepDir[axis] < 0 && cell[axis] > 0 && start[axis] <= lo[axis] + float(cell[axis]) * uCellSize) {
+            cell[axis] -= 1;
+        }
+    }
+    float tEnter = t0;
+    int maxSteps = uCells.x + uCells.y + 4;
+    for (int k = 0; k < maxSteps; ++k) {
+#ifdef CITY_EARLY_EXIT
+        // Ray above the tallest wall and unable to rise in the column any more: stop (thesis ch. 6).
+        if (max(rowAt(tEnter, uTallestWall), gHorizonRow) <= gLast) {
+            return;
+        }
+#endif
+        uvec2 g = texelFetch(uGrid, cell, 0).rg;
+        CITY_COUNT(gCountCells);
+#ifdef CITY_EMPTY_SPACE
+        if ((g.r >> CITY_CELL_OFFSET_BITS) == 0u) {
+            int d = int(texelFetch(uEmptyDistance, cell, 0).r);
+            if (d >= 2) {
+                jumpEmptySquare(cell, tEnter, stepDir, d);
+                if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+                    return;
+                }
+                continue;
+            }
+        }
+#endif
+        float tx = nextCrossing(0, cell, stepDir);
+        float tz = nextCrossing(1, cell, stepDir);
+        float tExit = max(tEnter, min(min(tx, tz), t1));
+        processCell(g, tEnter, tExit);
+        if (columnDone() || tExit >= t1) {
+            return;
+        }
+        if (tx <= tz) { // ties (a grid corner) step x first, then z through a zero-length cell
+            cell.x += stepDir.x;
+        } else {
+            cell.y += stepDir.y;
+        }
+        if (any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+            return;
+        }
+        tEnter = tExit;
+    }
+}
+
+// Traces the ray of screen column `column` and emits its spans, bottom to top.
+void traceColumn(int column)
+{
+    float ndcX = (2.0 * (float(column) + 0.5)) / float(uViewport.x) - 1.0;
+    gEye = uEye.xz;
+    gDir = normalize(uColumnBase + uColumnStep * ndcX);
+
+    // Horizon: the vanishing row of horizontal directions along this column's ray.
+    vec4 h = uViewProj * vec4(gDir.x, 0.0, gDir.y, 0.0);
+    // h.w = dot(dir, forward) > 0 for every column while |pitch| < 90 degrees (the camera clamps it).
+    gHorizonRow = h.w > 1e-6 ? ndcToRow(clamp(h.y / h.w, -kBig, kBig)) : uViewport.y;
+
+    traverse();
+    if (!columnDone()) { // finishColumn (thesis 4.2.5)
+        span(gHorizonRow, uint(CITY_CLASS_GROUND), 0u, gEye);
+        span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);
+    }
+}
