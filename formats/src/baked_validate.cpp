@@ -49,6 +49,15 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         check.fail("grid of " + n(m.grid.cellsX) + "x" + n(m.grid.cellsZ) + " cells (each side 1 to " +
                    n(detail::kMaxTextureSide) + ")");
     check.finite(m.groundHeight, "groundHeight");
+    check.finite(m.terrain.originX, "terrain.originX");
+    check.finite(m.terrain.originZ, "terrain.originZ");
+    check.finite(m.terrain.cellSize, "terrain.cellSize");
+    if (!(m.terrain.cellSize > 0))
+        check.fail("terrain.cellSize must be positive (" + std::to_string(m.terrain.cellSize) + ")");
+    if (m.terrain.samplesX < 1 || m.terrain.samplesZ < 1 || m.terrain.samplesX > detail::kMaxTextureSide ||
+        m.terrain.samplesZ > detail::kMaxTextureSide)
+        check.fail("terrain of " + n(m.terrain.samplesX) + "x" + n(m.terrain.samplesZ) + " samples (each side 1 to " +
+                   n(detail::kMaxTextureSide) + ")");
     check.finite(m.tallestWall, "tallestWall");
     for (int i = 0; i < 3; ++i) {
         check.finite(m.sceneMin[i], "sceneBounds.min");
@@ -74,6 +83,16 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             check.fail(std::string(detail::textureName(kind)) + " texture holds " + n(t.texels.size()) +
                        " values, its size needs " + n(uint64_t(t.width) * t.height * t.channels));
     }
+
+    // Terrain: finite heights, none below groundHeight (the scene's lowest ground).
+    for (uint32_t j = 0; j < city.terrain.height; ++j)
+        for (uint32_t i = 0; i < city.terrain.width; ++i) {
+            const float h = bitsFloat(city.terrain.at(i, j, 0));
+            if (!std::isfinite(h) || h < m.groundHeight)
+                check.fail("terrain sample (" + n(i) + "," + n(j) + ") height " + std::to_string(h) +
+                           (std::isfinite(h) ? " below groundHeight " + std::to_string(m.groundHeight)
+                                             : std::string(" is not finite")));
+        }
 
     // Segments first: the cells' height check below reads them.
     const Texture& segments = city.segments;

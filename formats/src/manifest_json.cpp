@@ -24,6 +24,9 @@ const char* layoutText(TextureKind kind) {
     case TextureKind::Segments:
         return "RGBA32UI, 3 texels a segment: float bits (x0,z0,x1,z1), (ymin,ymax,sRepeat,tRepeat), "
                "(layer, flags, 0, 0) (gpu_layout.h)";
+    case TextureKind::Terrain:
+        return "R32UI, terrain.samplesX x samplesZ; float bits of the ground height at terrain.origin + (i, j) * "
+               "terrain.cellSize, bilinear between samples, clamped outside (gpu_layout.h)";
     }
     return "";
 }
@@ -119,6 +122,11 @@ std::string manifestToJson(const ManifestFile& file) {
                  {"cellsX", m.grid.cellsX},
                  {"cellsZ", m.grid.cellsZ}};
     j["groundHeight"] = double(m.groundHeight);
+    j["terrain"] = {{"originX", double(m.terrain.originX)},
+                    {"originZ", double(m.terrain.originZ)},
+                    {"cellSize", double(m.terrain.cellSize)},
+                    {"samplesX", m.terrain.samplesX},
+                    {"samplesZ", m.terrain.samplesZ}};
     j["tallestWall"] = double(m.tallestWall);
     j["sceneBounds"] = {{"min", floats(m.sceneMin, 3)}, {"max", floats(m.sceneMax, 3)}};
     j["counts"] = {{"segments", m.segmentCount},
@@ -187,6 +195,16 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     m.grid.cellsZ = r.u32(r.at(grid, "grid", "cellsZ"), "grid.cellsZ", kMaxTextureSide);
 
     m.groundHeight = r.f32(r.at(j, "", "groundHeight"), "groundHeight");
+    const json& terrain = r.at(j, "", "terrain");
+    m.terrain.originX = r.f32(r.at(terrain, "terrain", "originX"), "terrain.originX");
+    m.terrain.originZ = r.f32(r.at(terrain, "terrain", "originZ"), "terrain.originZ");
+    m.terrain.cellSize = r.f32(r.at(terrain, "terrain", "cellSize"), "terrain.cellSize");
+    if (!(m.terrain.cellSize > 0))
+        r.fail("terrain.cellSize", "must be positive (" + terrain["cellSize"].dump() + ")");
+    m.terrain.samplesX = r.u32(r.at(terrain, "terrain", "samplesX"), "terrain.samplesX", kMaxTextureSide);
+    m.terrain.samplesZ = r.u32(r.at(terrain, "terrain", "samplesZ"), "terrain.samplesZ", kMaxTextureSide);
+    if (m.terrain.samplesX < 1 || m.terrain.samplesZ < 1)
+        r.fail("terrain", "needs at least 1x1 samples");
     m.tallestWall = r.f32(r.at(j, "", "tallestWall"), "tallestWall");
     const json& bounds = r.at(j, "", "sceneBounds");
     const json& bmin = r.array(r.at(bounds, "sceneBounds", "min"), "sceneBounds.min", 3);

@@ -72,6 +72,23 @@ Segment readSegment(const Texture& segments, uint32_t id) {
     return s;
 }
 
+float terrainHeightAt(const TerrainSpec& spec, const Texture& terrain, double x, double z) {
+    const auto axis = [](double v, double origin, double cell, uint32_t samples, uint32_t& i0, double& f) {
+        const double u = std::clamp((v - origin) / cell, 0.0, double(samples - 1));
+        i0 = std::min(uint32_t(u), samples > 1 ? samples - 2 : 0u);
+        f = samples > 1 ? u - double(i0) : 0.0;
+    };
+    uint32_t i = 0, j = 0;
+    double fx = 0, fz = 0;
+    axis(x, spec.originX, spec.cellSize, spec.samplesX, i, fx);
+    axis(z, spec.originZ, spec.cellSize, spec.samplesZ, j, fz);
+    const uint32_t i1 = std::min(i + 1, spec.samplesX - 1), j1 = std::min(j + 1, spec.samplesZ - 1);
+    const auto h = [&](uint32_t a, uint32_t b) { return double(bitsFloat(terrain.at(a, b, 0))); };
+    const double lo = h(i, j) + (h(i1, j) - h(i, j)) * fx;
+    const double hi = h(i, j1) + (h(i1, j1) - h(i, j1)) * fx;
+    return float(lo + (hi - lo) * fz);
+}
+
 uint32_t listEntry(const Texture& lists, uint64_t index) {
     return lists.texels[index]; // single channel, row-major: entry k is texel k
 }

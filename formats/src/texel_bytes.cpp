@@ -28,16 +28,23 @@ const char* textureName(TextureKind kind) {
     case TextureKind::Grid: return "grid";
     case TextureKind::Lists: return "lists";
     case TextureKind::Segments: return "segments";
+    case TextureKind::Terrain: return "terrain";
     }
     return "?";
 }
 
 const Texture& textureOf(const BakedCity& city, TextureKind kind) {
-    return kind == TextureKind::Grid ? city.grid : kind == TextureKind::Lists ? city.lists : city.segments;
+    switch (kind) {
+    case TextureKind::Grid: return city.grid;
+    case TextureKind::Lists: return city.lists;
+    case TextureKind::Segments: return city.segments;
+    case TextureKind::Terrain: return city.terrain;
+    }
+    return city.grid;
 }
 
 Texture& textureOf(BakedCity& city, TextureKind kind) {
-    return kind == TextureKind::Grid ? city.grid : kind == TextureKind::Lists ? city.lists : city.segments;
+    return const_cast<Texture&>(textureOf(static_cast<const BakedCity&>(city), kind));
 }
 
 TextureShape expectedShape(const Manifest& manifest, TextureKind kind) {
@@ -51,6 +58,7 @@ TextureShape expectedShape(const Manifest& manifest, TextureKind kind) {
         const auto size = segmentTextureSize(manifest.segmentCount);
         return {size[0], size[1], 4};
     }
+    case TextureKind::Terrain: return {manifest.terrain.samplesX, manifest.terrain.samplesZ, 1};
     }
     return {};
 }
@@ -126,6 +134,11 @@ uint64_t bakeIdValue(const BakedCity& city) {
     h.add(m.segmentCount);
     h.add(m.listEntryCount);
     h.add(uint64_t(m.maxSegmentsPerCell));
+    h.add(m.terrain.originX);
+    h.add(m.terrain.originZ);
+    h.add(m.terrain.cellSize);
+    h.add(uint64_t(m.terrain.samplesX));
+    h.add(uint64_t(m.terrain.samplesZ));
     for (TextureKind kind : kAllTextures) {
         const Texture& t = textureOf(city, kind);
         h.add(uint64_t(t.width));

@@ -1,5 +1,5 @@
 // Texels as bytes: the little-endian byte order every file stores, the CRC32 over those bytes, the
-// bake id, and the names and expected shapes of the three textures. Private to city_formats.
+// bake id, and the names and expected shapes of the textures. Private to city_formats.
 #pragma once
 
 #include "city/baked_io.h"
@@ -9,8 +9,9 @@
 
 namespace city::detail {
 
-const char* textureName(TextureKind kind); // "grid", "lists", "segments"
-inline constexpr TextureKind kAllTextures[3] = {TextureKind::Grid, TextureKind::Lists, TextureKind::Segments};
+const char* textureName(TextureKind kind); // "grid", "lists", "segments", "terrain"
+inline constexpr TextureKind kAllTextures[4] = {TextureKind::Grid, TextureKind::Lists, TextureKind::Segments,
+                                                TextureKind::Terrain};
 const Texture& textureOf(const BakedCity& city, TextureKind kind);
 Texture& textureOf(BakedCity& city, TextureKind kind);
 

@@ -74,7 +74,7 @@ void writeHandMadeGridExr(const fs::path& path, const std::string& bakeId, const
 // meshoptimizer's habit: every truncation length must be refused, each read from a fresh file.
 TEST(FormatsTruncation, EveryLengthOfEachBinaryFileRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
-    for (const char* name : {"grid.bin", "lists.bin", "segments.bin"}) {
+    for (const char* name : {"grid.bin", "lists.bin", "segments.bin", "terrain.bin"}) {
         const std::string good = readBytes(folder / name);
         for (size_t length = 0; length < good.size(); ++length) {
             writeBytes(folder / name, good.substr(0, length));
@@ -111,12 +111,44 @@ TEST(FormatsTruncation, EveryLengthOfAnExrRejected) {
 
 TEST(FormatsBitFlip, AnyBitOfABinaryPayloadRejected) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
-    const std::string good = readBytes(folder / "segments.bin");
-    for (size_t at = 56; at < good.size(); ++at)
-        for (int bit = 0; bit < 8; ++bit) {
-            writeBytes(folder / "segments.bin", flipBit(good, at, bit));
-            expectReadFails(folder, TextureFileFormat::Binary, "segments.bin");
-        }
+    for (const char* name : {"segments.bin", "terrain.bin"}) {
+        const std::string good = readBytes(folder / name);
+        for (size_t at = 56; at < good.size(); ++at)
+            for (int bit = 0; bit < 8; ++bit) {
+                writeBytes(folder / name, flipBit(good, at, bit));
+                expectReadFails(folder, TextureFileFormat::Binary, name);
+            }
+        writeBytes(folder / name, good);
+    }
+    EXPECT_NO_THROW(readBakedCity(folder));
+}
+
+TEST(FormatsTruncation, EveryLengthOfTheTerrainExrRejected) {
+    const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
+    const std::string good = readBytes(folder / "terrain.exr");
+    for (size_t length = 0; length < good.size(); ++length) {
+        writeBytes(folder / "terrain.exr", good.substr(0, length));
+        SCOPED_TRACE("terrain.exr cut to " + std::to_string(length));
+        expectReadFails(folder, TextureFileFormat::Exr, "terrain.exr");
+    }
+    writeBytes(folder / "terrain.exr", good);
+    EXPECT_NO_THROW(readBakedCity(folder, TextureFileFormat::Exr));
+}
+
+TEST(FormatsSwap, TerrainOfAnotherBakeRejected) {
+    // Same sizes, other heights: only the bake id (and the CRC) tell the files apart.
+    BakedCity other = smallCity();
+    other.terrain.texels[4] = floatBits(3.75f);
+    const fs::path folder = bakedSmallCity(TextureFileFormat::Both);
+    const fs::path otherFolder = freshFolder("-other") / "baked";
+    writeBakedCity(other, otherFolder, TextureFileFormat::Both);
+    for (TextureFileFormat format : {TextureFileFormat::Binary, TextureFileFormat::Exr}) {
+        const std::string name = textureFileName(TextureKind::Terrain, format);
+        const std::string good = readBytes(folder / name);
+        writeBytes(folder / name, readBytes(otherFolder / name));
+        expectReadFails(folder, format, name);
+        writeBytes(folder / name, good);
+    }
 }
 
 TEST(FormatsBitFlip, BinaryHeaderFieldsChecked) {
@@ -193,28 +225,38 @@ TEST(FormatsSwap, EditedManifestRejected) {
 TEST(FormatsVersion, NewerManifestAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 1,";
+    const std::string from = "\"formatVersion\": 2,";
     ASSERT_NE(text.find(from), std::string::npos) << text;
-    text.replace(text.find(from), from.size(), "\"formatVersion\": 2, \"somethingNew\": {},");
+    text.replace(text.find(from), from.size(), "\"formatVersion\": 3, \"somethingNew\": {},");
     writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v2, this program supports v1: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "file v3, this program supports v2: re-bake");
+}
+
+TEST(FormatsVersion, Version1FolderWithoutTerrainAsksForReBake) {
+    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
+    std::string text = readBytes(folder / "manifest.json");
+    const std::string from = "\"formatVersion\": 2,";
+    ASSERT_NE(text.find(from), std::string::npos) << text;
+    text.replace(text.find(from), from.size(), "\"formatVersion\": 1,");
+    writeBytes(folder / "manifest.json", text);
+    expectReadFails(folder, TextureFileFormat::Binary, "file v1, this program supports v2: re-bake");
 }
 
 TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string bytes = readBytes(folder / "lists.bin");
-    bytes[8] = 2;
+    bytes[8] = 3;
     writeBytes(folder / "lists.bin", bytes);
-    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v2, this program supports v1: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v3, this program supports v2: re-bake");
 }
 
 TEST(FormatsVersion, NewerExrAsksForReBake) {
     const BakedCity city = smallCity();
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     ExrSpec spec;
-    spec.version = 2;
+    spec.version = 3;
     writeHandMadeGridExr(folder / "grid.exr", computeBakeId(city), spec);
-    expectReadFails(folder, TextureFileFormat::Exr, "file v2, this program supports v1: re-bake");
+    expectReadFails(folder, TextureFileFormat::Exr, "file v3, this program supports v2: re-bake");
 }
 
 TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {
@@ -293,6 +335,18 @@ TEST(FormatsManifest, HostileValuesRejectedWithTheirKey) {
     expectReadFails(folder, TextureFileFormat::Binary, "grid.cellSize: out of float range");
     withReplaced("\"tallestWall\"", "\"tallestWal\"");
     expectReadFails(folder, TextureFileFormat::Binary, "tallestWall: missing");
+    withReplaced("\"terrain\": {", "\"terrai\": {");
+    expectReadFails(folder, TextureFileFormat::Binary, "terrain: missing");
+    withReplaced("\"cellSize\": 4.5", "\"cellSize\": 0");
+    expectReadFails(folder, TextureFileFormat::Binary, "terrain.cellSize: must be positive");
+    withReplaced("\"cellSize\": 4.5", "\"cellSize\": -4.5");
+    expectReadFails(folder, TextureFileFormat::Binary, "terrain.cellSize: must be positive");
+    withReplaced("\"samplesX\": 3", "\"samplesX\": 0");
+    expectReadFails(folder, TextureFileFormat::Binary, "terrain");
+    withReplaced("\"samplesX\": 3", "\"samplesX\": 16385");
+    expectReadFails(folder, TextureFileFormat::Binary, "terrain.samplesX: too large");
+    withReplaced("\"samplesZ\": 2", "\"samplesZ\": 3");
+    expectReadFails(folder, TextureFileFormat::Binary, "textures.terrain: size 3x2x1 does not match");
     writeBytes(folder / "manifest.json", std::string(200000, '[') + std::string(200000, ']'));
     expectReadFails(folder, TextureFileFormat::Binary, "must be a JSON object");
     writeBytes(folder / "manifest.json", "{\"format\": \"something else\"}");

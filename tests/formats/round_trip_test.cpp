@@ -114,7 +114,7 @@ TEST(FormatsDeterminism, SameCitySameBytes) {
         EXPECT_EQ(readBytes(a / name), readBytes(c / name)) << name;
         ++files;
     }
-    EXPECT_EQ(files, 7u);
+    EXPECT_EQ(files, 9u); // manifest + 4 textures x 2 formats
 }
 
 TEST(FormatsDeterminism, ExrCarriesOnlyKnownAttributes) {
@@ -196,7 +196,7 @@ TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
         return v;
     };
     EXPECT_EQ(bytes.substr(0, 8), std::string("CITYTEX\0", 8));
-    EXPECT_EQ(u32(8), 1u); // major 1, minor 0
+    EXPECT_EQ(u32(8), 2u); // major 2, minor 0
     EXPECT_EQ(u32(12), 56u);
     EXPECT_EQ(u32(16), 3u);
     EXPECT_EQ(u32(20), 2u);

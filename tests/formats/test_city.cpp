@@ -67,7 +67,12 @@ BakedCity smallCity() {
     segments[1] = {3, 0, 3, 4.5f, 0, 12.25f, 1.5f, 3.75f, 19, 0};
     segments[2] = {3, 4.5f, 0.1f, 4.5f, -0.5f, 7, 0.333f, 2, 19, CITY_FLAG_SHOP};
     segments[3] = {0.1f, 4.5f, 0, 0, 0, 3, 2, 1, 7, 0};
-    return buildCity(3, 2, segments, {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    BakedCity city = buildCity(3, 2, segments, {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    city.manifest.terrain = {-1.5f, -2.25f, 4.5f, 3, 2};
+    city.terrain = {3, 2, 1, {}};
+    for (float h : {0.0f, 0.5f, 1.25f, 2.0f, 3.5f, 6.125f})
+        city.terrain.texels.push_back(floatBits(h));
+    return city;
 }
 
 std::filesystem::path freshFolder(const std::string& suffix) {
@@ -119,6 +124,11 @@ void expectSameCity(const BakedCity& a, const BakedCity& b) {
     EXPECT_EQ(x.grid.cellsX, y.grid.cellsX);
     EXPECT_EQ(x.grid.cellsZ, y.grid.cellsZ);
     EXPECT_EQ(floatBits(x.groundHeight), floatBits(y.groundHeight));
+    EXPECT_EQ(floatBits(x.terrain.originX), floatBits(y.terrain.originX));
+    EXPECT_EQ(floatBits(x.terrain.originZ), floatBits(y.terrain.originZ));
+    EXPECT_EQ(floatBits(x.terrain.cellSize), floatBits(y.terrain.cellSize));
+    EXPECT_EQ(x.terrain.samplesX, y.terrain.samplesX);
+    EXPECT_EQ(x.terrain.samplesZ, y.terrain.samplesZ);
     EXPECT_EQ(floatBits(x.tallestWall), floatBits(y.tallestWall));
     EXPECT_EQ(x.segmentCount, y.segmentCount);
     EXPECT_EQ(x.listEntryCount, y.listEntryCount);
@@ -126,9 +136,9 @@ void expectSameCity(const BakedCity& a, const BakedCity& b) {
     EXPECT_EQ(x.inputName, y.inputName);
     EXPECT_EQ(x.inputHash, y.inputHash);
     EXPECT_EQ(x.bakerVersion, y.bakerVersion);
-    for (const auto* pair : {&a.grid, &a.lists, &a.segments}) {
+    for (const auto* pair : {&a.grid, &a.lists, &a.segments, &a.terrain}) {
         const Texture& t = *pair;
-        const Texture& u = pair == &a.grid ? b.grid : pair == &a.lists ? b.lists : b.segments;
+        const Texture& u = pair == &a.grid ? b.grid : pair == &a.lists ? b.lists : pair == &a.segments ? b.segments : b.terrain;
         EXPECT_EQ(t.width, u.width);
         EXPECT_EQ(t.height, u.height);
         EXPECT_EQ(t.channels, u.channels);

@@ -17,7 +17,7 @@ namespace city::test {
 BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
                     const std::vector<std::vector<uint32_t>>& cellLists);
 
-// 3x2 cells, 4 segments (one a shop), one empty cell, UTM-sized origin.
+// 3x2 cells, 4 segments (one a shop), one empty cell, UTM-sized origin, a 3x2-sample sloping terrain.
 BakedCity smallCity();
 
 // A fresh empty folder under the build tree, named after the running test.

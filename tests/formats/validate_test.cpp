@@ -132,8 +132,8 @@ TEST(FormatsValidate, TextureSizesFollowTheManifest) {
 
 TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
-    city.manifest.formatVersion = 2;
-    expectInvalid(city, "file v2, this program supports v1: re-bake");
+    city.manifest.formatVersion = 3;
+    expectInvalid(city, "file v3, this program supports v2: re-bake");
     city = smallCity();
     city.manifest.origin[2] = std::numeric_limits<double>::infinity();
     expectInvalid(city, "origin[2] is not finite");
@@ -153,4 +153,44 @@ TEST(FormatsValidate, WriterRefusesInvalidCity) {
                 "list entry 0 names segment 99");
     EXPECT_FALSE(std::filesystem::exists(folder));
     EXPECT_TRUE(std::filesystem::is_empty(folder.parent_path()));
+}
+
+TEST(FormatsValidate, TerrainValues) {
+    BakedCity city = smallCity();
+    city.terrain.texels[5] = floatBits(std::numeric_limits<float>::quiet_NaN());
+    expectInvalid(city, "terrain sample (2,1) height nan is not finite");
+    city = smallCity();
+    city.terrain.texels[3] = floatBits(-0.25f); // groundHeight is 0: it must stay the lowest ground
+    expectInvalid(city, "terrain sample (0,1) height -0.250000 below groundHeight 0.000000");
+    city.manifest.groundHeight = -0.25f;
+    EXPECT_NO_THROW(validateBakedCity(city, "x"));
+    city = smallCity();
+    city.manifest.terrain.cellSize = 0;
+    expectInvalid(city, "terrain.cellSize must be positive");
+    city = smallCity();
+    city.manifest.terrain.originX = std::numeric_limits<float>::infinity();
+    expectInvalid(city, "terrain.originX is not finite");
+    city = smallCity();
+    city.manifest.terrain.samplesX = 2; // the texture is 3x2
+    expectInvalid(city, "terrain texture is 3x2x1, the manifest's counts need 2x2x1");
+    city = smallCity();
+    city.terrain.texels.pop_back();
+    expectInvalid(city, "terrain texture holds 5 values");
+}
+
+TEST(FormatsTerrain, HeightIsBilinearBetweenSamplesAndClampedOutside) {
+    const BakedCity city = smallCity(); // samples at x = -1.5, 3, 7.5 and z = -2.25, 2.25
+    const TerrainSpec& t = city.manifest.terrain;
+    const auto at = [&](double x, double z) { return terrainHeightAt(t, city.terrain, x, z); };
+    EXPECT_FLOAT_EQ(at(-1.5, -2.25), 0.0f);
+    EXPECT_FLOAT_EQ(at(3, -2.25), 0.5f);
+    EXPECT_FLOAT_EQ(at(7.5, 2.25), 6.125f);
+    EXPECT_FLOAT_EQ(at(0.75, -2.25), 0.25f);           // halfway along x
+    EXPECT_FLOAT_EQ(at(-1.5, 0.0), 1.0f);              // halfway along z: (0 + 2) / 2
+    EXPECT_FLOAT_EQ(at(0.75, 0.0), (0 + 0.5f + 2 + 3.5f) / 4); // the middle of a cell
+    EXPECT_FLOAT_EQ(at(-100, -100), 0.0f);             // clamped to the nearest edge
+    EXPECT_FLOAT_EQ(at(100, 100), 6.125f);
+    EXPECT_FLOAT_EQ(at(100, -2.25), 1.25f);
+    const Texture flat{1, 1, 1, {floatBits(7.5f)}};
+    EXPECT_FLOAT_EQ(terrainHeightAt({0, 0, 1, 1, 1}, flat, 1e6, -1e6), 7.5f);
 }

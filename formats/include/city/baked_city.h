@@ -37,12 +37,21 @@ struct GridSpec {
     uint32_t cellsX = 0, cellsZ = 0;
 };
 
+// Where the terrain texture's samples lie (gpu_layout.h "terrain"): sample (i, j) is the ground height
+// at local (originX + i * cellSize, originZ + j * cellSize); bilinear between samples, clamped outside.
+struct TerrainSpec {
+    float originX = 0, originZ = 0;
+    float cellSize = 1; // metres between samples, > 0
+    uint32_t samplesX = 1, samplesZ = 1;
+};
+
 // Everything the manifest records besides the texture files themselves.
 struct Manifest {
     uint32_t formatVersion = CITY_FORMAT_VERSION;
     std::array<double, 3> origin{0, 0, 0}; // world coordinates of local (0,0,0), double precision
     GridSpec grid;
-    float groundHeight = 0; // local y of the ground plane (lowest wall bottom)
+    float groundHeight = 0; // local y of the lowest ground: the lowest wall bottom or terrain sample
+    TerrainSpec terrain;    // v2: the height field's sample placement (flat 1x1 by default)
     float tallestWall = 0;  // local y of the highest wall top
     float sceneMin[3]{0, 0, 0}, sceneMax[3]{0, 0, 0}; // local bounds of the kept walls
     uint64_t segmentCount = 0;
@@ -62,7 +71,11 @@ struct BakedCity {
     Texture grid;     // RG32UI, cellsX x cellsZ
     Texture lists;    // R32UI
     Texture segments; // RGBA32UI, CITY_SEGMENT_TEXELS per segment
+    Texture terrain{1, 1, 1, {0u}}; // R32UI, terrain.samplesX x samplesZ, float bits (default: flat at y = 0)
 };
+
+// The ground height the terrain texture defines at local (x, z): bilinear, clamped (gpu_layout.h).
+float terrainHeightAt(const TerrainSpec& spec, const Texture& terrain, double x, double z);
 
 // --- Exact packing (DESIGN hard case 10): integers stay integers, floats keep their bits. ---
 

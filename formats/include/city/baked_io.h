@@ -1,4 +1,4 @@
-// Reading and writing a baked city folder: manifest.json plus the three textures as OpenEXR and/or raw
+// Reading and writing a baked city folder: manifest.json plus the four textures as OpenEXR and/or raw
 // little-endian binary files. One reader for both formats; it validates everything before returning.
 #pragma once
 
@@ -11,8 +11,8 @@ namespace city {
 
 enum class TextureFileFormat { Exr, Binary, Both };
 
-// The three data textures of a baked folder (layouts in gpu_layout.h).
-enum class TextureKind { Grid, Lists, Segments };
+// The data textures of a baked folder (layouts in gpu_layout.h). Terrain since format v2.
+enum class TextureKind { Grid, Lists, Segments, Terrain };
 
 // File names inside a baked folder; see formats/FORMAT.md.
 inline constexpr const char* kManifestFileName = "manifest.json";

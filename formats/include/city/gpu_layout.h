@@ -20,11 +20,18 @@
  *           texel 1 = float bits of (ymin, ymax, sRepeat, tRepeat): heights in local metres and the
  *                     number of texture repeats across the wall's width and height.
  *           texel 2 = (texture layer, flags, 0, 0): layer in the facade or shop array, CITY_FLAG_*.
+ *  terrain  R32UI, samplesX x samplesZ texels (manifest "terrain"; v2). Texel (i, j) = float bits of the
+ *           ground height (local y, metres) at the local point
+ *           (terrain.originX + i * terrain.cellSize, terrain.originZ + j * terrain.cellSize).
+ *           Between samples the ground is the bilinear interpolation of the four surrounding samples;
+ *           outside the sampled rectangle it continues the nearest edge (clamp i and j). A flat scene
+ *           has a 1x1 terrain: the ground is its one sample everywhere. Every sample >= groundHeight.
  */
 #ifndef CITY_GPU_LAYOUT_H
 #define CITY_GPU_LAYOUT_H
 
-#define CITY_FORMAT_VERSION 1
+/* v1: grid, lists, segments. v2: adds the terrain texture and the manifest's "terrain" object. */
+#define CITY_FORMAT_VERSION 2
 
 #define CITY_CELL_OFFSET_BITS 24
 #define CITY_CELL_OFFSET_MASK 0xFFFFFFu
