@@ -3,6 +3,9 @@
 #include "city/baked_io.h"
 #include "city/batch_bake.h"
 #include "city/error.h"
+#include "city/input_readers.h"
+
+#include <glm/geometric.hpp>
 
 #include <gtest/gtest.h>
 
@@ -122,6 +125,143 @@ TEST(Bake, ShopFlagFollowsTheShopHeightAboveTheGround) {
     }
 }
 
+TEST(Terrain, FlatSceneGetsOneSampleAtTheGround) {
+    BakeReport report;
+    const BakedCity city = bakeScene(twoBoxes(), BakeOptions{}, report);
+    EXPECT_EQ(city.manifest.terrain.samplesX, 1u);
+    EXPECT_EQ(city.manifest.terrain.samplesZ, 1u);
+    ASSERT_EQ(city.terrain.texels.size(), 1u);
+    EXPECT_EQ(city.terrain.texels[0], floatBits(0.0f));
+    EXPECT_EQ(report.terrainMaxGap, 0.0);
+}
+
+// Boxes on a slope y = 0.08 x + 0.03 z, 8 x 6 of them, 12 m apart: the terrain follows the bases.
+InputScene slopedBoxes(double ox, double oz, double baseY) {
+    InputScene s;
+    s.sourceName = "sloped";
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 8; ++i) {
+            const double x = 12.0 * i, z = 12.0 * j, y = baseY + 0.08 * x + 0.03 * z;
+            addBox(s, ox + x, oz + z, ox + x + 8, oz + z + 8, y, y + 10 + i);
+        }
+    return s;
+}
+
+TEST(Terrain, SlopedSceneFollowsEveryBuildingsBaseWithinTheTolerance) {
+    BakeReport report;
+    BakeOptions options;
+    const BakedCity city = bakeScene(slopedBoxes(0, 0, 200), options, report);
+    const Manifest& m = city.manifest;
+    EXPECT_GT(m.terrain.samplesX * m.terrain.samplesZ, 1u);
+    EXPECT_LE(report.terrainMaxGap, options.terrain.tolerance);
+    EXPECT_FLOAT_EQ(m.groundHeight, 200.0f); // still the lowest ground
+    for (int j = 0; j < 6; ++j)
+        for (int i = 0; i < 8; ++i) {
+            const double x = 12.0 * i, z = 12.0 * j, y = 200 + 0.08 * x + 0.03 * z;
+            for (double dx : {0.0, 8.0})
+                for (double dz : {0.0, 8.0}) {
+                    const double h = terrainHeightAt(m.terrain, city.terrain, x + dx - m.origin[0], z + dz - m.origin[2]);
+                    EXPECT_LE(y - h, options.terrain.tolerance + 1e-3) << i << "," << j; // no gap under a wall
+                    EXPECT_LE(h - y, options.terrain.tolerance / options.terrain.burialWeight + 1e-3) << i << "," << j;
+                }
+        }
+    // Coarse: far fewer samples than buildings' corners, and no finer than the wall grid.
+    EXPECT_LT(m.terrain.samplesX * m.terrain.samplesZ, 48u * 4u);
+    EXPECT_GE(m.terrain.cellSize, m.grid.cellSize);
+    // Between and beyond the buildings the ground stays within the bases' range.
+    for (float h = 0; uint32_t t : city.terrain.texels) {
+        h = bitsFloat(t);
+        EXPECT_GE(h, 200.0f);
+        EXPECT_LE(h, 200.0f + 0.08f * 92 + 0.03f * 68 + 1e-3f);
+    }
+    EXPECT_NO_THROW(validateBakedCity(city, "sloped"));
+    // A tighter tolerance refines the terrain.
+    BakeReport fine;
+    options.terrain.tolerance = 0.05;
+    const BakedCity refined = bakeScene(slopedBoxes(0, 0, 200), options, fine);
+    EXPECT_LE(fine.terrainMaxGap, 0.05);
+    EXPECT_GE(refined.manifest.terrain.samplesX, m.terrain.samplesX);
+}
+
+TEST(Terrain, TheSameAtUtmCoordinates) {
+    BakeReport a, b;
+    const BakedCity near = bakeScene(slopedBoxes(0, 0, 200), BakeOptions{}, a);
+    const BakedCity far = bakeScene(slopedBoxes(444000, 5350000, 200), BakeOptions{}, b);
+    EXPECT_EQ(near.terrain.texels, far.terrain.texels);
+    EXPECT_EQ(near.manifest.terrain.samplesX, far.manifest.terrain.samplesX);
+}
+
+TEST(Terrain, ShopsAreMeasuredFromTheLocalGround) {
+    InputScene s;
+    s.sourceName = "hill";
+    addBox(s, 0, 0, 10, 10, 0, 3);     // shop storey in the valley
+    addBox(s, 0, 0, 10, 10, 3, 20);    // upper part, a building of its own standing on it
+    addBox(s, 60, 0, 70, 10, 30, 33);  // shop storey up the hill, 30 m higher
+    addBox(s, 60, 0, 70, 10, 33, 50);
+    BakeOptions options;
+    options.shopHeight = 2.5;
+    BakeReport report;
+    const BakedCity city = bakeScene(s, options, report);
+    ASSERT_EQ(city.manifest.segmentCount, 16u);
+    for (uint32_t id = 0; id < 16; ++id) {
+        const Segment seg = readSegment(city.segments, id);
+        const bool lower = seg.ymin == 0.0f || seg.ymin == 30.0f;
+        EXPECT_EQ(seg.flags & CITY_FLAG_SHOP, lower ? CITY_FLAG_SHOP : 0u) << id << " ymin " << seg.ymin;
+    }
+    EXPECT_FLOAT_EQ(city.manifest.groundHeight, 0.0f);
+}
+
+// Under each building the ground reaches its lowest wall base within 1 m (where the building meets the
+// ground, at its downhill side) and nowhere drops more than 1 m below that base (no gap under a wall).
+// Uphill, the real ground rises above the base and buries the walls' feet: that is allowed.
+TEST(Terrain, LinzTileGroundLiesUnderEveryBuildingsLowestWall) {
+    const fs::path linz = fs::path(CITY_SHARED_DIR) / "data/linz/linz_a_00_10.obj";
+    ASSERT_TRUE(fs::exists(linz)) << linz;
+    const InputScene scene = readInput(linz);
+    BakeReport report;
+    const BakedCity city = bakeScene(scene, BakeOptions{}, report);
+    const Manifest& m = city.manifest;
+    EXPECT_GT(m.terrain.samplesX * m.terrain.samplesZ, 1u); // bases range over 256-310 m
+    // Independently of the baker: each building's lowest vertical-triangle corner, and its footprint
+    // (the corners of its vertical triangles at that height).
+    std::vector<double> lowest(scene.buildingCount, 1e300);
+    auto vertical = [&](const InputFace& f) {
+        const glm::dvec3 n = glm::cross(scene.corner(f, 1) - scene.corner(f, 0), scene.corner(f, 2) - scene.corner(f, 0));
+        const double len = glm::length(n);
+        return len > 1e-9 && std::fabs(n.y) / len < 0.02;
+    };
+    for (const InputFace& f : scene.faces)
+        if (vertical(f))
+            for (uint32_t k = 0; k < f.cornerCount; ++k)
+                lowest[f.building] = std::min(lowest[f.building], scene.corner(f, k).y);
+    std::vector<double> closest(scene.buildingCount, 1e300), deepestGap(scene.buildingCount, 0);
+    double lo = 1e300, hi = -1e300;
+    for (const InputFace& f : scene.faces) {
+        if (!vertical(f))
+            continue;
+        for (uint32_t k = 0; k < f.cornerCount; ++k) {
+            const glm::dvec3& p = scene.corner(f, k);
+            if (p.y > lowest[f.building] + 1e-6)
+                continue;
+            const double ground = terrainHeightAt(m.terrain, city.terrain, p.x - m.origin[0], p.z - m.origin[2]) + m.origin[1];
+            closest[f.building] = std::min(closest[f.building], std::fabs(ground - p.y));
+            deepestGap[f.building] = std::max(deepestGap[f.building], p.y - ground);
+            lo = std::min(lo, p.y);
+            hi = std::max(hi, p.y);
+        }
+    }
+    EXPECT_GT(hi - lo, 40.0); // the tile really slopes
+    for (uint32_t b = 0; b < scene.buildingCount; ++b) {
+        if (lowest[b] > 1e299)
+            continue;
+        EXPECT_LE(closest[b], 1.0) << "building " << b << " base " << lowest[b] << "; terrain " << m.terrain.samplesX
+                                   << "x" << m.terrain.samplesZ << " every " << m.terrain.cellSize << " m";
+        EXPECT_LE(deepestGap[b], 1.0) << "building " << b << " base " << lowest[b] << "; fit error " << report.terrainMaxGap
+                                      << ", terrain " << m.terrain.samplesX << "x" << m.terrain.samplesZ << " every " << m.terrain.cellSize << " m, grid cell " << m.grid.cellSize;
+    }
+    EXPECT_NEAR(m.groundHeight + m.origin[1], lo, 1e-3);
+}
+
 TEST(Bake, SameInputAndSeedGiveIdenticalTextures) {
     BakeReport r1, r2, r3;
     BakeOptions options;
@@ -209,7 +349,7 @@ TEST(BatchBake, LinzTileBakesAndRebakesByteIdentically) {
         EXPECT_EQ(slurp(entry.path()), slurp(dir / "b" / entry.path().filename())) << entry.path();
         ++compared;
     }
-    EXPECT_GE(compared, 4u); // manifest and at least the three textures
+    EXPECT_GE(compared, 5u); // manifest and at least the four textures
 }
 
 TEST(BatchBake, MalformedInputExitsNonZeroAndLeavesNothingBehind) {

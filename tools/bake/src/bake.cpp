@@ -28,8 +28,9 @@ std::array<double, 3> chooseOrigin(const std::vector<Wall>& walls) {
     return {std::floor(minX), 0.0, std::floor(minZ)};
 }
 
+// Geometry only; flags and texture layers follow once the terrain is known (assignTextures).
 std::vector<Segment> makeSegments(const std::vector<Wall>& walls, const std::array<double, 3>& origin,
-                                  const BakeOptions& options, float& groundHeight) {
+                                  float& groundHeight) {
     double ground = std::numeric_limits<double>::infinity();
     for (const Wall& w : walls)
         ground = std::min(ground, w.ymin);
@@ -46,11 +47,25 @@ std::vector<Segment> makeSegments(const std::vector<Wall>& walls, const std::arr
         s.ymax = float(w.ymax - origin[1]);
         s.sRepeat = float(w.sRepeat);
         s.tRepeat = float(w.tRepeat);
-        const bool shop = w.ymin - ground < options.shopHeight;
-        s.flags = shop ? CITY_FLAG_SHOP : 0u;
-        s.textureLayer = pickTextureLayer(options.seed, w.building, shop);
     }
     return segments;
+}
+
+// A shop texture for a wall starting less than shopHeight above the ground under its midpoint.
+void assignTextures(std::vector<Segment>& segments, const std::vector<Wall>& walls, const std::array<double, 3>& origin,
+                    const Manifest& m, const Texture& terrain, const BakeOptions& options) {
+    const bool flat = m.terrain.samplesX == 1 && m.terrain.samplesZ == 1;
+    const double flatGround = double(bitsFloat(terrain.texels[0])) + origin[1];
+    for (size_t i = 0; i < walls.size(); ++i) {
+        const Wall& w = walls[i];
+        const double ground =
+            flat ? flatGround
+                 : double(terrainHeightAt(m.terrain, terrain, 0.5 * (w.p0.x + w.p1.x) - origin[0],
+                                          0.5 * (w.p0.y + w.p1.y) - origin[2])) + origin[1];
+        const bool shop = w.ymin - ground < options.shopHeight;
+        segments[i].flags = shop ? CITY_FLAG_SHOP : 0u;
+        segments[i].textureLayer = pickTextureLayer(options.seed, w.building, shop);
+    }
 }
 
 struct CellOverflow {
@@ -131,7 +146,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     BakedCity city;
     Manifest& m = city.manifest;
     m.origin = chooseOrigin(extracted.walls);
-    std::vector<Segment> segments = makeSegments(extracted.walls, m.origin, options, m.groundHeight);
+    std::vector<Segment> segments = makeSegments(extracted.walls, m.origin, m.groundHeight);
     report.secondsExtract = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
@@ -163,6 +178,22 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(lists.ids.size()) +
                                          " list entries, more than the format's 2^24: use a larger --cell-size");
     report.secondsRasterize = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
+    const TerrainResult terrain = buildTerrain(terrainSamples(scene, extracted.walls, m.origin, options.terrain), grid,
+                                               options.maxTextureSize, options.terrain);
+    m.terrain = terrain.spec;
+    city.terrain = terrain.texture;
+    for (uint32_t h : city.terrain.texels)
+        m.groundHeight = std::min(m.groundHeight, bitsFloat(h)); // groundHeight stays the lowest ground
+    assignTextures(segments, extracted.walls, m.origin, m, city.terrain, options);
+    report.terrainSamplesX = terrain.spec.samplesX;
+    report.terrainSamplesZ = terrain.spec.samplesZ;
+    report.terrainCellSize = terrain.spec.samplesX * terrain.spec.samplesZ > 1 ? double(terrain.spec.cellSize) : 0.0;
+    report.terrainMaxGap = terrain.maxGap;
+    report.terrainMaxBurial = terrain.maxBurial;
+    report.terrainBytes = city.terrain.bytes();
+    report.secondsTerrain = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
     m.grid = grid;

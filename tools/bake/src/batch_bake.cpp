@@ -171,9 +171,14 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
       << " non-empty; segments per cell max " << r.maxSegmentsPerCell << ", mean " << r.meanSegmentsPerNonEmptyCell
       << " (non-empty cells); " << r.listEntries << " list entries\n";
     t << "  bytes: grid " << humanBytes(r.gridBytes) << ", lists " << humanBytes(r.listBytes) << ", segments "
-      << humanBytes(r.segmentBytes) << "\n";
+      << humanBytes(r.segmentBytes) << ", terrain " << humanBytes(r.terrainBytes) << "\n";
+    t << "  terrain " << r.terrainSamplesX << " x " << r.terrainSamplesZ << " samples";
+    if (r.terrainCellSize > 0)
+        t << " every " << r.terrainCellSize << " m";
+    t << "; at building bases: worst gap under a wall " << r.terrainMaxGap << " m, worst buried foot "
+      << r.terrainMaxBurial << " m\n";
     t << std::setprecision(3) << "  seconds: read " << r.secondsRead << ", extract " << r.secondsExtract
-      << ", rasterize " << r.secondsRasterize << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
+      << ", rasterize " << r.secondsRasterize << ", terrain " << r.secondsTerrain << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
     for (const std::string& note : r.notes)
         t << "  note: " << note << "\n";
     return t.str();
@@ -194,11 +199,18 @@ std::string reportJson(const BakeReport& r) {
         {"max_segments_per_cell", r.maxSegmentsPerCell},
         {"mean_segments_per_non_empty_cell", r.meanSegmentsPerNonEmptyCell},
         {"list_entries", r.listEntries},
-        {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}}},
+        {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}, {"terrain", r.terrainBytes}}},
+        {"terrain",
+         {{"samples_x", r.terrainSamplesX},
+          {"samples_z", r.terrainSamplesZ},
+          {"cell_size", r.terrainCellSize},
+          {"max_gap", r.terrainMaxGap},
+          {"max_burial", r.terrainMaxBurial}}},
         {"seconds",
          {{"read", r.secondsRead},
           {"extract", r.secondsExtract},
           {"rasterize", r.secondsRasterize},
+          {"terrain", r.secondsTerrain},
           {"pack", r.secondsPack},
           {"write", r.secondsWrite}}},
         {"notes", r.notes},

@@ -3,6 +3,7 @@
 
 #include "city/baked_city.h"
 #include "city/input_scene.h"
+#include "city/terrain_builder.h"
 #include "city/wall_extractor.h"
 
 #include <array>
@@ -19,6 +20,7 @@ struct BakeOptions {
     uint32_t maxTextureSize = 16384; // grid side limit in cells (GL 4.5 guarantees 16384)
     double dilation = 1e-3;  // metres each cell grows by when deciding coverage (hard case 1)
     ExtractOptions extract;
+    TerrainOptions terrain;
 };
 
 struct BakeReport {
@@ -33,12 +35,17 @@ struct BakeReport {
     double meanSegmentsPerNonEmptyCell = 0;
     uint64_t nonEmptyCells = 0;
     uint64_t listEntries = 0;
-    uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0;
+    uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0, terrainBytes = 0;
+    uint32_t terrainSamplesX = 1, terrainSamplesZ = 1;
+    double terrainCellSize = 0;  // metres between terrain samples (0 for a flat 1x1 terrain)
+    double terrainMaxGap = 0;    // metres: worst terrain below a building base sample (TerrainResult::maxGap)
+    double terrainMaxBurial = 0; // metres: worst terrain above a building base sample
     std::vector<std::string> notes; // decisions the baker took, e.g. a finer grid after a cell overflowed
-    double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsPack = 0, secondsWrite = 0;
+    double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsTerrain = 0, secondsPack = 0, secondsWrite = 0;
 };
 
-// Runs extraction, texture assignment, rasterization and packing. Throws city::Error on an empty
+// Runs extraction, rasterization, the terrain fit (buildTerrain over terrainSamples; shop textures go to
+// walls starting less than shopHeight above the terrain under their midpoint), texture assignment and packing. Throws city::Error on an empty
 // scene or a count overflow (naming the cell). With an automatic cell size, a cell holding more than
 // 255 segments halves the cell size (noted in report.notes) and a grid wider than maxTextureSize
 // doubles it; with a given cell size both are errors.
