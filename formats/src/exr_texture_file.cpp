@@ -15,6 +15,7 @@
 #include <ImfTestFile.h>
 
 #include <exception>
+#include <fstream>
 
 namespace city::detail {
 
@@ -62,6 +63,31 @@ Imf::FrameBuffer frameBufferFor(Texture& texture) {
 
 [[noreturn]] void reject(const std::filesystem::path& path, const std::string& what) {
     throw Error(ExitCode::Input, path.string() + ": " + what);
+}
+
+// OpenEXR 3.1.5 allocates (and zero-fills) whatever size a header attribute declares before finding
+// the file too short: a 200-byte file can make it allocate gigabytes (found by fuzz/fuzz_baked). So
+// walk the single-part header first (name, type, int32 size, value; an empty name ends it) and
+// refuse any attribute that claims more bytes than the file has.
+void checkAttributeSizes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(0, std::ios::end);
+    const std::streamoff fileSize = in.tellg();
+    in.seekg(8); // magic and version, checked by isOpenExrFile
+    for (int attribute = 0; attribute < 4096; ++attribute) {
+        std::string name, type;
+        if (!std::getline(in, name, '\0') || name.empty() || !std::getline(in, type, '\0'))
+            return; // the end of the header, or a short file OpenEXR reports itself
+        unsigned char size[4];
+        if (!in.read(reinterpret_cast<char*>(size), 4))
+            return;
+        const int64_t bytes = int64_t(int32_t(uint32_t(size[0]) | uint32_t(size[1]) << 8 | uint32_t(size[2]) << 16 |
+                                              uint32_t(size[3]) << 24));
+        if (bytes < 0 || bytes > fileSize - std::streamoff(in.tellg()))
+            reject(path, "header attribute '" + name.substr(0, 64) + "' claims " + std::to_string(bytes) +
+                             " bytes, more than the file holds (truncated or corrupt)");
+        in.seekg(bytes, std::ios::cur);
+    }
 }
 
 const char* compressionName(Imf::Compression c) {
@@ -174,6 +200,7 @@ Texture readExrTexture(const std::filesystem::path& path, const TextureFileInfo&
         if (tiled || deep || multiPart)
             reject(path, std::string("is a ") + (multiPart ? "multi-part" : deep ? "deep" : "tiled") +
                              " OpenEXR file; only flat single-part scanline files are read");
+        checkAttributeSizes(path);
         Imf::Header::setMaxImageSize(int(kMaxTextureSide), int(kMaxTextureSide));
         Imf::Header::setMaxTileSize(int(kMaxTextureSide), int(kMaxTextureSide));
 
