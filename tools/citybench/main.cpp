@@ -67,17 +67,19 @@ int main(int argc, char** argv) {
         ("fly-frames", "frames of the fly-over", cxxopts::value<int>()->default_value("8"))
         ("scene-seconds", "time budget per scene for walk + fly-over; frames are reduced to fit (0 = none)",
          cxxopts::value<double>()->default_value("0"))
-        ("sweeps", "sweeps to run: cell,resolution,pitch,budget or none",
-         cxxopts::value<std::string>()->default_value("cell,resolution,pitch,budget"))
-        ("sweep-scenes", "scene names that get the cell, resolution and budget sweeps (default: all)",
+        ("sweeps", "sweeps to run: cell,resolution,pitch,budget,flags or none (pitch compares both projections)",
+         cxxopts::value<std::string>()->default_value("cell,resolution,pitch,budget,flags"))
+        ("sweep-scenes", "scene names that get the cell, resolution, budget and flags sweeps (default: all)",
          cxxopts::value<std::string>())
         ("sweep-frames", "walk poses per sweep value", cxxopts::value<int>()->default_value("3"))
         ("cell-sizes", "cell sizes of the cell sweep, metres", cxxopts::value<std::string>()->default_value("1,2,4,8,16"))
         ("pitches", "pitches of the pitch sweep, degrees",
          cxxopts::value<std::string>()->default_value("-60,-45,-30,-15,0,15,30,45,60"))
         ("resolutions", "sizes of the resolution sweep",
-         cxxopts::value<std::string>()->default_value("320x180,640x360,960x540,1280x720"))
+         cxxopts::value<std::string>()->default_value("320x180,640x360,960x540,1280x720,1280x180,320x720"))
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
+        ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
+        ("no-counters", "no second, counting render per frame (no cells visited / segment tests)")
         ("no-plots", "write the gnuplot scripts but do not run gnuplot")
         ("no-images", "no comparison PNGs")
         ("h,help", "show this help");
@@ -121,7 +123,7 @@ int main(int argc, char** argv) {
         o.sceneSeconds = args["scene-seconds"].as<double>();
         o.sweeps = splitList(args["sweeps"].as<std::string>());
         for (const std::string& s : o.sweeps)
-            if (s != "cell" && s != "resolution" && s != "pitch" && s != "budget" && s != "none")
+            if (s != "cell" && s != "resolution" && s != "pitch" && s != "budget" && s != "flags" && s != "none")
                 throw city::Error(city::ExitCode::Usage, "--sweeps: unknown sweep '" + s + "'");
         if (args.count("sweep-scenes"))
             o.sweepScenes = splitList(args["sweep-scenes"].as<std::string>());
@@ -140,6 +142,8 @@ int main(int argc, char** argv) {
         o.budgets.clear();
         for (const std::string& s : splitList(args["budgets"].as<std::string>()))
             o.budgets.push_back(int(number(s, "budgets")));
+        o.thesisProjection = args.count("thesis") > 0;
+        o.counters = !args.count("no-counters");
         o.plots = !args.count("no-plots");
         o.images = !args.count("no-images");
         const city::BenchResult result = city::runCityBench(o, std::cerr);

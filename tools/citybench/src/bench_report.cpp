@@ -65,6 +65,27 @@ const Field kInteriorModelled = [](const BenchFrame& f) { return 100.0 * f.inter
 const Field kMismatchOriginal = [](const BenchFrame& f) { return 100.0 * f.mismatchOriginal; };
 const Field kInteriorOriginal = [](const BenchFrame& f) { return 100.0 * f.interiorOriginal; };
 const Field kPasses = [](const BenchFrame& f) { return double(f.passes); };
+const Field kCells = [](const BenchFrame& f) { return f.cellsPerRay(); };
+const Field kTests = [](const BenchFrame& f) { return f.testsPerRay(); };
+const Field kSpans = [](const BenchFrame& f) { return f.spansPerRay(); };
+const Field kChanged = [](const BenchFrame& f) { return 100.0 * f.changedFromBaseline; };
+
+bool haveCounters(const std::vector<BenchFrame>& frames) {
+    return !frames.empty() && std::all_of(frames.begin(), frames.end(), [](const BenchFrame& f) { return f.counters; });
+}
+
+// "12.3" or "–" when the frames carry no counters.
+std::string counterCell(const std::vector<BenchFrame>& frames, const Field& field) {
+    return haveCounters(frames) ? formatNumber(range([&] {
+                                                   std::vector<double> v;
+                                                   for (const BenchFrame& f : frames)
+                                                       v.push_back(field(f));
+                                                   return v;
+                                               }())
+                                                   .median,
+                                               1)
+                                : std::string("–");
+}
 
 std::string med(const Range& r, int d) { return formatNumber(r.median, d); }
 std::string mmm(const Range& r, int d) {
@@ -113,7 +134,12 @@ void framesCsv(std::ostringstream& c, const std::string& scene, const std::strin
           << f.referenceGpuMs << ',' << f.referenceWallMs << ',' << f.ratioGpu() << ',' << f.ratioWall() << ','
           << f.columnFragmentsPerPixel << ',' << f.referenceFragmentsPerPixel << ',' << f.passes << ',' << f.maxColumnSpans
           << ',' << f.mismatchModelled << ',' << f.interiorModelled << ',' << f.seeThroughModelled << ','
-          << f.mismatchOriginal << ',' << f.interiorOriginal << ",,\n";
+          << f.mismatchOriginal << ',' << f.interiorOriginal << ',';
+        if (f.counters)
+            c << f.cellsPerRay() << ',' << f.testsPerRay() << ',' << f.spansPerRay() << ',' << f.rays;
+        else
+            c << ",,,";
+        c << ',' << (f.changedFromBaseline >= 0 ? std::to_string(f.changedFromBaseline) : std::string()) << '\n';
     }
 }
 
@@ -121,13 +147,13 @@ const char* kFrameCsvHeader =
     "scene,path,frame,width,height,x,y,z,yaw,pitch,column_gpu_ms,column_wall_ms,reference_gpu_ms,reference_wall_ms,"
     "ratio_gpu,ratio_wall,column_fragments_per_pixel,reference_fragments_per_pixel,column_passes,column_max_spans,"
     "mismatch_modelled,interior_modelled,see_through_modelled,mismatch_original,interior_original,"
-    "cells_visited_per_column,segment_tests_per_column\n";
+    "cells_visited_per_column,segment_tests_per_column,spans_per_column,rays,changed_from_baseline\n";
 
 // The headline table over one path of every scene.
 void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
     md << "| scene | frames | column ms | reference ms | column / reference | column faster | column GPU ms | reference GPU ms "
-          "| fragments/pixel column | fragments/pixel reference | mismatch vs modelled % | vs original % | passes |\n"
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "| fragments/pixel column | fragments/pixel reference | mismatch vs modelled % | vs original % | passes | cells/ray | "
+          "segment tests/ray |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const BenchSceneData& s : data.scenes) {
         const std::vector<BenchFrame>& frames = walk ? s.walk : s.fly;
         if (frames.empty())
@@ -141,7 +167,8 @@ void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
            << frames.size() << " | " << med(over(frames, kColumnGpu), 1) << " | " << med(over(frames, kReferenceGpu), 1) << " | "
            << (cf.min == cf.max ? formatNumber(cf.min, 4) : formatNumber(cf.min, 4) + "–" + formatNumber(cf.max, 4)) << " | "
            << mmm(over(frames, kReferenceFpp), 2) << " | " << mmm(over(frames, kMismatchModelled), 2) << " | "
-           << mmm(over(frames, kMismatchOriginal), 2) << " | " << formatNumber(over(frames, kPasses).max, 0) << " |\n";
+           << mmm(over(frames, kMismatchOriginal), 2) << " | " << formatNumber(over(frames, kPasses).max, 0) << " | "
+           << counterCell(frames, kCells) << " | " << counterCell(frames, kTests) << " |\n";
     }
 }
 
@@ -193,8 +220,9 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
           "`ReferenceRenderer`): the algorithm's error, mostly 1-pixel boundary differences. **vs original** compares "
           "against the original-mesh rasterization: modelling error (sloped roofs, dropped faces) included. Fragments "
           "per pixel are exact (RenderTarget's counter attachment).\n\n";
-    md << "Cells visited and segment tests per column: the column renderer exposes no GPU counters yet; the CSV columns "
-          "`cells_visited_per_column`, `segment_tests_per_column` stay empty until it does.\n\n";
+    md << "Cells visited and segment tests per ray come from the shader's own counters (ColumnRendererOptions::gpuCounters) "
+          "in a second, untimed render of each frame; a ray is a screen column (thesis projection) or a screen line through "
+          "the vertical vanishing point (exact projection). `–`: counters unavailable.\n\n";
 
     // Scenes and bake.
     md << "## Scenes and bake\n\n"
@@ -255,50 +283,52 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
 
     // Pitch sweep.
     const std::vector<std::string> pitchScenes = scenesOf(data, "pitch");
+    auto pitchRow = [&](const std::string& scene, double pitch, const std::string& variant) -> const BenchSweepRow* {
+        for (const BenchSweepRow* r : rowsOf(data, "pitch", scene))
+            if (r->x == pitch && r->variant == variant && r->frames.size() >= 2)
+                return r;
+        return nullptr;
+    };
     if (!pitchScenes.empty()) {
-        md << "\n## Pitch sweep (" << size << ")\n\nTwo poses per pitch: the walk's middle pose (eye 1.7 m) and the first "
-              "fly-over pose. Mismatch against the modelled scene, % of pixels, `street / fly`; then column ms / reference ms "
-              "(medians of the two).\n\n| pitch |";
-        for (const std::string& n : pitchScenes)
-            md << ' ' << n << " mismatch | " << n << " ms |";
-        md << "\n|---|";
-        for (size_t k = 0; k < pitchScenes.size(); ++k)
-            md << "---|---|";
-        md << "\n";
-        std::vector<double> pitches;
-        for (const BenchSweepRow* r : rowsOf(data, "pitch"))
-            if (std::find(pitches.begin(), pitches.end(), r->x) == pitches.end())
-                pitches.push_back(r->x);
-        double worst = 0, worstPitch = 0;
-        std::string worstScene;
-        for (double p : pitches) {
-            md << "| " << formatNumber(p, 0) << " |";
-            for (const std::string& n : pitchScenes) {
-                const BenchSweepRow* row = nullptr;
-                for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
-                    if (r->x == p)
-                        row = r;
-                if (!row || row->frames.size() < 2) {
-                    md << " | |";
-                    continue;
-                }
-                for (const BenchFrame& f : row->frames)
-                    if (f.mismatchModelled > worst) {
-                        worst = f.mismatchModelled;
-                        worstPitch = p;
-                        worstScene = n;
-                    }
-                md << ' ' << formatNumber(100 * row->frames[0].mismatchModelled, 2) << " / "
-                   << formatNumber(100 * row->frames[1].mismatchModelled, 2) << " | "
-                   << med(over(row->frames, kColumnWall), 1) << " / " << med(over(row->frames, kReferenceWall), 1) << " |";
+        md << "\n## Pitch sweep (" << size << "): exact projection against the thesis' projection\n\nTwo poses per pitch: the "
+              "walk's middle pose (eye 1.7 m) and the first fly-over pose. Mismatch against the modelled scene in % of pixels, "
+              "`street / fly`; ms are medians of the two poses.\n\n| scene | pitch | exact: mismatch % | thesis: mismatch % | "
+              "exact ms | thesis ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|\n";
+        double worst[2] = {0, 0}, worstPitch[2] = {0, 0};
+        std::string worstScene[2];
+        for (const std::string& n : pitchScenes) {
+            std::vector<double> pitches;
+            for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
+                if (std::find(pitches.begin(), pitches.end(), r->x) == pitches.end())
+                    pitches.push_back(r->x);
+            for (double p : pitches) {
+                const BenchSweepRow* e = pitchRow(n, p, "exact");
+                const BenchSweepRow* t = pitchRow(n, p, "thesis");
+                auto mismatch = [&](const BenchSweepRow* r, int k) {
+                    if (!r)
+                        return std::string("–");
+                    for (const BenchFrame& f : r->frames)
+                        if (f.mismatchModelled > worst[k]) {
+                            worst[k] = f.mismatchModelled;
+                            worstPitch[k] = p;
+                            worstScene[k] = n;
+                        }
+                    return formatNumber(100 * r->frames[0].mismatchModelled, 2) + " / " +
+                           formatNumber(100 * r->frames[1].mismatchModelled, 2);
+                };
+                md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << mismatch(t, 1) << " | "
+                   << (e ? med(over(e->frames, kColumnWall), 1) : "–") << " | " << (t ? med(over(t->frames, kColumnWall), 1) : "–")
+                   << " | " << (e ? med(over(e->frames, kReferenceWall), 1) : "–") << " | "
+                   << (e ? counterCell(e->frames, kCells) : "–") << " |\n";
             }
-            md << "\n";
         }
-        md << "\nReading: the largest mismatch against the modelled scene was " << formatNumber(100 * worst, 2) << "% ("
-           << worstScene << ", pitch " << formatNumber(worstPitch, 0)
-           << "°); the issue's target is at most 0.5% at any pitch within ±60°. The thesis' projection (hit points through "
-              "the full view-projection matrix) is exact only at pitch 0: away from it vertical edges lean in the true "
-              "perspective but stay screen columns here, so the error grows with |pitch| and with the wall edges in view.\n";
+        md << "\nReading: the largest mismatch against the modelled scene was " << formatNumber(100 * worst[0], 2)
+           << "% with the exact projection (" << worstScene[0] << ", pitch " << formatNumber(worstPitch[0], 0) << "°) and "
+           << formatNumber(100 * worst[1], 2) << "% with the thesis' projection (" << worstScene[1] << ", pitch "
+           << formatNumber(worstPitch[1], 0) << "°); the issue's target is at most 0.5% at any pitch within ±60°. The thesis "
+              "projects hit points with the full view-projection matrix but keeps them in screen columns, exact only at pitch "
+              "0: with pitch, vertical edges lean in true perspective, so its error grows with |pitch| and with the wall "
+              "edges in view. The exact projection casts one ray per screen line through the vertical vanishing point.\n";
     }
 
     // Resolution sweep.
@@ -306,46 +336,70 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     if (!resolutionScenes.empty()) {
         md << "\n## Resolution sweep\n\n"
            << options.sweepFrames << " walk poses per row.\n\n| scene | size | column ms | reference ms | column / reference | "
-              "column µs per screen column | mismatch vs modelled % | vs original % |\n|---|---|---|---|---|---|---|---|\n";
+              "column µs per screen column | column ns per pixel | mismatch vs modelled % | vs original % |\n"
+              "|---|---|---|---|---|---|---|---|---|\n";
         for (const std::string& n : resolutionScenes)
             for (const BenchSweepRow* r : rowsOf(data, "resolution", n)) {
                 const Range c = over(r->frames, kColumnWall);
                 md << "| " << n << " | " << r->value << " | " << med(c, 1) << " | " << med(over(r->frames, kReferenceWall), 1)
                    << " | " << med(over(r->frames, kRatioWall), 2) << " | " << formatNumber(1000.0 * c.median / r->x, 1)
+                   << " | " << formatNumber(1e6 * c.median / (r->x * double(r->frames.empty() ? 1 : r->frames[0].height)), 0)
                    << " | " << med(over(r->frames, kMismatchModelled), 2) << " | " << med(over(r->frames, kMismatchOriginal), 2)
                    << " |\n";
             }
         md << "\nReading: the column renderer runs one geometry-shader invocation per screen column, so its time grows with "
               "the width (and with the rows each span covers), while the reference's grows with its triangles and its "
               "overdrawn pixels. A roughly constant µs per column means the per-column walk and line emission dominate, "
-              "not the fragments.\n";
+              "not the fragments; sizes of equal width and different heights (1280x180 against 1280x720, 320x720 "
+              "against 320x180) separate the two.\n";
     }
 
     // Budget sweep.
     const std::vector<std::string> budgetScenes = scenesOf(data, "budget");
     if (!budgetScenes.empty()) {
         md << "\n## Geometry-shader budget (spans per invocation and pass)\n\n| scene | K | passes (max) | column ms | "
-              "column / reference | mismatch vs modelled % |\n|---|---|---|---|---|---|\n";
+              "column / reference | spans/ray | mismatch vs modelled % |\n|---|---|---|---|---|---|---|\n";
         for (const std::string& n : budgetScenes)
             for (const BenchSweepRow* r : rowsOf(data, "budget", n))
                 md << "| " << n << " | " << r->value << " | " << formatNumber(over(r->frames, kPasses).max, 0) << " | "
                    << med(over(r->frames, kColumnWall), 1) << " | " << med(over(r->frames, kRatioWall), 2) << " | "
-                   << med(over(r->frames, kMismatchModelled), 2) << " |\n";
+                   << counterCell(r->frames, kSpans) << " | " << med(over(r->frames, kMismatchModelled), 2) << " |\n";
         md << "\nReading: a smaller K forces further passes, each of which walks every column's grid again from the start; "
               "the image must not change (mismatch constant across K). The cost of a pass is the difference between rows.\n";
+    }
+
+    // Optimisation flags.
+    const std::vector<std::string> flagScenes = scenesOf(data, "flags");
+    if (!flagScenes.empty()) {
+        md << "\n## The thesis' future work (chapter 6), switched off one at a time\n\n| scene | variant | column ms | column / "
+              "reference | cells/ray | segment tests/ray | spans/ray | pixels changed vs all on % | mismatch vs modelled % "
+              "|\n|---|---|---|---|---|---|---|---|---|\n";
+        for (const std::string& n : flagScenes)
+            for (const BenchSweepRow* r : rowsOf(data, "flags", n))
+                md << "| " << n << " | " << r->value << " | " << med(over(r->frames, kColumnWall), 1) << " | "
+                   << med(over(r->frames, kRatioWall), 2) << " | " << counterCell(r->frames, kCells) << " | "
+                   << counterCell(r->frames, kTests) << " | " << counterCell(r->frames, kSpans) << " | "
+                   << formatNumber(over(r->frames, kChanged).max, 4) << " | " << med(over(r->frames, kMismatchModelled), 2)
+                   << " |\n";
+        md << "\nReading: per-cell maximum height skips cells (and segments) that cannot rise above the rows already "
+              "filled; early exit stops a ray once it is above the tallest wall for good; empty-space skipping jumps over "
+              "runs of empty cells using a distance field. Each must leave the image unchanged (pixels changed 0), and saves "
+              "the cells and tests shown; the ms column shows what that work costs on this GL.\n";
     }
 
     // Cell-size sweep.
     const std::vector<std::string> cellScenes = scenesOf(data, "cell");
     if (!cellScenes.empty()) {
         md << "\n## Cell size\n\n| scene | cell m | cells | max/cell | mean/non-empty cell | bytes | bake s | column ms | column / "
-              "reference | mismatch vs modelled % | vs original % |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+              "reference | cells/ray | segment tests/ray | mismatch vs modelled % | vs original % |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
         for (const std::string& n : cellScenes)
             for (const BenchSweepRow* r : rowsOf(data, "cell", n))
                 md << "| " << n << " | " << r->value << " | " << r->cells << " | " << r->maxSegmentsPerCell << " | "
                    << formatNumber(r->meanSegmentsPerCell, 1) << " | " << bytesText(r->bakeBytes) << " | "
                    << formatNumber(r->bakeSeconds, 2) << " | " << med(over(r->frames, kColumnWall), 1) << " | "
-                   << med(over(r->frames, kRatioWall), 2) << " | " << med(over(r->frames, kMismatchModelled), 2) << " | "
+                   << med(over(r->frames, kRatioWall), 2) << " | " << counterCell(r->frames, kCells) << " | "
+                   << counterCell(r->frames, kTests) << " | " << med(over(r->frames, kMismatchModelled), 2) << " | "
                    << med(over(r->frames, kMismatchOriginal), 2) << " |\n";
         md << "\nReading: small cells mean many cell steps per ray (and a big grid texture), large cells many segment tests "
               "per cell; the column time has its minimum in between. The image should not depend on the cell size (the "
@@ -354,23 +408,76 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
 
     // Where the time goes.
     md << "\n## Where the time goes\n\n";
+    {
+        bool any = false;
+        std::ostringstream t;
+        t << "| scene | path | column ms | rays | cells/ray | segment tests/ray | hits/ray | spans/ray | ns per cell visited "
+             "| reference ms | reference fragments/pixel |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+        for (const BenchSceneData& sc : data.scenes)
+            for (int path = 0; path < 2; ++path) {
+                const std::vector<BenchFrame>& frames = path == 0 ? sc.walk : sc.fly;
+                if (!haveCounters(frames))
+                    continue;
+                any = true;
+                std::vector<double> nsPerCell, hits, rays;
+                for (const BenchFrame& f : frames) {
+                    nsPerCell.push_back(f.cellsVisited ? 1e6 * f.columnWallMs / double(f.cellsVisited) : 0.0);
+                    hits.push_back(f.rays ? double(f.hitsAccepted) / double(f.rays) : 0.0);
+                    rays.push_back(double(f.rays));
+                }
+                t << "| " << sc.name << " | " << (path == 0 ? "walk" : "fly") << " | " << med(over(frames, kColumnWall), 1) << " | "
+                  << formatNumber(range(rays).median, 0) << " | " << counterCell(frames, kCells) << " | "
+                  << counterCell(frames, kTests) << " | " << formatNumber(range(hits).median, 1) << " | "
+                  << counterCell(frames, kSpans) << " | " << formatNumber(range(nsPerCell).median, 0) << " | "
+                  << med(over(frames, kReferenceWall), 1) << " | " << med(over(frames, kReferenceFpp), 2) << " |\n";
+            }
+        if (any)
+            md << t.str() << "\nMedians over the path's frames (`ms_vs_cells.png` plots every frame). ns per cell visited = "
+                             "column wall ms / cells visited in the frame: the whole frame's cost spread over the grid walk.\n\n";
+    }
     for (const std::string& n : resolutionScenes) {
         const auto rows = rowsOf(data, "resolution", n);
-        if (rows.size() < 2)
+        if (rows.size() < 3)
             continue;
-        // Least squares fit ms = a + b * width over the sweep.
-        double sx = 0, sy = 0, sxx = 0, sxy = 0;
+        // Least squares: ms = a + b * columns + c * pixels (separates per-column from per-pixel cost when the
+        // sweep has sizes of equal width and different heights).
+        double m[3][4] = {};
         for (const BenchSweepRow* r : rows) {
-            const double x = r->x, y = over(r->frames, kColumnWall).median;
-            sx += x;
-            sy += y;
-            sxx += x * x;
-            sxy += x * y;
+            if (r->frames.empty())
+                continue;
+            const double x[3] = {1.0, double(r->frames[0].width), double(r->frames[0].width) * double(r->frames[0].height) * 1e-3};
+            const double y = over(r->frames, kColumnWall).median;
+            for (int i = 0; i < 3; ++i) {
+                for (int j = 0; j < 3; ++j)
+                    m[i][j] += x[i] * x[j];
+                m[i][3] += x[i] * y;
+            }
         }
-        const double count = double(rows.size());
-        const double b = (count * sxy - sx * sy) / std::max(1e-12, count * sxx - sx * sx), a = (sy - b * sx) / count;
-        md << "- " << n << ": column ms ≈ " << formatNumber(a, 1) << " + " << formatNumber(1000.0 * b, 1)
-           << " µs × width (fit over the resolution sweep).\n";
+        bool solved = true;
+        for (int i = 0; i < 3 && solved; ++i) {
+            int pivot = i;
+            for (int k = i + 1; k < 3; ++k)
+                if (std::abs(m[k][i]) > std::abs(m[pivot][i]))
+                    pivot = k;
+            std::swap(m[i], m[pivot]);
+            if (std::abs(m[i][i]) < 1e-9) {
+                solved = false;
+                break;
+            }
+            for (int k = 0; k < 3; ++k)
+                if (k != i) {
+                    const double f = m[k][i] / m[i][i];
+                    for (int j = i; j < 4; ++j)
+                        m[k][j] -= f * m[i][j];
+                }
+        }
+        if (!solved)
+            continue;
+        const double a0 = m[0][3] / m[0][0], b = m[1][3] / m[1][1], c = m[2][3] / m[2][2];
+        md << "- " << n << ": column ms ≈ " << formatNumber(a0, 1) << " + " << formatNumber(1000.0 * b, 1)
+           << " µs × columns + " << formatNumber(c, 3) << " ms per 1000 pixels (least squares over the resolution sweep; "
+           << "at 1280x720: " << formatNumber(1.28 * b * 1000, 0) << " ms for the columns, " << formatNumber(c * 921.6, 0)
+           << " ms for the pixels).\n";
     }
     md << "- The geometry shader runs one invocation per screen column: on llvmpipe (" << data.glRenderer
        << ") geometry shaders execute on the CPU threads without the SIMD width the fragment stage gets, and every emitted "
@@ -381,8 +488,9 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
 
     md << "\n## Files\n\n`frames.csv` (every frame of every path), `sweeps.csv` (every sweep frame), `scenes.csv`, plots "
           "`walk_ms.png`, `error_vs_ms.png`, `ms_vs_pitch.png`, `mismatch_vs_pitch.png`, `ms_vs_resolution.png`, "
-          "`cells_vs_cellsize.png`, and `<scene>_vs_modelled.png` / `<scene>_vs_original.png` (column | reference | "
-          "differences: red interior, grey 1-pixel edges, magenta see-through) for the walk's middle frame.\n";
+          "`cells_vs_cellsize.png`, `ms_vs_cells.png`, and `<scene>_vs_modelled.png` / `<scene>_vs_original.png` (column | reference | "
+          "differences: red interior, grey 1-pixel edges, magenta see-through) for the walk's middle frame, "
+          "`<scene>_fly_vs_*.png` for the first fly-over frame.\n";
 
     // Plots.
     std::vector<std::string> plots;
@@ -430,18 +538,30 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         }
     }
     if (!cellScenes.empty()) {
+        bool counters = true;
+        for (const BenchSweepRow* r : rowsOf(data, "cell"))
+            counters = counters && haveCounters(r->frames);
         std::ostringstream dat, gp;
-        gp << kPlotHeader << "set output 'cells_vs_cellsize.png'\nset multiplot layout 1,2 title 'Cell size (cells visited per "
-              "column: no GPU counters yet; grid size and time instead)'\nset logscale x 2\nset xlabel 'cell size, m'\n"
-              "set key bottom left\nset ylabel 'cells in the grid'\nset logscale y\nplot ";
+        gp << kPlotHeader << "set output 'cells_vs_cellsize.png'\nset multiplot layout 1,2 title 'Cell size sweep"
+           << (counters ? "" : " (no GPU counters: grid cells instead of cells visited)") << "'\nset logscale x 2\n"
+           << "set xlabel 'cell size, m'\nset key top right\nset logscale y\n"
+           << (counters ? "set ylabel 'per ray (solid: cells visited, dashed: segment tests)'\nplot "
+                        : "set ylabel 'cells in the grid'\nplot ");
         int index = 0;
         for (const std::string& n : cellScenes) {
-            dat << "# " << n << "\n";
+            dat << "# " << n << ": cell grid_cells column_ms reference_ms cells_per_ray tests_per_ray\n";
             for (const BenchSweepRow* r : rowsOf(data, "cell", n))
                 dat << r->x << ' ' << r->cells << ' ' << over(r->frames, kColumnWall).median << ' '
-                    << over(r->frames, kReferenceWall).median << ' ' << r->meanSegmentsPerCell << '\n';
+                    << over(r->frames, kReferenceWall).median << ' ' << std::max(1e-3, over(r->frames, kCells).median) << ' '
+                    << std::max(1e-3, over(r->frames, kTests).median) << '\n';
             dat << "\n\n";
-            gp << (index ? ", " : "") << "'cells.dat' index " << index << " using 1:2 with linespoints lw 2 title '" << n << "'";
+            if (counters)
+                gp << (index ? ", " : "") << "'cells.dat' index " << index << " using 1:5 with linespoints lw 2 lc " << index + 1
+                   << " title '" << n << "', '' index " << index << " using 1:6 with linespoints dt 2 lc " << index + 1
+                   << " notitle";
+            else
+                gp << (index ? ", " : "") << "'cells.dat' index " << index << " using 1:2 with linespoints lw 2 title '" << n
+                   << "'";
             ++index;
         }
         gp << "\nunset logscale y\nset ylabel 'column wall ms (dashed: reference)'\nplot ";
@@ -455,24 +575,39 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     }
     if (!pitchScenes.empty()) {
         std::ostringstream dat, ms, mm;
-        ms << kPlotHeader << "set output 'ms_vs_pitch.png'\nset title 'Wall ms against pitch, street pose (solid: column, "
-              "dashed: reference)'\nset xlabel 'pitch, degrees'\nset ylabel 'ms'\nset logscale y\nplot ";
-        mm << kPlotHeader << "set output 'mismatch_vs_pitch.png'\nset title 'Column renderer vs modelled scene (solid: street "
-              "pose, dashed: fly-over pose)'\nset xlabel 'pitch, degrees'\nset ylabel '% of pixels differing'\n"
-              "set arrow from -60,0.5 to 60,0.5 nohead dt 3 lc rgb 'red'\nplot ";
+        ms << kPlotHeader << "set output 'ms_vs_pitch.png'\nset title 'Wall ms against pitch, median of the street and fly-over "
+              "poses (solid: column exact, dotted: column thesis, dashed: reference)'\nset xlabel 'pitch, degrees'\n"
+              "set ylabel 'ms'\nset logscale y\nplot ";
+        mm << kPlotHeader << "set output 'mismatch_vs_pitch.png'\nset title 'Column renderer vs modelled scene, worse of the "
+              "street and fly-over poses (solid: exact, dashed: thesis)'\nset xlabel 'pitch, degrees'\n"
+              "set ylabel '% of pixels differing'\nset logscale y\nset yrange [0.001:*]\n"
+              "set arrow from -60,0.5 to 60,0.5 nohead dt 3 lw 2 lc rgb 'red'\n"
+              "set label 'target 0.5%' at -58,0.6 tc rgb 'red'\nplot ";
         int index = 0;
         for (const std::string& n : pitchScenes) {
-            dat << "# " << n << "\n";
+            dat << "# " << n << ": pitch exact_ms thesis_ms reference_ms exact_mismatch% thesis_mismatch%\n";
+            std::vector<double> pitches;
             for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
-                if (r->frames.size() >= 2)
-                    dat << r->x << ' ' << r->frames[0].columnWallMs << ' ' << r->frames[0].referenceWallMs << ' '
-                        << 100 * r->frames[0].mismatchModelled << ' ' << 100 * r->frames[1].mismatchModelled << ' '
-                        << r->frames[1].columnWallMs << ' ' << r->frames[1].referenceWallMs << '\n';
+                if (std::find(pitches.begin(), pitches.end(), r->x) == pitches.end())
+                    pitches.push_back(r->x);
+            for (double p : pitches) {
+                const BenchSweepRow* e = pitchRow(n, p, "exact");
+                const BenchSweepRow* t = pitchRow(n, p, "thesis");
+                auto worstOf = [](const BenchSweepRow* r) {
+                    return r ? std::max(0.001, 100 * std::max(r->frames[0].mismatchModelled, r->frames[1].mismatchModelled))
+                             : 0.0;
+                };
+                dat << p << ' ' << (e ? over(e->frames, kColumnWall).median : 0.0) << ' '
+                    << (t ? over(t->frames, kColumnWall).median : 0.0) << ' '
+                    << (e ? over(e->frames, kReferenceWall).median : t ? over(t->frames, kReferenceWall).median : 0.0) << ' '
+                    << worstOf(e) << ' ' << worstOf(t) << '\n';
+            }
             dat << "\n\n";
             ms << (index ? ", " : "") << "'pitch.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
-               << " title '" << n << "', '' index " << index << " using 1:3 with linespoints dt 2 lc " << index + 1 << " notitle";
-            mm << (index ? ", " : "") << "'pitch.dat' index " << index << " using 1:4 with linespoints lw 2 lc " << index + 1
-               << " title '" << n << "', '' index " << index << " using 1:5 with linespoints dt 2 lc " << index + 1 << " notitle";
+               << " title '" << n << "', '' index " << index << " using 1:3 with linespoints dt 3 lc " << index + 1
+               << " notitle, '' index " << index << " using 1:4 with lines dt 2 lc " << index + 1 << " notitle";
+            mm << (index ? ", " : "") << "'pitch.dat' index " << index << " using 1:5 with linespoints lw 2 lc " << index + 1
+               << " title '" << n << "', '' index " << index << " using 1:6 with linespoints dt 2 lc " << index + 1 << " notitle";
             ++index;
         }
         ms << "\n";
@@ -483,18 +618,48 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         plots.push_back("ms_vs_pitch.gp");
         plots.push_back("mismatch_vs_pitch.gp");
     }
+    {
+        std::ostringstream dat, gp;
+        gp << kPlotHeader << "set output 'ms_vs_cells.png'\nset title 'Column renderer: wall ms against cells visited per frame "
+              "(every walk and fly-over frame)'\nset xlabel 'cells visited in the frame, millions'\nset ylabel 'ms'\n"
+              "set logscale xy\nplot ";
+        int index = 0;
+        for (const BenchSceneData& sc : data.scenes) {
+            if (!haveCounters(sc.walk) && !haveCounters(sc.fly))
+                continue;
+            dat << "# " << sc.name << "\n";
+            for (const std::vector<BenchFrame>* frames : {&sc.walk, &sc.fly})
+                for (const BenchFrame& f : *frames)
+                    if (f.counters && f.cellsVisited > 0)
+                        dat << double(f.cellsVisited) * 1e-6 << ' ' << f.columnWallMs << '\n';
+            dat << "\n\n";
+            gp << (index ? ", " : "") << "'cells_ms.dat' index " << index << " using 1:2 with points pt 7 ps 1.2 title '" << sc.name
+               << "'";
+            ++index;
+        }
+        if (index) {
+            gp << "\n";
+            writeFile(out / "cells_ms.dat", dat.str());
+            writeFile(out / "ms_vs_cells.gp", gp.str());
+            plots.push_back("ms_vs_cells.gp");
+        }
+    }
     if (!resolutionScenes.empty()) {
         std::ostringstream dat, gp;
-        gp << kPlotHeader << "set output 'ms_vs_resolution.png'\nset title 'Wall ms against image width (16:9; solid: column, "
-              "dashed: reference)'\nset xlabel 'width, pixels'\nset ylabel 'ms'\nset logscale y\nplot ";
+        gp << kPlotHeader << "set output 'ms_vs_resolution.png'\nset title 'Wall ms against pixels (filled: column, "
+              "open: reference; labels: size)'\nset xlabel 'pixels, millions'\nset ylabel 'ms'\nset logscale y\nplot ";
         int index = 0;
         for (const std::string& n : resolutionScenes) {
             dat << "# " << n << "\n";
             for (const BenchSweepRow* r : rowsOf(data, "resolution", n))
-                dat << r->x << ' ' << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kReferenceWall).median << '\n';
+                if (!r->frames.empty())
+                    dat << double(r->frames[0].width) * double(r->frames[0].height) * 1e-6 << ' '
+                        << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kReferenceWall).median << ' '
+                        << r->value << '\n';
             dat << "\n\n";
-            gp << (index ? ", " : "") << "'resolution.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
-               << " title '" << n << "', '' index " << index << " using 1:3 with linespoints dt 2 lc " << index + 1 << " notitle";
+            gp << (index ? ", " : "") << "'resolution.dat' index " << index << " using 1:2 with points pt 7 ps 1.5 lc " << index + 1
+               << " title '" << n << "', '' index " << index << " using 1:3 with points pt 6 ps 1.5 lc " << index + 1
+               << " notitle, '' index " << index << " using 1:2:4 with labels offset 0,1 font ',8' notitle";
             ++index;
         }
         gp << "\n";
@@ -529,6 +694,11 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         if (s.images.column.width > 0) {
             writeComparisonPng(s.images.column, s.images.modelled, out / (s.name + "_vs_modelled.png"));
             writeComparisonPng(s.images.column, s.images.mesh, out / (s.name + "_vs_original.png"));
+        }
+    for (const BenchSceneData& s : data.scenes)
+        if (s.flyImages.column.width > 0) {
+            writeComparisonPng(s.flyImages.column, s.flyImages.modelled, out / (s.name + "_fly_vs_modelled.png"));
+            writeComparisonPng(s.flyImages.column, s.flyImages.mesh, out / (s.name + "_fly_vs_original.png"));
         }
     if (options.plots)
         for (const std::string& script : plots) {

@@ -23,6 +23,13 @@ struct BenchFrame {
     uint32_t passes = 0, maxColumnSpans = 0;
     double mismatchModelled = 0, interiorModelled = 0, seeThroughModelled = 0; // fractions of pixels
     double mismatchOriginal = 0, interiorOriginal = 0;
+    // Shader work counters (a second, counting render of the same frame; ColumnRendererOptions::gpuCounters).
+    bool counters = false;
+    uint64_t rays = 0, cellsVisited = 0, segmentTests = 0, hitsAccepted = 0, spansEmitted = 0;
+    double cellsPerRay() const { return rays ? double(cellsVisited) / double(rays) : 0.0; }
+    double testsPerRay() const { return rays ? double(segmentTests) / double(rays) : 0.0; }
+    double spansPerRay() const { return rays ? double(spansEmitted) / double(rays) : 0.0; }
+    double changedFromBaseline = -1; // flag sweep: share of pixels differing from the all-on image (-1: not compared)
     double ratioWall() const { return referenceWallMs > 0 ? columnWallMs / referenceWallMs : 0.0; }
     double ratioGpu() const { return referenceGpuMs > 0 ? columnGpuMs / referenceGpuMs : 0.0; }
 };
@@ -33,6 +40,7 @@ struct BenchImages {
 
 struct BenchSweepRow {
     std::string sweep, scene, value; // value as printed
+    std::string variant;             // pitch sweep: projection ("exact", "thesis")
     double x = 0;                    // value as plotted
     std::vector<BenchFrame> frames;
     // cell sweep only
@@ -51,7 +59,7 @@ struct BenchSceneData {
     uint64_t meshTriangles = 0, meshWallTriangles = 0, meshBadPolygons = 0, modelledTriangles = 0;
     std::string walkDescription;
     std::vector<BenchFrame> walk, fly;
-    BenchImages images;
+    BenchImages images, flyImages; // the walk's middle frame, the first fly-over frame
     std::vector<std::string> notes;
 };
 

@@ -126,11 +126,39 @@ std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const Ba
     return mesh;
 }
 
+// What the column renderer is built with, in citybench's terms.
+struct ColumnVariant {
+    int spansPerPass = 0;
+    bool thesisProjection = false;
+    bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
+};
+
+ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
+    ColumnRendererOptions o;
+    o.spansPerPass = v.spansPerPass;
+    o.projection = v.thesisProjection ? Projection::Thesis : Projection::Exact;
+    o.gpuCounters = counters;
+    o.skipLowCells = v.skipLowCells;
+    o.skipLowSegments = v.skipLowSegments;
+    o.earlyExit = v.earlyExit;
+    o.emptySpaceSkipping = v.emptySpaceSkipping;
+    return o;
+}
+
 struct Renderers {
-    std::unique_ptr<ColumnRenderer> column;
+    std::unique_ptr<ColumnRenderer> column;   // timed, counters compiled out
+    std::unique_ptr<ColumnRenderer> counting; // the same options with GPU counters, rendered untimed (may be null)
     std::unique_ptr<MeshRenderer> mesh;
     std::unique_ptr<ReferenceRenderer> modelled;
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
+
+    void setColumn(const BakedCity& city, const ColumnVariant& v, bool counters) {
+        column.reset();
+        counting.reset();
+        column = std::make_unique<ColumnRenderer>(city, columnOptions(v, false));
+        if (counters)
+            counting = std::make_unique<ColumnRenderer>(city, columnOptions(v, true));
+    }
 
     RenderTarget& target(const Viewport& v) {
         auto& t = targets[{v.width, v.height}];
@@ -141,7 +169,7 @@ struct Renderers {
 };
 
 BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewport, bool columnFirst, bool keepImages,
-                   BenchImages* images) {
+                   BenchImages* images, ImageRGBA8* columnOut = nullptr) {
     BenchFrame f;
     f.pose = pose;
     f.width = viewport.width;
@@ -180,6 +208,16 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
         runMesh();
         runColumn();
     }
+    if (r.counting) {
+        target.bind();
+        const GpuCounters c = r.counting->render(pose, viewport, Shading::Classes, false).counters;
+        f.counters = c.valid;
+        f.rays = c.rays;
+        f.cellsVisited = c.cellsVisited;
+        f.segmentTests = c.segmentTests;
+        f.hitsAccepted = c.hitsAccepted;
+        f.spansEmitted = c.spansEmitted;
+    }
     target.bind();
     r.modelled->render(pose, viewport);
     modelledImage = target.readColor();
@@ -190,18 +228,14 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
     f.seeThroughModelled = m.pixels ? double(m.seeThrough) / double(m.pixels) : 0.0;
     f.mismatchOriginal = o.differingFraction();
     f.interiorOriginal = o.interiorFraction();
+    if (columnOut)
+        *columnOut = columnImage;
     if (keepImages && images) {
         images->column = std::move(columnImage);
         images->mesh = std::move(meshImage);
         images->modelled = std::move(modelledImage);
     }
     return f;
-}
-
-ColumnRendererOptions columnOptions(int spansPerPass) {
-    ColumnRendererOptions o;
-    o.spansPerPass = spansPerPass;
-    return o;
 }
 
 BenchSweepRow summariseSweep(const std::string& sweep, const std::string& scene, const std::string& value, double x,
@@ -259,7 +293,8 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             << std::flush;
 
         Renderers r;
-        r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+        const ColumnVariant base{0, options.thesisProjection};
+        r.setColumn(baked, base, options.counters);
         sd.spansPerPass = r.column->spansPerPass();
         r.mesh = makeMeshRenderer(input, baked, options.shopHeight);
         sd.meshTriangles = r.mesh->triangleCount();
@@ -304,20 +339,29 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             sd.walk.push_back(measure(r, walk[k], options.viewport, k % 2 == 0, keep, &sd.images));
         }
         for (size_t k = 0; k < fly.size(); ++k)
-            sd.fly.push_back(measure(r, fly[k], options.viewport, k % 2 == 0, false, nullptr));
+            sd.fly.push_back(measure(r, fly[k], options.viewport, k % 2 == 0, options.images && k == 0, &sd.flyImages));
         log << "citybench: " << sd.name << ": " << sd.walk.size() << " walk + " << sd.fly.size() << " fly-over frames\n"
             << std::flush;
 
-        // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied.
+        // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied, with
+        // the exact projection and the thesis' one.
         if (wants("pitch")) {
-            for (double pitch : options.pitches) {
-                std::vector<BenchFrame> frames;
-                for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
-                    pose.pitchDegrees = pitch;
-                    frames.push_back(measure(r, pose, options.viewport, frames.empty(), false, nullptr));
+            for (bool thesis : {false, true}) {
+                ColumnVariant v = base;
+                v.thesisProjection = thesis;
+                r.setColumn(baked, v, options.counters);
+                for (double pitch : options.pitches) {
+                    std::vector<BenchFrame> frames;
+                    for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
+                        pose.pitchDegrees = pitch;
+                        frames.push_back(measure(r, pose, options.viewport, frames.empty(), false, nullptr));
+                    }
+                    BenchSweepRow row = summariseSweep("pitch", sd.name, formatNumber(pitch, 0), pitch, frames);
+                    row.variant = thesis ? "thesis" : "exact";
+                    data.sweeps.push_back(std::move(row));
                 }
-                data.sweeps.push_back(summariseSweep("pitch", sd.name, formatNumber(pitch, 0), pitch, frames));
             }
+            r.setColumn(baked, base, options.counters);
             log << "citybench: " << sd.name << ": pitch sweep done\n" << std::flush;
         }
         const bool sweepScene = options.sweepScenes.empty() || std::find(options.sweepScenes.begin(), options.sweepScenes.end(),
@@ -337,12 +381,53 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         }
         if (sweepScene && wants("budget")) {
             for (int budget : options.budgets) {
-                r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(budget));
+                ColumnVariant v = base;
+                v.spansPerPass = budget;
+                r.setColumn(baked, v, options.counters);
                 const int k = r.column->spansPerPass();
                 data.sweeps.push_back(summariseSweep("budget", sd.name, std::to_string(k), double(k), sweepFramesAt(options.viewport)));
             }
-            r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+            r.setColumn(baked, base, options.counters);
             log << "citybench: " << sd.name << ": budget sweep done\n" << std::flush;
+        }
+        if (sweepScene && wants("flags")) {
+            // The chapter-6 optimisations, each switched off alone, then all off; the image must not change.
+            struct Flags {
+                const char* name;
+                bool ColumnVariant::*flag;
+            };
+            const Flags flags[] = {{"no cell skip", &ColumnVariant::skipLowCells},
+                                   {"no segment skip", &ColumnVariant::skipLowSegments},
+                                   {"no early exit", &ColumnVariant::earlyExit},
+                                   {"no empty-space skip", &ColumnVariant::emptySpaceSkipping}};
+            std::vector<ImageRGBA8> baseline(sweepPoses.size());
+            auto run = [&](const std::string& name, const ColumnVariant& v, bool isBaseline) {
+                r.setColumn(baked, v, options.counters);
+                std::vector<BenchFrame> frames;
+                for (size_t k = 0; k < sweepPoses.size(); ++k) {
+                    ImageRGBA8 image;
+                    frames.push_back(measure(r, sweepPoses[k], options.viewport, k % 2 == 0, false, nullptr, &image));
+                    if (isBaseline)
+                        baseline[k] = std::move(image);
+                    else
+                        frames.back().changedFromBaseline = compareClassImages(image, baseline[k]).differingFraction();
+                    if (isBaseline)
+                        frames.back().changedFromBaseline = 0;
+                }
+                data.sweeps.push_back(summariseSweep("flags", sd.name, name, double(data.sweeps.size()), frames));
+            };
+            run("all on", base, true);
+            for (const Flags& f : flags) {
+                ColumnVariant v = base;
+                v.*f.flag = false;
+                run(f.name, v, false);
+            }
+            ColumnVariant off = base;
+            for (const Flags& f : flags)
+                off.*f.flag = false;
+            run("all off", off, false);
+            r.setColumn(baked, base, options.counters);
+            log << "citybench: " << sd.name << ": optimisation-flag sweep done\n" << std::flush;
         }
         if (sweepScene && wants("cell")) {
             for (double cell : options.cellSizes) {
@@ -365,7 +450,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                     continue;
                 }
                 const double seconds = msSince(t) / 1000.0;
-                r.column = std::make_unique<ColumnRenderer>(cellBaked, columnOptions(0));
+                r.setColumn(cellBaked, base, options.counters);
                 BenchSweepRow row = summariseSweep("cell", sd.name, formatNumber(cell, 1), cell, sweepFramesAt(options.viewport));
                 row.bakeSeconds = seconds;
                 row.bakeBytes = cellReport.gridBytes + cellReport.listBytes + cellReport.segmentBytes;
@@ -374,7 +459,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                 row.meanSegmentsPerCell = cellReport.meanSegmentsPerNonEmptyCell;
                 data.sweeps.push_back(std::move(row));
             }
-            r.column = std::make_unique<ColumnRenderer>(baked, columnOptions(0));
+            r.setColumn(baked, base, options.counters);
             log << "citybench: " << sd.name << ": cell-size sweep done\n" << std::flush;
         }
         data.scenes.push_back(std::move(sd));

@@ -35,14 +35,17 @@ struct BenchOptions {
     // Seconds of rendering one scene's walk and fly-over may take (0 = no limit): the frame counts are
     // reduced (poses spread over the whole path) after timing a first frame. Sweeps are not limited.
     double sceneSeconds = 0;
-    // Sweeps to run: any of "cell", "resolution", "pitch", "budget". Empty = none.
-    std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget"};
-    // Scenes (by name) that get the cell, resolution and budget sweeps; empty = every scene. The pitch
+    // Sweeps to run: any of "cell", "resolution", "pitch" (both projections), "budget", "flags" (the
+    // chapter-6 optimisations off one by one). Empty = none.
+    std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget", "flags"};
+    bool thesisProjection = false; // walk, fly-over and sweeps other than pitch: the thesis' projection
+    bool counters = true;          // cells visited / segment tests per ray from a second, counting render
+    // Scenes (by name) that get the cell, resolution, budget and flags sweeps; empty = every scene. The pitch
     // sweep runs on every scene (it is a target).
     std::vector<std::string> sweepScenes;
     int sweepFrames = 3; // walk poses per sweep value
     std::vector<double> cellSizes{1, 2, 4, 8, 16};
-    std::vector<Viewport> resolutions{{320, 180}, {640, 360}, {960, 540}, {1280, 720}};
+    std::vector<Viewport> resolutions{{320, 180}, {640, 360}, {960, 540}, {1280, 720}, {1280, 180}, {320, 720}};
     std::vector<double> pitches{-60, -45, -30, -15, 0, 15, 30, 45, 60};
     std::vector<int> budgets{0, 32, 16, 8, 4};
     uint64_t maxSweepCells = uint64_t(1) << 25; // cell-size sweep: grids larger than this are skipped
