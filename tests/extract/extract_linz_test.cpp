@@ -7,13 +7,16 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <limits>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -84,6 +87,11 @@ void report(const char* label, const Coverage& c) {
                 label, (unsigned long long)r.inputFaces, (unsigned long long)r.keptFaces, r.walls.size(),
                 (unsigned long long)r.mergedTrianglePairs, (unsigned long long)r.mergedGroups,
                 (unsigned long long)r.absorbedSlivers, c.keptArea, c.verticalArea, 100.0 * c.keptArea / c.verticalArea);
+    const city::WallCoverage& v = r.coverage;
+    std::printf("  coverage %.1f of %.1f m2 = %.1f%% (leaning %.1f m2), outside %.1f m2, max outside %.3f m, %llu faces "
+                "covered by %llu rectangles, %llu buildings flipped\n",
+                v.coveredArea, v.inputWallArea, 100.0 * v.share(), v.inputLeaningArea, v.outsideArea, v.maxOutside,
+                (unsigned long long)v.coveredFaces, (unsigned long long)v.coverRectangles, (unsigned long long)r.flippedBuildings);
     for (size_t i = 0; i < size_t(city::DiscardReason::Count); ++i)
         std::printf("  %s: %llu\n", city::discardReasonName(city::DiscardReason(i)), (unsigned long long)r.discarded[i]);
 }
@@ -93,11 +101,13 @@ void expectLinzCoverage(const Coverage& c) {
     EXPECT_EQ(r.inputFaces, 1179u); // README: 1179 triangles
     EXPECT_EQ(r.keptFaces + r.discardedTotal(), r.inputFaces);
     EXPECT_NEAR(c.verticalArea, 6263.0, 1.0); // README: 6263 m2 of vertical triangles
-    // README: exact 2-triangle quads are 37.1% of the wall area, rectangular faces of any number of
-    // triangles 62.8%. Grouping must get well beyond the pairs and must not exceed what is rectangular.
-    const double share = c.keptArea / c.verticalArea;
-    EXPECT_GT(share, 0.55);
-    EXPECT_LT(share, 0.64);
+    EXPECT_NEAR(r.coverage.inputWallArea, c.verticalArea, 1e-6);
+    // Issue 5: the segments represent at least 95% of the wall area at the default tolerance (README: only
+    // 62.8% of it is rectangular; the rest are gables and sloped tops, which the cover must reach).
+    EXPECT_GE(r.coverage.share(), 0.95);
+    EXPECT_LE(r.coverage.coveredArea, r.coverage.inputWallArea + r.coverage.inputLeaningArea + 1e-6);
+    EXPECT_LE(r.coverage.maxOutside, city::ExtractOptions{}.wallTolerance + 1e-9);
+    EXPECT_EQ(r.flippedBuildings, 0u); // README: every building has a positive signed volume
     EXPECT_GE(r.mergedTrianglePairs, 80u);
     EXPECT_EQ(r.discarded[size_t(city::DiscardReason::InvalidNumbers)], 0u);
     // Roughly half the triangles are roofs and ground.
@@ -107,8 +117,58 @@ void expectLinzCoverage(const Coverage& c) {
         EXPECT_LT(w.p0.x, 444336.0);
         EXPECT_GT(w.p0.y, 5350680.0);
         EXPECT_LT(w.p0.y, 5350834.0);
-        EXPECT_GT(w.ymax - w.ymin, 0.1);
+        EXPECT_GT(w.ymax - w.ymin, 0.0);
     }
+}
+
+// Closest distance from p to triangle abc (Ericson, Real-Time Collision Detection 5.1.5).
+double pointTriangleDistance(glm::dvec3 p, glm::dvec3 a, glm::dvec3 b, glm::dvec3 c) {
+    const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
+    const glm::dvec3 bp = p - b;
+    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
+    const glm::dvec3 cp = p - c;
+    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+    const double denom = 1.0 / (va + vb + vc);
+    return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+}
+
+// The farthest any point of any wall rectangle (sampled on a 9 x 9 grid, corners included) lies from the
+// near-vertical faces of its building: the walls' "outside the true outline" distance, measured on the
+// input geometry itself rather than trusted from the extractor.
+double farthestOutside(const city::InputScene& scene, const city::ExtractResult& r, double sinLean) {
+    std::vector<std::vector<std::array<glm::dvec3, 3>>> byBuilding(scene.buildingCount);
+    for (const city::InputFace& f : scene.faces) {
+        for (uint32_t k = 1; k + 1 < f.cornerCount; ++k) {
+            const glm::dvec3 a = scene.corner(f, 0), b = scene.corner(f, k), c = scene.corner(f, k + 1);
+            const glm::dvec3 n = glm::cross(b - a, c - a);
+            const double len = glm::length(n);
+            if (len > 0 && std::abs(n.y) <= sinLean * len) byBuilding[f.building].push_back({a, b, c});
+        }
+    }
+    double worst = 0;
+    for (const city::Wall& w : r.walls) {
+        for (int i = 0; i <= 8; ++i)
+            for (int j = 0; j <= 8; ++j) {
+                const double s = i / 8.0, t = j / 8.0;
+                const glm::dvec2 q = w.p0 + (w.p1 - w.p0) * s;
+                const glm::dvec3 p(q.x, w.ymin + (w.ymax - w.ymin) * t, q.y);
+                double best = std::numeric_limits<double>::infinity();
+                for (const auto& tri : byBuilding[w.building]) best = std::min(best, pointTriangleDistance(p, tri[0], tri[1], tri[2]));
+                worst = std::max(worst, best);
+            }
+    }
+    return worst;
 }
 
 } // namespace
@@ -138,13 +198,29 @@ TEST(ExtractLinz, CoverageWithReadObj) {
 TEST(ExtractLinz, ToleranceSweep) {
     if (!std::filesystem::exists(kLinz)) GTEST_SKIP() << "no " << kLinz;
     const city::InputScene scene = readLinzForTest(kLinz);
-    for (double tol : {1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1}) {
+    const std::vector<city::ToleranceSweepRow> rows = city::sweepWallTolerance(scene, {});
+    ASSERT_EQ(rows.size(), 6u);
+    const double sinLean = std::sin(city::ExtractOptions{}.angleTolerance * 3.14159265358979323846 / 180.0);
+    std::printf("  tolerance  walls  covered m2  share   outside m2  max outside m  measured outside m  ms\n");
+    for (size_t k = 0; k < rows.size(); ++k) {
+        const city::ToleranceSweepRow& row = rows[k];
         city::ExtractOptions o;
-        o.groupTolerance = tol;
-        const Coverage c = measure(scene, o);
-        char label[32];
-        std::snprintf(label, sizeof label, "tol %.3f", tol);
-        report(label, c);
-        EXPECT_EQ(c.result.keptFaces + c.result.discardedTotal(), c.result.inputFaces);
+        o.wallTolerance = row.tolerance;
+        const city::ExtractResult r = city::extractWalls(scene, o);
+        const double measured = farthestOutside(scene, r, sinLean);
+        std::printf("  %8.2f  %6llu  %10.1f  %5.1f%%  %10.1f  %13.3f  %18.3f  %.2f\n", row.tolerance,
+                    (unsigned long long)row.walls, row.coverage.coveredArea, 100.0 * row.coverage.share(),
+                    row.coverage.outsideArea, row.coverage.maxOutside, measured, row.seconds * 1e3);
+        EXPECT_EQ(r.walls.size(), row.walls);
+        EXPECT_EQ(r.keptFaces + r.discardedTotal(), r.inputFaces);
+        // No rectangle point lies farther than the tolerance from the true wall faces.
+        EXPECT_LE(measured, row.tolerance + 1e-6) << "tolerance " << row.tolerance;
+        EXPECT_LE(row.coverage.maxOutside, row.tolerance + 1e-9);
+        if (k > 0) {
+            // A looser tolerance never needs more rectangles for the faces it covers.
+            EXPECT_LE(row.coverage.coverRectangles, rows[k - 1].coverage.coverRectangles) << row.tolerance;
+        }
     }
+    EXPECT_EQ(rows[2].tolerance, 0.25);
+    EXPECT_GE(rows[2].coverage.share(), 0.95);
 }

@@ -171,23 +171,45 @@ TEST(ExtractReject, RoofAndFloorAreNotVertical) {
 }
 
 TEST(ExtractReject, TiltBeyondTolerance) {
-    // The top edge leans 0.3 m back over 3 m: n ~ (0, 0.3, 3), |n.y| = 0.0995 > 0.02.
+    // The top edge leans 0.3 m back over 3 m: n ~ (0, 0.3, 3), |n.y| = 0.0995: within the 6 degree angle
+    // (sin 6 = 0.1045) but its corners span 0.3 m across its vertical plane, more than the 0.25 m slab.
     SceneBuilder s;
     s.face({A, B, dvec3(10, 3, -0.3), dvec3(0, 3, -0.3)});
     // The top leans 0.03 m over 3 m: |n.y| = 0.0100 <= 0.02, kept.
     s.face({dvec3(0, 0, 5), dvec3(10, 0, 5), dvec3(10, 3, 4.97), dvec3(0, 3, 4.97)});
+    // Leaning 0.5 m over 3 m: |n.y| = 0.164 > sin 6 degrees: not vertical at all.
+    s.face({dvec3(0, 0, 10), dvec3(10, 0, 10), dvec3(10, 3, 9.5), dvec3(0, 3, 9.5)});
     const city::ExtractResult r = s.extract();
+    EXPECT_EQ(count(r, DiscardReason::NonPlanar), 1u);
     EXPECT_EQ(count(r, DiscardReason::NotVertical), 1u);
     ASSERT_EQ(r.walls.size(), 1u);
     expectSegment(r.walls[0], {0, 5}, {10, 5});
     expectAccounted(r);
+    // A 0.5 m tolerance takes the first one (0.3 m <= 0.5 m): a wall on its bottom edge.
+    city::ExtractOptions o;
+    o.wallTolerance = 0.5;
+    const city::ExtractResult loose = s.extract(o);
+    ASSERT_EQ(loose.walls.size(), 2u);
+    expectSegment(loose.walls[0], {0, 0}, {10, 0});
+    EXPECT_NEAR(loose.coverage.inputLeaningArea, 10 * std::sqrt(9 + 0.09), 1e-9); // the first face only
+    expectAccounted(loose);
 }
 
 TEST(ExtractReject, NonPlanarQuad) {
     // One corner 5 cm out of the plane of the other three: the best plane misses corners by ~1.25 cm.
     SceneBuilder s;
     s.face({A, B, dvec3(10, 3, 0.05), D});
-    const city::ExtractResult r = s.extract();
+    // Within the default 0.25 m tolerance the face is one wall on its bottom edge A-B, 0 to 3 m.
+    const city::ExtractResult loose = s.extract();
+    ASSERT_EQ(loose.walls.size(), 1u);
+    expectSegment(loose.walls[0], {0, 0}, {10, 0});
+    EXPECT_EQ(loose.walls[0].ymin, 0.0);
+    EXPECT_EQ(loose.walls[0].ymax, 3.0);
+    expectAccounted(loose);
+    // With 1 cm the corners do not fit a vertical slab of 1 cm.
+    city::ExtractOptions o;
+    o.wallTolerance = 0.01;
+    const city::ExtractResult r = s.extract(o);
     EXPECT_TRUE(r.walls.empty());
     EXPECT_EQ(count(r, DiscardReason::NonPlanar), 1u);
     expectAccounted(r);
@@ -202,11 +224,16 @@ TEST(ExtractReject, DegenerateFaces) {
     s.face({A, dvec3(5e-4, 0, 0), dvec3(5e-4, 5e-4, 0), dvec3(0, 5e-4, 0)});        // 0.5 mm square: 2.5e-7 m2
     s.face({A, dvec3(5, 0.0005, 0), B});                                            // sliver: 0.5 mm altitude
     s.face({a, b});                                                                 // two corners
-    s.face({a, b, c});                                                              // valid triangle, not a wall
+    s.face({a, b, c});                                                              // valid triangle A B C
     const city::ExtractResult r = s.extract();
-    EXPECT_TRUE(r.walls.empty());
-    EXPECT_EQ(count(r, DiscardReason::Degenerate), 6u);
-    EXPECT_EQ(count(r, DiscardReason::NotRectangle), 1u);
+    // Degenerate: fewer than 3 distinct corners (faces 0, 1, 5). Slivers: the zero-area run, the 0.5 mm
+    // square; the 0.5 mm-high sliver on edge A-B is absorbed by the triangle it shares that edge with.
+    EXPECT_EQ(count(r, DiscardReason::Degenerate), 3u);
+    EXPECT_EQ(count(r, DiscardReason::Sliver), 2u);
+    EXPECT_EQ(r.absorbedSlivers, 1u);
+    EXPECT_EQ(count(r, DiscardReason::NotRectangle), 0u);
+    // The triangle (top rising 0.3 m per metre) is covered by strips of 2 * 0.25 / 0.3 = 5/3 m: 6 walls.
+    EXPECT_EQ(r.walls.size(), 6u);
     expectAccounted(r);
 }
 
@@ -226,14 +253,24 @@ TEST(ExtractReject, InvalidNumbers) {
     expectAccounted(r);
 }
 
-TEST(ExtractReject, LShapeIsNotRectangle) {
-    // L: 10 m wide up to 3 m, 5 m wide from 3 m to 6 m.
+TEST(ExtractCover, LShapeIsTwoRectangles) {
+    // L: 10 m wide up to 3 m, 5 m wide from 3 m to 6 m. The step at x = 5 ends the first strip.
     const dvec3 p[6] = {{0, 0, 0}, {10, 0, 0}, {10, 3, 0}, {5, 3, 0}, {5, 6, 0}, {0, 6, 0}};
+    auto check = [](const city::ExtractResult& r) {
+        ASSERT_EQ(r.walls.size(), 2u);
+        expectSegment(r.walls[0], {0, 0}, {5, 0}, 1e-9);
+        EXPECT_EQ(r.walls[0].ymin, 0.0);
+        EXPECT_EQ(r.walls[0].ymax, 6.0);
+        expectSegment(r.walls[1], {5, 0}, {10, 0}, 1e-9);
+        EXPECT_EQ(r.walls[1].ymax, 3.0);
+        EXPECT_NEAR(r.coverage.coveredArea, 45.0, 1e-9); // 30 + 15: all of it
+        EXPECT_NEAR(r.coverage.outsideArea, 0.0, 1e-9);
+        EXPECT_EQ(r.coverage.coverRectangles, 2u);
+        expectAccounted(r);
+    };
     SceneBuilder poly;
     poly.face({p[0], p[1], p[2], p[3], p[4], p[5]});
-    const city::ExtractResult r1 = poly.extract();
-    EXPECT_TRUE(r1.walls.empty());
-    EXPECT_EQ(count(r1, DiscardReason::NotRectangle), 1u);
+    check(poly.extract());
 
     // The same L as four triangles sharing vertices.
     SceneBuilder tris;
@@ -243,30 +280,107 @@ TEST(ExtractReject, LShapeIsNotRectangle) {
     tris.face({v[0], v[2], v[3]});
     tris.face({v[0], v[3], v[5]});
     tris.face({v[3], v[4], v[5]});
-    const city::ExtractResult r2 = tris.extract();
-    EXPECT_TRUE(r2.walls.empty());
-    EXPECT_EQ(count(r2, DiscardReason::NotRectangle), 4u);
-    expectAccounted(r2);
+    const city::ExtractResult r = tris.extract();
+    check(r);
+    EXPECT_EQ(r.walls[0].sourceFaceCount + r.walls[1].sourceFaceCount, 4u);
 }
 
-TEST(ExtractReject, GableIsNotRectangle) {
-    // Pentagon: a 10 x 3 rectangle with a ridge at (5, 5).
-    SceneBuilder poly;
-    poly.face({A, B, C, dvec3(5, 5, 0), D});
-    poly.face({D, C, dvec3(5, 5, 0)} , 1); // the triangle top alone
-    const city::ExtractResult r1 = poly.extract();
-    EXPECT_TRUE(r1.walls.empty());
-    EXPECT_EQ(count(r1, DiscardReason::NotRectangle), 2u);
+namespace {
 
-    // Triangulated gable: the rectangle's two triangles plus the top, all one coplanar group.
+// The gable: 10 x 3 rectangle with a ridge at (5, 5): the top rises 0.4 m per metre to x = 5, then falls.
+// At 0.25 m, strips hold at most 0.5 m of top variation: 1.25 m on a slope, 2.5 m across the ridge, so
+// 7 strips: [0, 1.25] [1.25, 2.5] [2.5, 3.75] [3.75, 6.25] [6.25, 7.5] [7.5, 8.75] [8.75, 10], each top at the
+// lowest top + 0.25 m: 3.25 3.75 4.25 4.75 4.25 3.75 3.25. On each 1.25 m slope piece the rectangle
+// misses 1.25 / 16 m2 above it and reaches 1.25 / 16 m2 outside: 8 pieces, 0.625 m2 each way.
+const dvec3 kRidge(5, 5, 0);
+const double kGableX[8] = {0, 1.25, 2.5, 3.75, 6.25, 7.5, 8.75, 10};
+const double kGableTop[7] = {3.25, 3.75, 4.25, 4.75, 4.25, 3.75, 3.25};
+
+void expectGableStrips(const city::ExtractResult& r, size_t first, double bottom) {
+    ASSERT_GE(r.walls.size(), first + 7);
+    for (size_t k = 0; k < 7; ++k) {
+        const city::Wall& w = r.walls[first + k];
+        expectSegment(w, {kGableX[k], 0}, {kGableX[k + 1], 0}, 1e-9);
+        EXPECT_NEAR(w.ymin, bottom, 1e-12) << k;
+        EXPECT_NEAR(w.ymax, kGableTop[k], 1e-9) << k;
+    }
+}
+
+} // namespace
+
+TEST(ExtractCover, GableWithinTolerance) {
+    SceneBuilder poly;
+    poly.face({A, B, C, kRidge, D}); // one pentagon
+    const city::ExtractResult r1 = poly.extract();
+    ASSERT_EQ(r1.walls.size(), 7u);
+    expectGableStrips(r1, 0, 0.0);
+    EXPECT_NEAR(r1.coverage.inputWallArea, 40.0, 1e-9); // 30 + 10
+    EXPECT_NEAR(r1.coverage.coveredArea, 40.0 - 0.625, 1e-9);
+    EXPECT_NEAR(r1.coverage.outsideArea, 0.625, 1e-9);
+    EXPECT_NEAR(r1.coverage.segmentArea, 40.0, 1e-9); // 1.25 * (3.25 + 3.75 + 4.25) * 2 + 2.5 * 4.75
+    EXPECT_NEAR(r1.coverage.maxOutside, 0.25, 1e-9);
+    EXPECT_EQ(r1.walls[0].sourceFaceCount, 1u);
+    expectAccounted(r1);
+
+    // Triangulated: the rectangle's pair is one wall on its own, the top triangle 7 strips from 3 m.
     SceneBuilder tris;
     tris.face({A, B, C});
     tris.face({A, C, D});
-    tris.face({D, C, dvec3(5, 5, 0)});
+    tris.face({D, C, kRidge});
     const city::ExtractResult r2 = tris.extract();
-    EXPECT_TRUE(r2.walls.empty());
-    EXPECT_EQ(count(r2, DiscardReason::NotRectangle), 3u);
+    ASSERT_EQ(r2.walls.size(), 8u);
+    expectSegment(r2.walls[0], {0, 0}, {10, 0});
+    EXPECT_EQ(r2.walls[0].ymax, 3.0);
+    expectGableStrips(r2, 1, 3.0);
+    EXPECT_NEAR(r2.coverage.coveredArea, 40.0 - 0.625, 1e-9);
     expectAccounted(r2);
+
+    // The same gable facing -z (its u axis runs the other way) gets the same strips, reversed: the two
+    // faces of a back-to-back gable stay identical for hidden-wall removal.
+    SceneBuilder back;
+    back.face({D, kRidge, C, B, A});
+    const city::ExtractResult r3 = back.extract();
+    ASSERT_EQ(r3.walls.size(), 7u);
+    for (size_t k = 0; k < 7; ++k) {
+        bool found = false;
+        for (const city::Wall& w : r3.walls)
+            found |= std::abs(w.p1.x - kGableX[k]) < 1e-9 && std::abs(w.p0.x - kGableX[k + 1]) < 1e-9 &&
+                     std::abs(w.ymax - kGableTop[k]) < 1e-9;
+        EXPECT_TRUE(found) << "strip " << k;
+    }
+
+    // A tighter tolerance: more, narrower strips, less error. 0.05 m: slope strips of 0.25 m.
+    city::ExtractOptions o;
+    o.wallTolerance = 0.05;
+    const city::ExtractResult r4 = poly.extract(o);
+    EXPECT_EQ(r4.walls.size(), 39u); // 20 pieces of 0.25 m per slope, the two at the ridge share a strip
+    EXPECT_NEAR(r4.coverage.outsideArea, 40 * 0.25 / 16 * 0.2, 1e-9);
+    EXPECT_LE(r4.coverage.maxOutside, 0.05 + 1e-12);
+}
+
+TEST(ExtractCover, KinkedFootprintPolygon) {
+    // One wall polygon over a footprint bending 5 cm at x = 20 (as in real exports).
+    const dvec3 b0(0, 0, 0), b1(10, 0, 0), b2(20, 0, 0.05), b3(30, 0, 0);
+    const dvec3 up(0, 3, 0);
+    SceneBuilder s;
+    s.face({b0, b1, b2, b3, b3 + up, b2 + up, b1 + up, b0 + up});
+    // Bending less than the tolerance: one segment from the first to the last point.
+    const city::ExtractResult r = s.extract();
+    ASSERT_EQ(r.walls.size(), 1u);
+    expectSegment(r.walls[0], {0, 0}, {30, 0});
+    EXPECT_EQ(r.walls[0].ymax, 3.0);
+    // At 2 cm (but a 25 cm slab for grouping) it bends more: a segment per footprint piece. From (0, 0),
+    // the chord to (20, 0.05) passes (10, 0) at 2.5 cm, so the first ends at x = 10; then the chord to
+    // (30, 0) passes (20, 0.05) at 5 cm, so (10, 0)-(20, 0.05) and (20, 0.05)-(30, 0).
+    city::ExtractOptions o;
+    o.wallTolerance = 0.02;
+    o.planeTolerance = 0.25;
+    const city::ExtractResult bent = s.extract(o);
+    ASSERT_EQ(bent.walls.size(), 3u);
+    expectSegment(bent.walls[0], {0, 0}, {10, 0}, 1e-9);
+    expectSegment(bent.walls[1], {10, 0}, {20, 0.05}, 1e-9);
+    expectSegment(bent.walls[2], {20, 0.05}, {30, 0}, 1e-9);
+    expectAccounted(bent);
 }
 
 // ---- triangulated rectangles --------------------------------------------------------------------
@@ -349,16 +463,27 @@ TEST(ExtractMerge, SliverAbsorbed) {
     // Ear clipping of A, E, B, C, D with E on the bottom edge leaves the zero-area triangle A E B.
     const dvec3 E(4, 0, 0);
     SceneBuilder s;
-    s.face({A, E, B});
     s.face({A, B, C});
+    s.face({A, E, B});
     s.face({A, C, D});
     s.face({dvec3(20, 0, 0), dvec3(24, 0, 0), dvec3(30, 0, 0)}); // a sliver on its own
     const city::ExtractResult r = s.extract();
     ASSERT_EQ(r.walls.size(), 1u);
+    expectSegment(r.walls[0], {0, 0}, {10, 0});
     EXPECT_EQ(r.walls[0].sourceFaceCount, 3u);
     EXPECT_EQ(r.absorbedSlivers, 1u);
-    EXPECT_EQ(count(r, DiscardReason::Degenerate), 1u);
+    EXPECT_EQ(count(r, DiscardReason::Sliver), 1u);
     expectAccounted(r);
+    // Sliver first: the two triangles that follow it are a pair (one wall at once), the sliver stays alone.
+    SceneBuilder first;
+    first.face({A, E, B});
+    first.face({A, B, C});
+    first.face({A, C, D});
+    const city::ExtractResult r2 = first.extract();
+    ASSERT_EQ(r2.walls.size(), 1u);
+    EXPECT_EQ(r2.walls[0].sourceFaceCount, 2u);
+    EXPECT_EQ(count(r2, DiscardReason::Sliver), 1u);
+    expectAccounted(r2);
 }
 
 TEST(ExtractMerge, DifferentBuildingsDoNotMerge) {
@@ -366,8 +491,14 @@ TEST(ExtractMerge, DifferentBuildingsDoNotMerge) {
     s.face({A, B, C}, 0);
     s.face({A, C, D}, 1);
     const city::ExtractResult r = s.extract();
-    EXPECT_TRUE(r.walls.empty());
-    EXPECT_EQ(count(r, DiscardReason::NotRectangle), 2u);
+    // Each triangle is its own face, covered by 6 strips of 5/3 m (its slanted edge rises 0.3 m per metre);
+    // no wall spans both.
+    ASSERT_EQ(r.walls.size(), 12u);
+    for (const city::Wall& w : r.walls) EXPECT_LE(w.sourceFaceCount, 1u);
+    EXPECT_EQ(r.mergedGroups, 0u);
+    EXPECT_EQ(r.walls[0].building, 0u);
+    EXPECT_EQ(r.walls[6].building, 1u);
+    expectAccounted(r);
 }
 
 TEST(ExtractMerge, KinkedWallWithinGroupTolerance) {
@@ -376,11 +507,18 @@ TEST(ExtractMerge, KinkedWallWithinGroupTolerance) {
     s.face({A, B, dvec3(10, 3, 0.01)});
     s.face({A, dvec3(10, 3, 0.01), D});
     city::ExtractOptions o;
-    EXPECT_EQ(s.extract(o).walls.size(), 1u); // default groupTolerance 2 cm
-    o.groupTolerance = 0.001;
+    const city::ExtractResult loose = s.extract(o);
+    ASSERT_EQ(loose.walls.size(), 1u); // default tolerance 0.25 m
+    expectSegment(loose.walls[0], {0, 0}, {10, 0});
+    EXPECT_EQ(loose.walls[0].sourceFaceCount, 2u);
+    o.wallTolerance = 0.001;
     const city::ExtractResult strict = s.extract(o);
-    EXPECT_TRUE(strict.walls.empty());
-    EXPECT_EQ(count(strict, DiscardReason::NotRectangle), 2u); // two groups of one triangle
+    // The first triangle's corners span 1 cm across its vertical plane: more than the 1 mm slab. The second
+    // (A, C', D) is exactly vertical; alone, its bottom edge rises 0.3 m per metre, so 1 mm strips hold
+    // 2 mm / 0.3 = 1/150 m of it: 1500 walls (give or take rounding at the end).
+    EXPECT_EQ(count(strict, DiscardReason::NonPlanar), 1u);
+    EXPECT_NEAR(double(strict.walls.size()), 1500.0, 1.0);
+    expectAccounted(strict);
 }
 
 // ---- duplicates ---------------------------------------------------------------------------------
@@ -443,6 +581,95 @@ TEST(ExtractDuplicate, DoubledTrianglePairsAndQuadVersusPair) {
     expectAccounted(r);
 }
 
+// ---- inside-out buildings, slivers, duplicates in both windings ------------------------------------
+
+namespace {
+
+// A closed 10 x 10 x 3 box at x, z in [0, 10] as quads, wound inwards when insideOut.
+void addBox(SceneBuilder& s, uint32_t building, bool insideOut) {
+    const dvec3 v[8] = {{0, 0, 0}, {10, 0, 0}, {10, 0, 10}, {0, 0, 10}, {0, 3, 0}, {10, 3, 0}, {10, 3, 10}, {0, 3, 10}};
+    uint32_t id[8];
+    for (int k = 0; k < 8; ++k) id[k] = s.vertex(v[k]);
+    // Outward: -Z, +X, +Z, -X walls, roof, floor.
+    const int faces[6][4] = {{0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}, {4, 7, 6, 5}, {0, 1, 2, 3}};
+    for (const auto& f : faces) {
+        if (insideOut) s.face({id[f[3]], id[f[2]], id[f[1]], id[f[0]]}, building);
+        else s.face({id[f[0]], id[f[1]], id[f[2]], id[f[3]]}, building);
+    }
+}
+
+// Every wall's outward normal (-(z1 - z0), x1 - x0) points away from the box centre (5, 5).
+size_t outwardWalls(const city::ExtractResult& r) {
+    size_t n = 0;
+    for (const city::Wall& w : r.walls) {
+        const dvec2 mid = 0.5 * (w.p0 + w.p1), normal(-(w.p1.y - w.p0.y), w.p1.x - w.p0.x);
+        n += glm::dot(normal, mid - dvec2(5, 5)) > 0;
+    }
+    return n;
+}
+
+} // namespace
+
+TEST(ExtractOrientation, InsideOutBoxIsFlipped) {
+    SceneBuilder s;
+    addBox(s, 0, true);
+    const city::ExtractResult r = s.extract();
+    ASSERT_EQ(r.walls.size(), 4u);
+    EXPECT_EQ(r.flippedBuildings, 1u);
+    EXPECT_EQ(outwardWalls(r), 4u);
+    EXPECT_EQ(count(r, DiscardReason::NotVertical), 2u);
+    expectAccounted(r);
+    city::ExtractOptions o;
+    o.fixInsideOut = false;
+    const city::ExtractResult raw = s.extract(o);
+    EXPECT_EQ(raw.flippedBuildings, 0u);
+    EXPECT_EQ(outwardWalls(raw), 0u);
+    // A right-side-out box is left alone.
+    SceneBuilder good;
+    addBox(good, 0, false);
+    EXPECT_EQ(good.extract().flippedBuildings, 0u);
+    EXPECT_EQ(outwardWalls(good.extract()), 4u);
+}
+
+TEST(ExtractOrientation, OpenShapesAreNotFlipped) {
+    // A single inward-looking wall and an open box without roof and floor: no volume to judge by.
+    SceneBuilder s;
+    s.face({A, D, C, B}, 0);
+    const dvec3 v[8] = {{20, 0, 0}, {30, 0, 0}, {30, 0, 10}, {20, 0, 10}, {20, 3, 0}, {30, 3, 0}, {30, 3, 10}, {20, 3, 10}};
+    s.face({v[1], v[5], v[4], v[0]}, 1);
+    s.face({v[2], v[6], v[5], v[1]}, 1);
+    s.face({v[3], v[7], v[6], v[2]}, 1);
+    s.face({v[0], v[4], v[7], v[3]}, 1);
+    const city::ExtractResult r = s.extract();
+    EXPECT_EQ(r.flippedBuildings, 0u);
+    ASSERT_EQ(r.walls.size(), 5u);
+    expectSegment(r.walls[0], {10, 0}, {0, 0}); // as given: facing -z
+}
+
+TEST(ExtractOrientation, InsideOutBuildingWithSliverAndDuplicatesInBothWindings) {
+    // An inside-out box with a gable triangle on its -Z wall (z = 0, from (0, 3) to (10, 3) up to (5, 5)),
+    // the gable again in the same winding and in the opposite winding, and a sliver along the floor edge.
+    SceneBuilder s;
+    addBox(s, 0, true);
+    const uint32_t d = s.vertex({0, 3, 0}), c = s.vertex({10, 3, 0}), ridge = s.vertex({5, 5, 0});
+    // Outward for the -Z wall is clockwise seen from +z: D, R, C; inside out: D, C, R.
+    s.face({d, c, ridge}, 0);
+    s.face({c, ridge, d}, 0); // same winding, other first corner: duplicate
+    s.face({d, ridge, c}, 0); // opposite winding, same building: duplicate
+    s.face({dvec3(0, 0, 10), dvec3(4, 0, 10), dvec3(10, 0, 10)}, 0); // zero-area sliver on the +Z wall's bottom
+    const city::ExtractResult r = s.extract();
+    EXPECT_EQ(r.flippedBuildings, 1u);
+    EXPECT_EQ(count(r, DiscardReason::Duplicate), 2u);
+    EXPECT_EQ(count(r, DiscardReason::Sliver), 1u); // the +Z wall is a quad (no group to absorb it)
+    // 4 box walls + the gable in 7 strips (see ExtractCover.GableWithinTolerance), all facing out.
+    ASSERT_EQ(r.walls.size(), 11u);
+    EXPECT_EQ(outwardWalls(r), 11u);
+    size_t gable = 0;
+    for (const city::Wall& w : r.walls) gable += w.ymin == 3.0;
+    EXPECT_EQ(gable, 7u);
+    expectAccounted(r);
+}
+
 // ---- precision, order, accounting ---------------------------------------------------------------
 
 TEST(ExtractPrecision, UtmCoordinatesAreExact) {
@@ -500,21 +727,25 @@ TEST(ExtractAccounting, MixedSceneSumsUp) {
     s.face({A + off, B + off, C + off});                                               // kept pair (2)
     s.face({A + off, C + off, D + off});
     s.face({dvec3(0, 3, 0), dvec3(0, 3, -10), dvec3(10, 3, -10), dvec3(10, 3, 0)});    // not vertical
-    s.face({A, B, dvec3(10, 3, 0.05), D});                                             // non planar
-    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // not rectangle
-    s.face({A, dvec3(5, 0, 0), B});                                                    // degenerate
+    s.face({A + 2.0 * off, B + 2.0 * off, dvec3(10, 3, 0.05) + 2.0 * off, D + 2.0 * off}); // 1 cm off plane: 1 wall
+    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // gable: 7 walls
+    s.face({A, dvec3(5, 0, 0), B});                                                    // sliver, absorbed by the gable
     s.face({A, B, dvec3(10, std::numeric_limits<double>::quiet_NaN(), 0), D});         // invalid
+    s.face({A, B, B});                                                                 // degenerate
+    s.face({A + off, B + off, dvec3(5, 0.0001, 50)});                                  // a sliver alone
     const city::ExtractResult r = s.extract();
-    EXPECT_EQ(r.inputFaces, 9u);
-    EXPECT_EQ(r.walls.size(), 2u);
-    EXPECT_EQ(r.keptFaces, 3u);
+    EXPECT_EQ(r.inputFaces, 11u);
+    EXPECT_EQ(r.walls.size(), 10u);
+    EXPECT_EQ(r.keptFaces, 6u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 1u);
     EXPECT_EQ(count(r, DiscardReason::NotVertical), 1u);
-    EXPECT_EQ(count(r, DiscardReason::NonPlanar), 1u);
-    EXPECT_EQ(count(r, DiscardReason::NotRectangle), 1u);
+    EXPECT_EQ(count(r, DiscardReason::NonPlanar), 0u);
+    EXPECT_EQ(count(r, DiscardReason::NotRectangle), 0u);
     EXPECT_EQ(count(r, DiscardReason::Degenerate), 1u);
+    EXPECT_EQ(count(r, DiscardReason::Sliver), 1u);
     EXPECT_EQ(count(r, DiscardReason::InvalidNumbers), 1u);
-    EXPECT_EQ(r.discardedTotal(), 6u);
+    EXPECT_EQ(r.discardedTotal(), 5u);
+    EXPECT_EQ(r.absorbedSlivers, 1u);
     expectAccounted(r);
 }
 
@@ -525,6 +756,7 @@ TEST(ExtractNames, DiscardReasonNames) {
     EXPECT_STREQ(city::discardReasonName(DiscardReason::NonPlanar), "non_planar");
     EXPECT_STREQ(city::discardReasonName(DiscardReason::Duplicate), "duplicate");
     EXPECT_STREQ(city::discardReasonName(DiscardReason::InvalidNumbers), "invalid_numbers");
+    EXPECT_STREQ(city::discardReasonName(DiscardReason::Sliver), "sliver");
 }
 
 // ---- throughput (prints walls per second; size from CITY_EXTRACT_BENCH_WALLS, default 200000) ----

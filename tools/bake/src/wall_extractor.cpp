@@ -1,8 +1,11 @@
 #include "city/wall_extractor.h"
 
+#include "wall_cover.h"
+
 #include <glm/geometric.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -17,6 +20,7 @@ const char* discardReasonName(DiscardReason reason) {
     case DiscardReason::NonPlanar: return "non_planar";
     case DiscardReason::Duplicate: return "duplicate";
     case DiscardReason::InvalidNumbers: return "invalid_numbers";
+    case DiscardReason::Sliver: return "sliver";
     case DiscardReason::Count: break;
     }
     return "unknown";
@@ -137,7 +141,15 @@ struct FaceGeometry {
     glm::dvec3 normal{0};         // Newell normal, length = 2 * area
 };
 
-FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const ExtractOptions& opt, FaceGeometry& g) {
+struct Limits {
+    double sinLean;  // |n.y| / |n| at most this: near-vertical
+    double cosAngle; // horizontal normals of one wall face differ by at most angleTolerance
+    double plane;    // planeTolerance
+};
+
+// `flip`: the face belongs to an inside-out building; its corners are taken in reverse order.
+FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const ExtractOptions& opt, const Limits& lim,
+                      bool flip, FaceGeometry& g) {
     g.vertex.clear();
     g.corner.clear();
     const size_t end = size_t(face.firstCorner) + face.cornerCount;
@@ -160,6 +172,10 @@ FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const Extr
     }
     const size_t n = g.vertex.size();
     if (n < 3) return FaceClass::Collapsed;
+    if (flip) {
+        std::reverse(g.vertex.begin(), g.vertex.end());
+        std::reverse(g.corner.begin(), g.corner.end());
+    }
 
     // Relative to the first corner: exact enough at UTM magnitudes.
     const glm::dvec3 o = scene.vertices[g.vertex[0]];
@@ -173,7 +189,8 @@ FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const Extr
     g.normal = N;
     const double len = glm::length(N), area = 0.5 * len;
     if (area < opt.degenerateArea || len / longest < opt.sliverAltitude) return FaceClass::Sliver;
-    if (std::abs(N.y) > opt.verticalTolerance * len) return FaceClass::NotVertical;
+    if (std::abs(N.y) > lim.sinLean * len) return FaceClass::NotVertical;
+    if (std::abs(N.y) > opt.verticalTolerance * len) return FaceClass::Candidate; // leaning: only as a group
 
     const Frame f = Frame::make(o, N);
     Box box;
@@ -181,7 +198,7 @@ FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const Extr
         const glm::dvec3& p = scene.vertices[g.vertex[k]];
         box.add(f.u(p), p.y, f.dist(p));
     }
-    if (!box.planar(opt.planarTolerance)) return FaceClass::NonPlanar;
+    if (!box.planar(opt.planarTolerance)) return box.planar(0.5 * lim.plane) ? FaceClass::Candidate : FaceClass::NonPlanar;
     for (size_t k = 0; k < n; ++k) {
         const glm::dvec3& p = scene.vertices[g.vertex[k]];
         const glm::dvec3& q = scene.vertices[g.vertex[(k + 1) % n]];
@@ -222,12 +239,13 @@ Wall makeWall(const Frame& f, const ForEachCorner& forEachCorner, const InputSce
     return w;
 }
 
-// A non-rectangular vertical face (or a sliver) waiting to be grouped.
+// A near-vertical face (or a sliver) waiting to be grouped.
 struct Candidate {
     uint32_t face;
-    uint32_t firstVertex; // into the flat welded-vertex list
+    uint32_t firstVertex; // into the flat vertex lists (welded ids, corner indices)
     uint32_t vertexCount;
     bool sliver;
+    bool duplicate;
     glm::dvec3 normal; // Newell normal (zero for slivers)
 };
 
@@ -236,18 +254,104 @@ struct EdgeEntry {
     uint32_t candidate;
 };
 
-uint32_t findRoot(std::vector<uint32_t>& parent, uint32_t x) {
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
-
 struct PendingWall {
     Wall wall;
     uint32_t firstFace;
 };
+
+// Closed buildings (vector area ~ 0) with a negative signed volume are inside out.
+std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& opt, uint64_t& flipped) {
+    flipped = 0;
+    uint32_t buildings = scene.buildingCount;
+    for (const InputFace& f : scene.faces) buildings = std::max(buildings, f.building + 1);
+    std::vector<uint8_t> flip(buildings, 0);
+    if (!opt.fixInsideOut || buildings == 0) return flip;
+    struct Acc {
+        glm::dvec3 ref{0};
+        bool haveRef = false;
+        double volume = 0, absArea = 0;
+        glm::dvec3 vecArea{0}, absAxes{0}; // sum of vector areas, and of their absolute components
+    };
+    std::vector<Acc> acc(buildings);
+    const auto finite = [](const glm::dvec3& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); };
+    for (const InputFace& f : scene.faces) {
+        const size_t end = size_t(f.firstCorner) + f.cornerCount;
+        if (f.cornerCount < 3 || end > scene.cornerVertex.size()) continue;
+        bool ok = true;
+        for (size_t c = f.firstCorner; c < end && ok; ++c)
+            ok = scene.cornerVertex[c] < scene.vertices.size() && finite(scene.vertices[scene.cornerVertex[c]]);
+        if (!ok) continue;
+        Acc& a = acc[f.building];
+        const glm::dvec3& first = scene.vertices[scene.cornerVertex[f.firstCorner]];
+        if (!a.haveRef) a.ref = first, a.haveRef = true;
+        const glm::dvec3 p0 = first - a.ref;
+        glm::dvec3 n(0);
+        double vol = 0;
+        for (size_t c = f.firstCorner + 1; c + 1 < end; ++c) {
+            const glm::dvec3 p1 = scene.vertices[scene.cornerVertex[c]] - a.ref;
+            const glm::dvec3 p2 = scene.vertices[scene.cornerVertex[c + 1]] - a.ref;
+            n += glm::cross(p1 - p0, p2 - p0);
+            vol += glm::dot(p0, glm::cross(p1, p2));
+        }
+        a.vecArea += 0.5 * n;
+        a.absAxes += 0.5 * glm::abs(n);
+        a.absArea += 0.5 * glm::length(n);
+        a.volume += vol / 6.0;
+    }
+    for (uint32_t b = 0; b < buildings; ++b) {
+        const Acc& a = acc[b];
+        // Closed: the vector areas cancel (within closedTolerance) and the surface faces every axis both ways
+        // (a tube or a lone wall cancels too, but has nothing facing up or down). Then the sign of the
+        // volume is meaningful; ignore a volume that is only rounding.
+        const bool faces3 = std::min({a.absAxes.x, a.absAxes.y, a.absAxes.z}) > 1e-3 * a.absArea;
+        const bool closed = a.absArea > 0 && faces3 && glm::length(a.vecArea) <= opt.closedTolerance * a.absArea;
+        if (closed && a.volume < -1e-6 * a.absArea * std::sqrt(a.absArea)) {
+            flip[b] = 1;
+            ++flipped;
+        }
+    }
+    return flip;
+}
+
+// Rectangle test of a vertex loop with normal N (same as analyzeFace's last step).
+bool loopIsRectangle(const InputScene& scene, const uint32_t* loop, size_t n, const glm::dvec3& N, const ExtractOptions& opt) {
+    const glm::dvec3 o = scene.vertices[loop[0]];
+    const Frame f = Frame::make(o, N);
+    Box box;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec3& p = scene.vertices[loop[k]];
+        box.add(f.u(p), p.y, f.dist(p));
+    }
+    if (!box.planar(opt.planarTolerance)) return false;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec3& p = scene.vertices[loop[k]];
+        const glm::dvec3& q = scene.vertices[loop[(k + 1) % n]];
+        const double up = f.u(p), uq = f.u(q);
+        box.signedArea += 0.5 * (up * (q.y - o.y) - uq * (p.y - o.y));
+        if (!box.onBoundary(up, p.y, opt.rectangleTolerance)) return false;
+    }
+    return box.filled(opt.rectangleTolerance);
+}
+
+// Two triangles sharing an edge with consistent winding, as one quad loop (vertex ids and corner ids).
+bool pairAsQuad(const InputScene& scene, const FaceGeometry& t1, const FaceGeometry& t2, FaceGeometry& quad) {
+    if (t1.vertex.size() != 3 || t2.vertex.size() != 3) return false;
+    auto same = [&](uint32_t a, uint32_t b) { return a == b || scene.vertices[a] == scene.vertices[b]; };
+    for (int k = 0; k < 3; ++k) {
+        const uint32_t x = t1.vertex[size_t(k)], y = t1.vertex[size_t(k + 1) % 3], z = t1.vertex[size_t(k + 2) % 3];
+        for (int m = 0; m < 3; ++m) {
+            // t2 must hold the edge y -> x (opposite direction: consistent winding).
+            if (!same(t2.vertex[size_t(m)], y) || !same(t2.vertex[size_t(m + 1) % 3], x)) continue;
+            const size_t w = size_t(m + 2) % 3;
+            if (same(t2.vertex[w], z)) return false;
+            quad.vertex = {x, t2.vertex[w], y, z};
+            quad.corner = {t1.corner[size_t(k)], t2.corner[w], t1.corner[size_t(k + 1) % 3], t1.corner[size_t(k + 2) % 3]};
+            quad.normal = t1.normal + t2.normal;
+            return true;
+        }
+    }
+    return false;
+}
 
 } // namespace
 
@@ -255,47 +359,90 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
     ExtractResult result;
     result.inputFaces = scene.faces.size();
     auto discard = [&](DiscardReason r, uint64_t n = 1) { result.discarded[size_t(r)] += n; };
+    const double planeTol = opt.planeTolerance >= 0 ? opt.planeTolerance : opt.wallTolerance;
+    const double angle = std::clamp(opt.angleTolerance, 0.0, 89.0) * 3.14159265358979323846 / 180.0;
+    const Limits lim{std::max(opt.verticalTolerance, std::sin(angle)), std::cos(angle), planeTol};
+    WallCoverage& cov = result.coverage;
 
-    // Pass 1: classify every face on its own. Rectangles become walls at once, others may be grouped.
+    const std::vector<uint8_t> flip = insideOutBuildings(scene, opt, result.flippedBuildings);
+
+    auto addWallArea = [&](const Wall& w) {
+        const double a = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
+        cov.segmentArea += a;
+        return a;
+    };
+
+    // Pass 1: classify every face on its own. Rectangles (and consecutive triangle pairs forming one)
+    // become walls at once, other near-vertical faces and slivers may be grouped.
     std::vector<PendingWall> single;
     single.reserve(scene.faces.size());
     std::vector<Candidate> candidates;
     std::vector<uint32_t> candidateVertices; // input vertex ids, later replaced by welded ids
-    FaceGeometry g;
+    std::vector<uint32_t> candidateCorners;  // the corner index of each (for UVs)
+    FaceGeometry g, g2, quad;
+    auto faceArea = [&](const FaceGeometry& fg, FaceClass cls) {
+        if (cls == FaceClass::Invalid || cls == FaceClass::Collapsed || cls == FaceClass::Sliver) return;
+        const double len = glm::length(fg.normal);
+        if (std::abs(fg.normal.y) <= opt.verticalTolerance * len) cov.inputWallArea += 0.5 * len;
+        else if (std::abs(fg.normal.y) <= lim.sinLean * len) cov.inputLeaningArea += 0.5 * len;
+    };
+    auto emitSingle = [&](const FaceGeometry& fg, uint32_t faceIndex, uint32_t faceCount) {
+        const Frame f = Frame::make(scene.vertices[fg.vertex[0]], fg.normal);
+        Wall w = makeWall(
+            f,
+            [&](auto&& fn) {
+                for (size_t k = 0; k < fg.vertex.size(); ++k) fn(scene.vertices[fg.vertex[k]], fg.corner[k]);
+            },
+            scene, opt);
+        const InputFace& face = scene.faces[faceIndex];
+        w.sourceTexture = face.texture;
+        w.building = face.building;
+        w.sourceFaceCount = faceCount;
+        single.push_back({w, faceIndex});
+    };
     for (uint32_t i = 0; i < scene.faces.size(); ++i) {
         const InputFace& face = scene.faces[i];
-        const FaceClass cls = analyzeFace(scene, face, opt, g);
+        const bool flipped = face.building < flip.size() && flip[face.building];
+        const FaceClass cls = analyzeFace(scene, face, opt, lim, flipped, g);
+        faceArea(g, cls);
         switch (cls) {
         case FaceClass::Invalid: discard(DiscardReason::InvalidNumbers); break;
         case FaceClass::Collapsed: discard(DiscardReason::Degenerate); break;
         case FaceClass::NotVertical: discard(DiscardReason::NotVertical); break;
         case FaceClass::NonPlanar: discard(DiscardReason::NonPlanar); break;
-        case FaceClass::Rectangle: {
-            const Frame f = Frame::make(scene.vertices[g.vertex[0]], g.normal);
-            Wall w = makeWall(
-                f,
-                [&](auto&& fn) {
-                    for (size_t k = 0; k < g.vertex.size(); ++k) fn(scene.vertices[g.vertex[k]], g.corner[k]);
-                },
-                scene, opt);
-            w.sourceTexture = face.texture;
-            w.building = face.building;
-            w.sourceFaceCount = 1;
-            single.push_back({w, i});
-            break;
-        }
+        case FaceClass::Rectangle: emitSingle(g, i, 1); break;
         case FaceClass::Sliver:
         case FaceClass::Candidate:
+            if (cls == FaceClass::Candidate && g.vertex.size() == 3 && i + 1 < scene.faces.size() &&
+                scene.faces[i + 1].building == face.building &&
+                std::abs(g.normal.y) <= opt.verticalTolerance * glm::length(g.normal)) {
+                // Fast path: the next face completes a rectangle (the usual triangulated quad).
+                const InputFace& next = scene.faces[i + 1];
+                const bool nextFlipped = next.building < flip.size() && flip[next.building];
+                const FaceClass cls2 = analyzeFace(scene, next, opt, lim, nextFlipped, g2);
+                if (cls2 == FaceClass::Candidate && glm::dot(g.normal, g2.normal) > 0 && pairAsQuad(scene, g, g2, quad) &&
+                    std::abs(quad.normal.y) <= opt.verticalTolerance * glm::length(quad.normal) &&
+                    loopIsRectangle(scene, quad.vertex.data(), 4, quad.normal, opt)) {
+                    faceArea(g2, cls2);
+                    emitSingle(quad, i, 2);
+                    ++result.mergedTrianglePairs;
+                    ++result.mergedGroups;
+                    ++i;
+                    break;
+                }
+            }
             if (!opt.mergeCoplanarFaces) {
-                discard(cls == FaceClass::Sliver ? DiscardReason::Degenerate : DiscardReason::NotRectangle);
+                discard(cls == FaceClass::Sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
                 break;
             }
-            candidates.push_back({i, uint32_t(candidateVertices.size()), uint32_t(g.vertex.size()),
-                                  cls == FaceClass::Sliver, cls == FaceClass::Sliver ? glm::dvec3(0) : g.normal});
+            candidates.push_back({i, uint32_t(candidateVertices.size()), uint32_t(g.vertex.size()), cls == FaceClass::Sliver,
+                                  false, cls == FaceClass::Sliver ? glm::dvec3(0) : g.normal});
             candidateVertices.insert(candidateVertices.end(), g.vertex.begin(), g.vertex.end());
+            candidateCorners.insert(candidateCorners.end(), g.corner.begin(), g.corner.end());
             break;
         }
     }
+    for (const PendingWall& p : single) cov.coveredArea += addWallArea(p.wall);
 
     std::vector<PendingWall> grouped;
     if (!candidates.empty()) {
@@ -329,11 +476,53 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         }
         auto weldPos = [&](uint32_t w) -> const glm::dvec3& { return scene.vertices[weldVertex[w]]; };
 
-        // Edges between welded corners; union faces across an edge when they can be one wall.
+        // Copies of a face (same welded corners): same winding anywhere, or opposite winding in one building.
+        {
+            std::vector<std::pair<uint64_t, uint32_t>> sig;
+            std::vector<uint32_t> sa, sb;
+            auto sorted = [&](const Candidate& cd, std::vector<uint32_t>& out) {
+                out.assign(candidateVertices.begin() + cd.firstVertex, candidateVertices.begin() + cd.firstVertex + cd.vertexCount);
+                std::sort(out.begin(), out.end());
+            };
+            for (uint32_t c = 0; c < candidates.size(); ++c) {
+                if (candidates[c].sliver) continue;
+                sorted(candidates[c], sa);
+                uint64_t h = mix64(sa.size());
+                for (uint32_t id : sa) h = mix64(h ^ id);
+                sig.push_back({h, c});
+            }
+            std::sort(sig.begin(), sig.end());
+            for (size_t x = 0; x < sig.size();) {
+                size_t y = x + 1;
+                while (y < sig.size() && sig[y].first == sig[x].first) ++y;
+                for (size_t m = x + 1; m < y; ++m) {
+                    Candidate& later = candidates[sig[m].second];
+                    sorted(later, sb);
+                    for (size_t e = x; e < m; ++e) {
+                        const Candidate& earlier = candidates[sig[e].second];
+                        if (earlier.duplicate) continue;
+                        sorted(earlier, sa);
+                        if (sa != sb) continue;
+                        const bool sameWinding = glm::dot(earlier.normal, later.normal) > 0;
+                        const bool sameBuilding = scene.faces[earlier.face].building == scene.faces[later.face].building;
+                        if (sameWinding || (sameBuilding && opt.reversedCopyInBuildingIsDuplicate)) {
+                            later.duplicate = true;
+                            break;
+                        }
+                    }
+                }
+                x = y;
+            }
+            for (const Candidate& cd : candidates)
+                if (cd.duplicate) discard(DiscardReason::Duplicate);
+        }
+
+        // Edges between welded corners and the adjacency between faces sharing one.
         std::vector<EdgeEntry> edges;
         edges.reserve(candidateVertices.size());
         for (uint32_t c = 0; c < candidates.size(); ++c) {
             const Candidate& cd = candidates[c];
+            if (cd.duplicate) continue;
             for (uint32_t k = 0; k < cd.vertexCount; ++k) {
                 uint32_t a = candidateVertices[cd.firstVertex + k];
                 uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
@@ -344,185 +533,170 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         }
         std::sort(edges.begin(), edges.end(),
                   [](const EdgeEntry& x, const EdgeEntry& y) { return x.key != y.key ? x.key < y.key : x.candidate < y.candidate; });
+        std::vector<uint32_t> adjStart(candidates.size() + 1, 0), adj;
+        for (int pass = 0; pass < 2; ++pass) {
+            std::vector<uint32_t> fill;
+            if (pass == 1) {
+                std::partial_sum(adjStart.begin(), adjStart.end(), adjStart.begin());
+                adj.resize(adjStart.back());
+                fill.assign(adjStart.begin(), adjStart.end() - 1);
+            }
+            for (size_t i = 0; i < edges.size();) {
+                size_t j = i + 1;
+                while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+                for (size_t x = i; x < j; ++x)
+                    for (size_t y = x + 1; y < j; ++y) {
+                        const uint32_t a = edges[x].candidate, b = edges[y].candidate;
+                        if (a == b) continue;
+                        if (pass == 0) {
+                            ++adjStart[a + 1], ++adjStart[b + 1];
+                        } else {
+                            adj[fill[a]++] = b;
+                            adj[fill[b]++] = a;
+                        }
+                    }
+                i = j;
+            }
+        }
 
-        const double groupTol = std::max({opt.groupTolerance, opt.planarTolerance, opt.rectangleTolerance});
-        // All corners of `of` within groupTolerance of the plane of non-sliver `plane`.
-        auto inPlane = [&](const Candidate& plane, const Candidate& of) {
-            const glm::dvec3 n = glm::normalize(plane.normal);
-            const glm::dvec3 o = weldPos(candidateVertices[plane.firstVertex]);
-            for (uint32_t k = 0; k < of.vertexCount; ++k)
-                if (std::abs(glm::dot(weldPos(candidateVertices[of.firstVertex + k]) - o, n)) > groupTol)
-                    return false;
+        // Region growing from each face in input order: the running vertical plane of the group.
+        std::vector<uint8_t> assigned(candidates.size(), 0);
+        std::vector<uint32_t> members, queue;
+        std::vector<detail::CoverEdge> coverEdges;
+        std::vector<detail::CoverStrip> strips;
+        detail::CoverScratch scratch;
+        const double halfPlane = 0.5 * planeTol;
+        struct Plane {
+            glm::dvec2 n{0};      // sum of horizontal Newell normals
+            glm::dvec2 centre{0}; // sum of area * centroid
+            double area = 0;
+            glm::dvec2 unit() const { return glm::normalize(n); }
+            glm::dvec2 c() const { return centre / area; }
+        };
+        auto addToPlane = [&](Plane& pl, const Candidate& cd) {
+            if (cd.sliver) return;
+            const double a = 0.5 * glm::length(cd.normal);
+            glm::dvec2 mean(0);
+            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+                const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
+                mean += glm::dvec2(p.x, p.z);
+            }
+            mean /= double(cd.vertexCount);
+            pl.n += glm::dvec2(cd.normal.x, cd.normal.z);
+            pl.centre += a * mean;
+            pl.area += a;
+        };
+        auto withinPlane = [&](const Plane& pl, const Candidate& cd) {
+            const glm::dvec2 n = pl.unit(), c = pl.c();
+            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+                const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
+                if (std::abs(glm::dot(glm::dvec2(p.x, p.z) - c, n)) > halfPlane) return false;
+            }
             return true;
         };
-        auto compatible = [&](const Candidate& a, const Candidate& b) {
-            if (scene.faces[a.face].building != scene.faces[b.face].building) return false;
-            if (a.sliver && b.sliver) return false;
-            if (a.sliver) return inPlane(b, a);
-            if (b.sliver) return inPlane(a, b);
-            return glm::dot(a.normal, b.normal) > 0 && inPlane(a, b) && inPlane(b, a);
-        };
-        std::vector<uint32_t> parent(candidates.size());
-        std::iota(parent.begin(), parent.end(), 0u);
-        for (size_t i = 0; i < edges.size();) {
-            size_t j = i + 1;
-            while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-            for (size_t x = i; x < j; ++x)
-                for (size_t y = x + 1; y < j; ++y) {
-                    const uint32_t a = edges[x].candidate, b = edges[y].candidate;
-                    uint32_t ra = findRoot(parent, a), rb = findRoot(parent, b);
-                    if (ra == rb || !compatible(candidates[a], candidates[b])) continue;
-                    if (ra > rb) std::swap(ra, rb);
-                    parent[rb] = ra; // the root is the group's first candidate, hence its first face
-                }
-            i = j;
-        }
-
-        // Members of each group, in face order (CSR over roots).
-        std::vector<uint32_t> groupStart(candidates.size() + 1, 0);
-        for (uint32_t c = 0; c < candidates.size(); ++c) {
-            parent[c] = findRoot(parent, c);
-            ++groupStart[parent[c] + 1];
-        }
-        std::partial_sum(groupStart.begin(), groupStart.end(), groupStart.begin());
-        std::vector<uint32_t> members(candidates.size());
-        {
-            std::vector<uint32_t> fill(groupStart.begin(), groupStart.end() - 1);
-            for (uint32_t c = 0; c < candidates.size(); ++c) members[fill[parent[c]]++] = c;
-        }
-
-        // Each group: drop exact copies of a member, then test planarity and the rectangle outline.
-        std::vector<uint64_t> localEdges;
-        std::vector<std::pair<uint64_t, uint32_t>> signatures;
-        std::vector<uint32_t> sortedIds;
-        std::vector<uint8_t> isCopy;
-        for (uint32_t root = 0; root < candidates.size(); ++root) {
-            const uint32_t begin = groupStart[root], end = groupStart[root + 1];
-            if (begin == end) continue;
-            const uint32_t count = end - begin;
-
-            // Same-facing copies of a face (same welded corners) would double the area.
-            isCopy.assign(count, 0);
-            if (count > 1) {
-                signatures.clear();
-                for (uint32_t m = 0; m < count; ++m) {
-                    const Candidate& cd = candidates[members[begin + m]];
-                    if (cd.sliver) continue;
-                    sortedIds.assign(candidateVertices.begin() + cd.firstVertex,
-                                     candidateVertices.begin() + cd.firstVertex + cd.vertexCount);
-                    std::sort(sortedIds.begin(), sortedIds.end());
-                    uint64_t h = mix64(cd.vertexCount);
-                    for (uint32_t id : sortedIds) h = mix64(h ^ id);
-                    signatures.push_back({h, m});
-                }
-                std::sort(signatures.begin(), signatures.end());
-                for (size_t s = 1; s < signatures.size(); ++s)
-                    if (signatures[s].first == signatures[s - 1].first) isCopy[signatures[s].second] = 1;
-            }
-
-            glm::dvec3 N(0);
-            uint32_t solid = 0;
-            for (uint32_t m = 0; m < count; ++m) {
-                const Candidate& cd = candidates[members[begin + m]];
-                if (!cd.sliver && !isCopy[m]) N += cd.normal, ++solid;
-            }
-            auto discardGroup = [&](DiscardReason solidReason) {
-                for (uint32_t m = 0; m < count; ++m) {
-                    const Candidate& cd = candidates[members[begin + m]];
-                    discard(cd.sliver ? DiscardReason::Degenerate : isCopy[m] ? DiscardReason::Duplicate : solidReason);
-                }
-            };
-            const double nlen = glm::length(N);
-            if (solid == 0 || nlen == 0) {
-                discardGroup(DiscardReason::NotRectangle);
+        for (uint32_t seed = 0; seed < candidates.size(); ++seed) {
+            const Candidate& sc = candidates[seed];
+            if (sc.sliver || sc.duplicate || assigned[seed]) continue;
+            assigned[seed] = 1;
+            Plane plane;
+            addToPlane(plane, sc);
+            if (!withinPlane(plane, sc)) { // leans (or bends) more than the tolerance allows
+                discard(DiscardReason::NonPlanar);
                 continue;
             }
-            if (std::abs(N.y) > opt.verticalTolerance * nlen) {
-                discardGroup(DiscardReason::NotVertical);
-                continue;
-            }
-
-            const Candidate& first = candidates[members[begin]];
-            const Frame f = Frame::make(weldPos(candidateVertices[first.firstVertex]), N);
-            Box box;
-            for (uint32_t m = 0; m < count; ++m) {
-                const Candidate& cd = candidates[members[begin + m]];
-                if (isCopy[m]) continue;
-                for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                    const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
-                    const glm::dvec3& q = weldPos(candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount]);
-                    const double up = f.u(p), uq = f.u(q);
-                    box.add(up, p.y, f.dist(p));
-                    if (!cd.sliver) box.signedArea += 0.5 * (up * (q.y - f.origin.y) - uq * (p.y - f.origin.y));
-                }
-            }
-            const double planarTol = solid > 1 ? groupTol : opt.planarTolerance;
-            const double rectTol = solid > 1 ? groupTol : opt.rectangleTolerance;
-            if (!box.planar(planarTol)) {
-                discardGroup(DiscardReason::NonPlanar);
-                continue;
-            }
-            // Outline: edges used once within the group; their corners must lie on the box.
-            localEdges.clear();
-            for (uint32_t m = 0; m < count; ++m) {
-                const Candidate& cd = candidates[members[begin + m]];
-                if (isCopy[m]) continue;
-                for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                    uint32_t a = candidateVertices[cd.firstVertex + k];
-                    uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
-                    if (a == b) continue;
-                    if (a > b) std::swap(a, b);
-                    localEdges.push_back(uint64_t(a) << 32 | b);
-                }
-            }
-            std::sort(localEdges.begin(), localEdges.end());
-            bool outlineOk = box.filled(rectTol);
-            for (size_t e = 0; outlineOk && e < localEdges.size();) {
-                size_t e2 = e + 1;
-                while (e2 < localEdges.size() && localEdges[e2] == localEdges[e]) ++e2;
-                if (e2 - e == 1) {
-                    for (uint32_t id : {uint32_t(localEdges[e] >> 32), uint32_t(localEdges[e])}) {
-                        const glm::dvec3& p = weldPos(id);
-                        if (!box.onBoundary(f.u(p), p.y, rectTol)) outlineOk = false;
+            const uint32_t building = scene.faces[sc.face].building;
+            members.assign(1, seed);
+            queue.assign(1, seed);
+            for (size_t q = 0; q < queue.size(); ++q) {
+                const uint32_t m = queue[q];
+                for (uint32_t a = adjStart[m]; a < adjStart[m + 1]; ++a) {
+                    const uint32_t nb = adj[a];
+                    if (assigned[nb]) continue;
+                    const Candidate& cd = candidates[nb];
+                    if (scene.faces[cd.face].building != building) continue;
+                    if (!cd.sliver) {
+                        const glm::dvec2 nh(cd.normal.x, cd.normal.z);
+                        const double l = glm::length(nh);
+                        if (!(l > 0) || glm::dot(nh / l, plane.unit()) < lim.cosAngle) continue;
                     }
+                    if (!withinPlane(plane, cd)) continue;
+                    assigned[nb] = 1;
+                    members.push_back(nb);
+                    queue.push_back(nb);
+                    addToPlane(plane, cd);
                 }
-                e = e2;
-            }
-            if (!outlineOk) {
-                discardGroup(DiscardReason::NotRectangle);
-                continue;
             }
 
-            // One wall from the input corners of the group's faces (their own vertices and UVs).
-            Wall w = makeWall(
-                f,
-                [&](auto&& fn) {
-                    for (uint32_t m = 0; m < count; ++m) {
-                        const Candidate& cd = candidates[members[begin + m]];
-                        if (cd.sliver || isCopy[m]) continue;
-                        const InputFace& face = scene.faces[cd.face];
-                        for (uint32_t k = 0; k < face.cornerCount; ++k)
-                            fn(scene.vertices[scene.cornerVertex[face.firstCorner + k]], face.firstCorner + k);
-                    }
-                },
-                scene, opt);
-            const InputFace& firstFace = scene.faces[first.face];
-            w.sourceTexture = firstFace.texture;
-            w.building = firstFace.building;
-            uint32_t copies = 0, slivers = 0, triangles = 0;
-            for (uint32_t m = 0; m < count; ++m) {
-                const Candidate& cd = candidates[members[begin + m]];
-                copies += isCopy[m];
+            // The group's frame: u along the wall, outline edges (used an odd number of times).
+            const glm::dvec2 nh = plane.unit(), centre = plane.c();
+            const glm::dvec2 d(nh.y, -nh.x);
+            coverEdges.clear();
+            double smin = std::numeric_limits<double>::infinity(), smax = -smin, tmin = smin, tmax = -smin;
+            double umin = smin, umax = -smin, ymin = smin, ymax = -smin;
+            uint32_t solid = 0, slivers = 0, triangles = 0;
+            for (uint32_t mi = 0; mi < members.size(); ++mi) {
+                const Candidate& cd = candidates[members[mi]];
+                solid += !cd.sliver;
                 slivers += cd.sliver;
-                triangles += (!cd.sliver && !isCopy[m] && cd.vertexCount == 3);
+                triangles += (!cd.sliver && cd.vertexCount == 3);
+                for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+                    const uint32_t a = candidateVertices[cd.firstVertex + k];
+                    const uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
+                    const glm::dvec3& p = weldPos(a);
+                    const double u = glm::dot(glm::dvec2(p.x, p.z) - centre, d);
+                    umin = std::min(umin, u), umax = std::max(umax, u), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+                    if (scene.hasUVs()) {
+                        const glm::dvec2& t = scene.cornerUV[candidateCorners[cd.firstVertex + k]];
+                        smin = std::min(smin, t.x), smax = std::max(smax, t.x), tmin = std::min(tmin, t.y), tmax = std::max(tmax, t.y);
+                    }
+                    if (a == b) continue;
+                    const glm::dvec3& q = weldPos(b);
+                    coverEdges.push_back({u, p.y, glm::dot(glm::dvec2(q.x, q.z) - centre, d), q.y, glm::dvec2(p.x, p.z),
+                                          glm::dvec2(q.x, q.z), mi});
+                }
             }
-            discard(DiscardReason::Duplicate, copies);
-            w.sourceFaceCount = count - copies;
+            // Lay strips out from the same world end for both faces of a back-to-back wall.
+            const bool fromHighU = std::abs(d.x) >= std::abs(d.y) ? d.x < 0 : d.y < 0;
+            strips.clear();
+            detail::coverFace(coverEdges, opt.wallTolerance, 1e-6, opt.minCoverHeight, fromHighU, scratch, strips);
+            if (strips.empty()) {
+                for (uint32_t m : members) discard(candidates[m].sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
+                continue;
+            }
+            const InputFace& firstFace = scene.faces[sc.face];
+            const bool uv = scene.hasUVs() && (smax - smin > 1e-12 || tmax - tmin > 1e-12);
+            for (size_t k = 0; k < strips.size(); ++k) {
+                const detail::CoverStrip& st = strips[k];
+                Wall w;
+                w.p0 = st.p0;
+                w.p1 = st.p1;
+                w.ymin = st.ybot;
+                w.ymax = st.ytop;
+                const double width = glm::length(w.p1 - w.p0), height = w.ymax - w.ymin;
+                if (uv) {
+                    w.sRepeat = (smax - smin) * (umax > umin ? (st.u1 - st.u0) / (umax - umin) : 1.0);
+                    w.tRepeat = (tmax - tmin) * (ymax > ymin ? height / (ymax - ymin) : 1.0);
+                } else {
+                    w.sRepeat = width / opt.textureMetres;
+                    w.tRepeat = height / opt.textureMetres;
+                }
+                w.sourceTexture = firstFace.texture;
+                w.building = firstFace.building;
+                w.sourceFaceCount = k == 0 ? uint32_t(members.size()) : 0u;
+                addWallArea(w);
+                cov.coveredArea += st.coveredArea;
+                cov.outsideArea += std::max(0.0, (st.u1 - st.u0) * height - st.coveredArea);
+                cov.maxOutside = std::max(cov.maxOutside, st.maxOutside);
+                grouped.push_back({w, sc.face});
+            }
             result.absorbedSlivers += slivers;
+            ++cov.coveredFaces;
+            cov.coverRectangles += strips.size();
             if (solid > 1) ++result.mergedGroups;
-            if (solid == 2 && triangles == 2) ++result.mergedTrianglePairs;
-            grouped.push_back({w, first.face});
+            if (solid == 2 && triangles == 2 && strips.size() == 1) ++result.mergedTrianglePairs;
         }
+        for (uint32_t c = 0; c < candidates.size(); ++c)
+            if (!assigned[c] && !candidates[c].duplicate) discard(DiscardReason::Sliver); // slivers no wall took
     }
 
     // Merge both lists by first face, dropping duplicate walls on the way.
@@ -552,6 +726,9 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
             const bool sameFacing = keys[other].reversed == key.reversed;
             if (sameFacing || (opt.reversedCopyInBuildingIsDuplicate && result.walls[other].building == w.building)) {
                 discard(DiscardReason::Duplicate, w.sourceFaceCount);
+                const double area = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
+                cov.segmentArea -= area;
+                cov.coveredArea -= area; // a duplicate wall represents nothing new
                 return;
             }
         }
@@ -569,6 +746,26 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
             accept(grouped[gi++].wall);
     }
     return result;
+}
+
+std::vector<double> defaultToleranceSweep() { return {0.05, 0.1, 0.25, 0.5, 1.0, 2.0}; }
+
+std::vector<ToleranceSweepRow> sweepWallTolerance(const InputScene& scene, const ExtractOptions& base,
+                                                  const std::vector<double>& tolerances) {
+    std::vector<ToleranceSweepRow> rows;
+    for (double tol : tolerances) {
+        ExtractOptions o = base;
+        o.wallTolerance = tol;
+        const auto start = std::chrono::steady_clock::now();
+        const ExtractResult r = extractWalls(scene, o);
+        ToleranceSweepRow row;
+        row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        row.tolerance = tol;
+        row.walls = r.walls.size();
+        row.coverage = r.coverage;
+        rows.push_back(row);
+    }
+    return rows;
 }
 
 } // namespace city

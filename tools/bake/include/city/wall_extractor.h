@@ -19,14 +19,28 @@ struct ExtractOptions {
     // Added for triangulated input (all defaulted; see extractWalls):
     double sliverAltitude = 1e-3;      // metres: a face thinner than this (2 * area / longest edge) is a sliver
     double weldTolerance = 1e-3;       // metres: corners are matched by position rounded to this grid
-    double groupTolerance = 0.02;      // metres: planar and rectangle tolerance for a wall merged from several
-                                       // faces (real exports have kinks of mm to cm); single faces use the above
-    bool mergeCoplanarFaces = true;    // group edge-connected coplanar non-rectangular faces into walls
+    double groupTolerance = 0.02;      // unused since wall covering (see wallTolerance, planeTolerance); kept
+                                       // so that existing callers still compile
+    bool mergeCoplanarFaces = true;    // group edge-connected near-coplanar non-rectangular faces into walls
     bool reversedCopyInBuildingIsDuplicate = true; // opposite-facing coincident walls of ONE building
+    // Wall reconstruction with a tolerance (issue 5):
+    double wallTolerance = 0.25;   // metres: how far the segments covering a non-rectangular face (gable,
+                                   // sloped top, step, kinked footprint) may deviate from its true outline
+    double angleTolerance = 6.0;   // degrees: faces leaning at most this from vertical can be walls, and
+                                   // edge-connected faces whose normals differ by at most this form one face
+    double planeTolerance = -1;    // metres: the faces of one wall face lie within a vertical slab this thick
+                                   // (kinks, lean); negative = wallTolerance
+    double minCoverHeight = 1e-3;  // metres: cover rectangles lower than this are dropped
+    bool fixInsideOut = true;      // flip every face of a closed building whose signed volume is negative
+    double closedTolerance = 0.05; // closed: |sum of face vector areas| <= this * total area, and it faces up,
+                                   // down and sideways (a lone wall or a tube has no volume to judge by)
 };
 
 // Why a face did not become a wall. Every input face ends up in exactly one bucket (or kept).
-enum class DiscardReason : uint8_t { NotVertical, NotRectangle, Degenerate, NonPlanar, Duplicate, InvalidNumbers, Count };
+// Degenerate: fewer than 3 distinct corners. Sliver: 3 or more corners but (almost) no area: thinner than
+// sliverAltitude or smaller than degenerateArea (ear-clipping leftovers), and not absorbed into a wall.
+// NotRectangle: a near-vertical face that no rectangle covers (all its cover strips were too low).
+enum class DiscardReason : uint8_t { NotVertical, NotRectangle, Degenerate, NonPlanar, Duplicate, InvalidNumbers, Sliver, Count };
 const char* discardReasonName(DiscardReason reason); // "not_vertical", "not_rectangle", ...
 
 // A kept wall in world coordinates (double): its bottom edge from p0 to p1 on the ground plane
@@ -37,7 +51,21 @@ struct Wall {
     double sRepeat = 1, tRepeat = 1; // texture repeats across width and height
     int32_t sourceTexture = -1;
     uint32_t building = 0;
-    uint32_t sourceFaceCount = 1; // input faces merged into it (2 for a triangle pair)
+    uint32_t sourceFaceCount = 1; // input faces merged into it (2 for a triangle pair); a face covered by
+                                  // several rectangles counts its faces on the first one, 0 on the others
+};
+
+// How much of the input's wall area the walls represent (all areas in square metres).
+struct WallCoverage {
+    double inputWallArea = 0;    // faces with |normal.y| <= verticalTolerance (the README's "vertical")
+    double inputLeaningArea = 0; // faces leaning more than that but within angleTolerance
+    double segmentArea = 0;      // sum of the walls' rectangles (length x height)
+    double coveredArea = 0;      // the part of the walls that lies on the input faces
+    double outsideArea = 0;      // the part of cover rectangles that lies outside their face's outline
+    double maxOutside = 0;       // metres: the farthest any rectangle reaches outside its face's outline
+    uint64_t coveredFaces = 0;   // non-rectangular wall faces (groups) covered by rectangles
+    uint64_t coverRectangles = 0; // walls made for those faces
+    double share() const { return inputWallArea > 0 ? coveredArea / inputWallArea : 0.0; }
 };
 
 struct ExtractResult {
@@ -48,6 +76,8 @@ struct ExtractResult {
     uint64_t mergedGroups = 0;        // walls made of several faces (triangle pairs included)
     uint64_t absorbedSlivers = 0;     // sliver faces kept as part of a merged wall
     uint64_t keptFaces = 0;           // sum of Wall::sourceFaceCount; keptFaces + discardedTotal() == inputFaces
+    uint64_t flippedBuildings = 0;    // closed buildings with a negative signed volume, turned right side out
+    WallCoverage coverage;
     uint64_t discardedTotal() const;
 };
 
@@ -70,5 +100,25 @@ struct ExtractResult {
 //   walls) are both kept.
 // - Walls come in the input order of their first face. Segment ends are input corners (exact doubles).
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& options = {});
+//
+// With wall covering (the defaults since issue 5), everything above holds except the rectangle test for
+// groups: faces that lean at most angleTolerance are grouped (edge-connected, same building, normals within
+// angleTolerance, all corners within planeTolerance / 2 of the group's running vertical plane), and each
+// group is covered by vertical rectangles (see tools/bake/src/wall_cover.h): a rectangle within the
+// tolerance gives one wall, a gable or a stepped outline several, none sticking out of the outline by more
+// than wallTolerance. Consecutive triangle pairs forming an exact rectangle become a wall directly.
+// Inside-out buildings are flipped first (fixInsideOut); same-winding copies of a face, and opposite-winding
+// copies in one building, are duplicates before grouping.
+
+// Segments and covered area for a sweep of wallTolerance (the speed-against-error knob).
+struct ToleranceSweepRow {
+    double tolerance = 0;
+    uint64_t walls = 0;
+    WallCoverage coverage;
+    double seconds = 0; // extraction time
+};
+std::vector<double> defaultToleranceSweep(); // 0.05, 0.1, 0.25, 0.5, 1, 2 m
+std::vector<ToleranceSweepRow> sweepWallTolerance(const InputScene& scene, const ExtractOptions& base,
+                                                  const std::vector<double>& tolerances = defaultToleranceSweep());
 
 } // namespace city
