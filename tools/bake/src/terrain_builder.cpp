@@ -139,7 +139,8 @@ std::vector<double> fitLevel(const NodeGrid& g, const std::vector<TerrainSample>
     pullPush(v, known, g.nx, g.nz);
     maxError = std::numeric_limits<double>::infinity();
     std::vector<double> best = v;
-    for (int pass = 0; pass < 24; ++pass) {
+    double previous = maxError;
+    for (int pass = 0; pass < 16; ++pass) {
         double worst = 0;
         for (size_t s = 0; s < samples.size(); ++s) {
             values[s] = samples[s].y - interpolate(g, v, samples[s].x, samples[s].z);
@@ -150,11 +151,10 @@ std::vector<double> fitLevel(const NodeGrid& g, const std::vector<TerrainSample>
         if (worst < maxError) {
             maxError = worst;
             best = v;
-        } else if (worst > 0.98 * maxError && pass > 4) {
-            break; // no longer improving
         }
-        if (worst <= tolerance * 0.5)
-            break;
+        if (worst <= tolerance || (pass >= 2 && worst > 0.9 * previous))
+            break; // good enough, or no longer improving
+        previous = worst;
         splat(g, samples, values, correction, known);
         pullPush(correction, known, g.nx, g.nz);
         for (size_t k = 0; k < v.size(); ++k)
@@ -276,20 +276,24 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& baseSamples, const 
     const std::vector<TerrainSample> samples =
         mergePerBucket(baseSamples, grid, std::min(double(grid.cellSize), options.mergeDistance));
 
+    // The candidate spacings, coarsest first: grid.cellSize * 2^k from one spanning the grid down to about
+    // finestCell, as long as each side fits in maxSide samples.
     const double width = double(grid.cellsX) * grid.cellSize, depth = double(grid.cellsZ) * grid.cellSize;
+    const double finest = std::min(double(grid.cellSize), options.finestCell);
+    std::vector<double> spacings;
     double cell = grid.cellSize;
     while (cell < std::max(width, depth))
         cell *= 2;
-    const double finest = std::min(double(grid.cellSize), options.finestCell);
     for (;; cell *= 0.5) {
-        NodeGrid g{grid.originX, grid.originZ, cell, uint32_t(std::ceil(width / cell)) + 1,
-                   uint32_t(std::ceil(depth / cell)) + 1};
-        if (g.nx > maxSide || g.nz > maxSide)
+        if (std::ceil(width / cell) + 1 > maxSide || std::ceil(depth / cell) + 1 > maxSide)
             break;
-        // Nodes must sit where the float spec says they do.
-        g.originX = double(float(g.originX));
-        g.originZ = double(float(g.originZ));
-        g.cell = double(float(g.cell));
+        spacings.push_back(cell);
+        if (cell <= finest)
+            break;
+    }
+    auto fit = [&](double spacing) {
+        NodeGrid g{double(float(grid.originX)), double(float(grid.originZ)), double(float(spacing)),
+                   uint32_t(std::ceil(width / spacing)) + 1, uint32_t(std::ceil(depth / spacing)) + 1};
         double fitError = 0;
         const std::vector<double> v = fitLevel(g, samples, lo, hi, options.tolerance, options.burialWeight, fitError);
         TerrainResult r;
@@ -297,21 +301,37 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& baseSamples, const 
         r.texture = {g.nx, g.nz, 1, std::vector<uint32_t>(v.size())};
         for (size_t k = 0; k < v.size(); ++k)
             r.texture.texels[k] = floatBits(float(v[k]));
-        for (const TerrainSample& s : samples) {
-            const double d = s.y - double(terrainHeightAt(r.spec, r.texture, s.x, s.z));
+        for (const TerrainSample& t : samples) {
+            const double d = t.y - double(terrainHeightAt(r.spec, r.texture, t.x, t.z));
             r.maxGap = std::max(r.maxGap, d);
             r.maxBurial = std::max(r.maxBurial, -d);
         }
         r.maxError = std::max(r.maxGap, r.maxBurial * options.burialWeight);
-        r.levelsTried = best.levelsTried + 1;
-        const bool better = r.maxError < best.maxError;
-        const uint32_t tried = r.levelsTried;
-        if (better)
-            best = std::move(r);
-        best.levelsTried = tried;
-        if (best.maxError <= options.tolerance || cell <= finest)
-            break;
+        return r;
+    };
+    // Binary search for the coarsest spacing within the tolerance (the error shrinks as the spacing does);
+    // if none is, the best one tried.
+    uint32_t tried = 1;
+    size_t coarse = 0, fine = spacings.size(); // answer in [coarse, fine]; fine = none found yet
+    TerrainResult within;
+    bool found = false;
+    while (coarse < fine) {
+        const size_t mid = (coarse + fine) / 2;
+        TerrainResult r = fit(spacings[mid]);
+        ++tried;
+        if (r.maxError <= options.tolerance) {
+            within = std::move(r);
+            found = true;
+            fine = mid;
+        } else {
+            if (r.maxError < best.maxError || best.spec.samplesX * best.spec.samplesZ == 1)
+                best = std::move(r);
+            coarse = mid + 1;
+        }
     }
+    if (found)
+        best = std::move(within);
+    best.levelsTried = tried;
     return best;
 }
 

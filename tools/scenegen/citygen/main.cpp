@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
             ("lots", "eixample/city: lots per block side", cxxopts::value<uint32_t>()->default_value("10"))
             ("triangulate", "OBJ: fan-triangulate every face")
             ("no-uv", "write no texture coordinates (OBJ; the Barcelona format writes 0 0)")
+            ("gables", "city/boxes/eixample: share of buildings with a gable roof (0..1)", cxxopts::value<double>()->default_value("0"))
+            ("kinks", "share of buildings whose street/courtyard walls bend by a few mm (0..1)", cxxopts::value<double>()->default_value("0"))
+            ("floors", "add a ground-facing floor polygon under every building")
+            ("terrain-slope", "ground rises this many metres per metre, with gentle hills", cxxopts::value<double>()->default_value("0"))
             ("offset", "add X,Z to every vertex (e.g. 447000,5350000)", cxxopts::value<std::string>()->default_value("0,0"))
             ("version", "print the version")
             ("h,help", "print this help");
@@ -45,6 +49,10 @@ int main(int argc, char** argv) {
         spec.blocks = args["blocks"].as<uint32_t>();
         spec.lotsPerSide = args["lots"].as<uint32_t>();
         spec.boxBlockShare = args["box-block-share"].as<double>();
+        spec.gableShare = args["gables"].as<double>();
+        spec.kinkShare = args["kinks"].as<double>();
+        spec.floors = args.count("floors") > 0;
+        spec.terrainSlope = args["terrain-slope"].as<double>();
         const std::string boxes = args["boxes"].as<std::string>();
         if (std::sscanf(boxes.c_str(), "%ux%u", &spec.boxesX, &spec.boxesZ) != 2)
             throw city::Error(city::ExitCode::Usage, "--boxes wants NxM, got '" + boxes + "'");

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace city {
@@ -114,6 +115,173 @@ void addPrism(InputScene& s, uint32_t building, std::vector<glm::dvec2> ring, do
     if (style.floor) flat(0, true);
 }
 
+// The real-city features of one building (SceneSpec::gableShare etc.), per edge of the ring as given
+// (edge i runs from ring[i] to ring[i + 1]).
+struct BuildingDetail {
+    double base = 0;                  // ground height
+    double ridge = 0;                 // gable ridge height above the eaves; 0 = flat roof
+    std::vector<double> kinkOffset;   // per edge: metres the kink vertex lies outwards (0: straight)
+    std::vector<double> kinkAt;       // per edge: where along it (0..1)
+    bool floor = false;
+};
+
+// addPrism with the details: gable ends on edges 0 and 2 (the ridge joins their midpoints), kinks on any
+// edge, a base height and a floor. Same conventions (corner order, winding, UVs) as addPrism.
+void addDetailedPrism(InputScene& s, uint32_t building, std::vector<glm::dvec2> ring, double height,
+                      const PrismStyle& style, BuildingDetail d, double offsetX, double offsetZ) {
+    const uint32_t n = uint32_t(ring.size());
+    d.kinkOffset.resize(n, 0.0);
+    d.kinkAt.resize(n, 0.5);
+    std::vector<bool> gableEnd(n, false);
+    if (d.ridge > 0 && n == 4)
+        gableEnd[0] = gableEnd[2] = true;
+    if (shoelace(ring) > 0) {
+        // Reversed ring: its edge k is the old edge n - 2 - k, run backwards.
+        std::reverse(ring.begin(), ring.end());
+        std::vector<double> offset(n), at(n);
+        std::vector<bool> gable(n);
+        for (uint32_t k = 0; k < n; ++k) {
+            const uint32_t old = (2 * n - 2 - k) % n;
+            offset[k] = d.kinkOffset[old];
+            at[k] = 1.0 - d.kinkAt[old];
+            gable[k] = gableEnd[old];
+        }
+        d.kinkOffset = offset;
+        d.kinkAt = at;
+        gableEnd = gable;
+    }
+    // The footprint with kink vertices; edge i's chain of footprint points.
+    std::vector<glm::dvec2> foot;
+    std::vector<std::vector<uint32_t>> chain(n);
+    for (uint32_t i = 0; i < n; ++i) {
+        chain[i].push_back(uint32_t(foot.size()));
+        foot.push_back(ring[i]);
+        if (d.kinkOffset[i] != 0) {
+            const glm::dvec2 a = ring[i], b = ring[(i + 1) % n];
+            const glm::dvec2 dir = glm::normalize(b - a);
+            const glm::dvec2 outward(-dir.y, dir.x); // the wall normal (-dz, dx) points out (see addPrism)
+            const glm::dvec2 k = a + (b - a) * d.kinkAt[i] + outward * d.kinkOffset[i];
+            chain[i].push_back(uint32_t(foot.size()));
+            foot.push_back({mm(k.x), mm(k.y)});
+        }
+    }
+    const uint32_t m = uint32_t(foot.size());
+    for (uint32_t i = 0; i < n; ++i)
+        chain[i].push_back(uint32_t(chain[(i + 1) % n].front()));
+
+    std::vector<double> levels{0.0};
+    if (style.splitShop && height > style.shopHeight + 0.5) levels.push_back(style.shopHeight);
+    levels.push_back(height);
+    const uint32_t base = uint32_t(s.vertices.size());
+    for (double y : levels)
+        for (const glm::dvec2& p : foot) s.vertices.emplace_back(p.x + offsetX, mm(d.base + y), p.y + offsetZ);
+    auto vertex = [&](uint32_t level, uint32_t f) { return base + level * m + f; };
+    const uint32_t top = uint32_t(levels.size() - 1);
+    const double ridgeY = height + d.ridge;
+    std::vector<uint32_t> ridge(n, 0); // per gable-end edge: its ridge vertex
+    std::vector<glm::dvec2> ridgeXZ(n);
+    for (uint32_t i = 0; i < n; ++i)
+        if (gableEnd[i]) {
+            const glm::dvec2 mid = 0.5 * (ring[i] + ring[(i + 1) % n]);
+            ridgeXZ[i] = {mm(mid.x), mm(mid.y)};
+            ridge[i] = uint32_t(s.vertices.size());
+            s.vertices.emplace_back(ridgeXZ[i].x + offsetX, mm(d.base + ridgeY), ridgeXZ[i].y + offsetZ);
+        }
+    const double tm = style.textureMetres;
+    auto uv = [&](double u, double v) { return glm::dvec2(roundTo(u / tm, 1000.0), roundTo(v / tm, 1000.0)); };
+    auto face = [&](int32_t texture) {
+        InputFace f;
+        f.firstCorner = uint32_t(s.cornerVertex.size());
+        f.building = building;
+        f.texture = texture;
+        return f;
+    };
+    auto corner = [&](InputFace& f, uint32_t v, glm::dvec2 t) {
+        s.cornerVertex.push_back(v);
+        s.cornerUV.push_back(t);
+        ++f.cornerCount;
+    };
+    for (uint32_t i = 0; i < n; ++i) {
+        const glm::dvec2 a = ring[i];
+        std::vector<double> along; // u of each chain point
+        for (uint32_t f : chain[i]) along.push_back(glm::length(foot[f] - a));
+        for (uint32_t l = 0; l + 1 < levels.size(); ++l) {
+            InputFace f = face(style.splitShop && l == 0 && levels.size() == 3 ? kTextureShop : kTextureFacade);
+            for (size_t k = 0; k < chain[i].size(); ++k) corner(f, vertex(l, chain[i][k]), uv(along[k], levels[l]));
+            const size_t last = chain[i].size() - 1;
+            if (l + 1 == top && gableEnd[i]) {
+                corner(f, vertex(l + 1, chain[i][last]), uv(along[last], levels[l + 1]));
+                corner(f, ridge[i], uv(glm::length(ridgeXZ[i] - a), ridgeY));
+                corner(f, vertex(l + 1, chain[i][0]), uv(0, levels[l + 1]));
+            } else {
+                for (size_t k = chain[i].size(); k-- > 0;) corner(f, vertex(l + 1, chain[i][k]), uv(along[k], levels[l + 1]));
+            }
+            s.faces.push_back(f);
+        }
+    }
+    auto roofUV = [&](const glm::dvec2& p) { return uv(p.x - ring[0].x, p.y - ring[0].y); };
+    if (gableEnd[0]) {
+        // Two slopes between the eaves (edges 1 and 3) and the ridge, as triangles (a lot is a trapezoid).
+        for (uint32_t e : {1u, 3u}) {
+            const uint32_t p = chain[e].front(), q = chain[e].back();
+            const uint32_t rq = e == 1 ? 2 : 0, rp = e == 1 ? 0 : 2; // ridge ends next to q and p
+            const uint32_t tri[2][3] = {{vertex(top, p), vertex(top, q), ridge[rq]}, {vertex(top, p), ridge[rq], ridge[rp]}};
+            const glm::dvec2 xz[2][3] = {{foot[p], foot[q], ridgeXZ[rq]}, {foot[p], ridgeXZ[rq], ridgeXZ[rp]}};
+            for (int t = 0; t < 2; ++t) {
+                InputFace f = face(kTextureRoof);
+                for (int k = 0; k < 3; ++k) corner(f, tri[t][k], roofUV(xz[t][k]));
+                s.faces.push_back(f);
+            }
+        }
+    } else {
+        InputFace f = face(kTextureRoof);
+        for (uint32_t k = 0; k < m; ++k) corner(f, vertex(top, k), roofUV(foot[k]));
+        s.faces.push_back(f);
+    }
+    if (d.floor) {
+        InputFace f = face(kTextureRoof);
+        for (uint32_t k = m; k-- > 0;) corner(f, vertex(0, k), roofUV(foot[k]));
+        s.faces.push_back(f);
+    }
+}
+
+bool detailed(const SceneSpec& spec) {
+    return spec.gableShare > 0 || spec.kinkShare > 0 || spec.floors || spec.terrainSlope != 0;
+}
+
+// Ground height at local (x, z) (before the offset): a slope along (cos 30, sin 30) plus gentle hills.
+double groundAt(const SceneSpec& spec, double x, double z) {
+    const double g = spec.terrainSlope;
+    return g * (0.866 * x + 0.5 * z) + 150.0 * g * std::sin(x / 480.0) * std::sin(z / 610.0);
+}
+
+// Adds one building with the spec's details (or exactly as addPrism when none is asked for).
+void addBuilding(const SceneSpec& spec, InputScene& s, uint32_t building, const std::vector<glm::dvec2>& ring,
+                 double height, const PrismStyle& style, bool kinkable[4]) {
+    if (!detailed(spec)) {
+        addPrism(s, building, ring, height, style, spec.offsetX, spec.offsetZ);
+        return;
+    }
+    Random r = streamFor(spec.seed, 20, building); // its own stream: the other choices stay as they were
+    BuildingDetail d;
+    d.floor = spec.floors;
+    if (spec.terrainSlope != 0) {
+        d.base = std::numeric_limits<double>::infinity();
+        for (const glm::dvec2& p : ring) d.base = std::min(d.base, groundAt(spec, p.x, p.y));
+    }
+    if (r.uniform(0, 1) < spec.gableShare) d.ridge = roundTo(r.uniform(2.0, 5.0), 10.0);
+    if (r.uniform(0, 1) < spec.kinkShare) {
+        d.kinkOffset.assign(ring.size(), 0.0);
+        d.kinkAt.assign(ring.size(), 0.5);
+        for (std::size_t e = 0; e < ring.size() && e < 4; ++e)
+            if (kinkable[e]) {
+                d.kinkOffset[e] = (r.uniform(0, 1) < 0.5 ? -1.0 : 1.0) * r.uniform(0.005, 0.02);
+                d.kinkAt[e] = r.uniform(0.3, 0.7);
+            }
+    }
+    addDetailedPrism(s, building, ring, height, style, d, spec.offsetX, spec.offsetZ);
+}
+
 std::vector<glm::dvec2> rectangle(double x0, double z0, double x1, double z1) {
     return {{mm(x0), mm(z0)}, {mm(x1), mm(z0)}, {mm(x1), mm(z1)}, {mm(x0), mm(z1)}};
 }
@@ -135,6 +303,9 @@ void checkSpec(const SceneSpec& spec) {
     require(spec.blocks > 0 && spec.lotsPerSide > 0 && spec.avenueWidth >= 0, "bad block grid");
     require(spec.chamfer >= 0 && spec.blockSize > 2 * spec.chamfer / std::sqrt(2.0), "chamfer too large for the block");
     require(spec.lotDepth > 0, "lot depth must be positive");
+    require(spec.gableShare >= 0 && spec.gableShare <= 1 && spec.kinkShare >= 0 && spec.kinkShare <= 1,
+            "gable and kink shares must lie in 0..1");
+    require(std::isfinite(spec.terrainSlope) && std::fabs(spec.terrainSlope) <= 1, "terrain slope must lie in -1..1");
     // Offsetting a chamfered square inwards shortens the chamfer by 2 * depth * tan(22.5 deg).
     require(spec.chamfer - 2 * spec.lotDepth * std::tan(std::numbers::pi / 8) > 0.5 &&
                 spec.blockSize - 2 * spec.lotDepth > spec.chamfer,
@@ -190,8 +361,9 @@ void eixampleBlock(const SceneSpec& spec, double ox, double oz, uint32_t firstBu
             const double s0 = t[k] / t[lots], s1 = t[k + 1] / t[lots];
             const double height = roundTo(r.uniform(14.0, 28.0), 2.0);
             lot = InputScene{};
-            addPrism(lot, building, {at(outer, s0), at(outer, s1), at(inner, s1), at(inner, s0)}, height, style,
-                     spec.offsetX, spec.offsetZ);
+            bool kinkable[4] = {true, false, true, false}; // street and courtyard facades; party walls stay straight
+            addBuilding(spec, lot, building, {at(outer, s0), at(outer, s1), at(inner, s1), at(inner, s0)}, height,
+                        style, kinkable);
             lot.buildingCount = building + 1;
             sink(lot);
             ++building;
@@ -210,7 +382,8 @@ void boxGrid(const SceneSpec& spec, double ox, double oz, uint32_t nx, uint32_t 
             const double height = roundTo(r.uniform(spec.minHeight, spec.maxHeight), 2.0);
             const double x0 = ox + i * (size + gap), z0 = oz + j * (size + gap);
             box = InputScene{};
-            addPrism(box, building, rectangle(x0, z0, x0 + size, z0 + size), height, style, spec.offsetX, spec.offsetZ);
+            bool kinkable[4] = {true, false, true, false}; // the two gable-end sides
+            addBuilding(spec, box, building, rectangle(x0, z0, x0 + size, z0 + size), height, style, kinkable);
             box.buildingCount = building + 1;
             sink(box);
         }

@@ -46,12 +46,23 @@ struct SceneSpec {
     double boxBlockShare = 0.25;  // city: share of blocks made of boxes instead of Eixample lots
     // Added to every x and z (a UTM-like placement, e.g. 447000, 5350000); kept exactly in double.
     double offsetX = 0.0, offsetZ = 0.0;
+    // Real-city features (issue 5), all off by default so that the checked-in scenes stay as they are. With
+    // any of them on, lots and boxes are built by the detailed builder (see generateBuildings).
+    double gableShare = 0.0;   // share of buildings with a gable roof (ridge 2..5 m high; the two gable ends
+                               // are non-rectangular walls: the street and courtyard facades of a lot)
+    double kinkShare = 0.0;    // share of buildings whose street and courtyard facades bend by 5..20 mm at a
+                               // footprint vertex part way along (one wall polygon across two segments)
+    bool floors = false;       // a ground-facing floor polygon under every building
+    double terrainSlope = 0.0; // ground rises by this many metres per metre (plus gentle hills); each
+                               // building stands at the ground height of its lowest footprint corner
 };
 
 // How many buildings generateBuildings will produce for `spec` (cheap: no geometry).
 uint32_t countBuildings(const SceneSpec& spec);
 
-// Generates the scene one building at a time: `sink` receives a scene holding exactly one building
+// Generates the scene one building at a time (with the real-city features: walls per footprint edge and
+// storey, each one polygon, kinked ones with 6 corners and gable ends with 5 or 6; sloped roofs as
+// triangles; floors facing down; everything lifted to the building's ground height): `sink` receives a scene holding exactly one building
 // (its faces carry the building's global index, buildingCount = index + 1). Memory stays at one building.
 void generateBuildings(const SceneSpec& spec, const std::function<void(const InputScene& building)>& sink);
 
