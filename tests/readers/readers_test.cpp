@@ -311,6 +311,100 @@ TEST(Generator, BenchmarkCityHasAMillionWalls) {
     EXPECT_EQ(buildings, countBuildings(spec));
 }
 
+namespace {
+glm::dvec3 newellNormal(const InputScene& s, const InputFace& f) {
+    glm::dvec3 n(0);
+    const glm::dvec3 o = s.corner(f, 0);
+    for (uint32_t k = 0; k < f.cornerCount; ++k) {
+        const glm::dvec3 a = s.corner(f, k) - o, b = s.corner(f, (k + 1) % f.cornerCount) - o;
+        n += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    }
+    return n;
+}
+} // namespace
+
+// The whole-city stand-in's features: gable ends (non-rectangular walls), kinked walls (one polygon over
+// two footprint segments a few mm apart), floors facing down, bases on a sloping ground.
+TEST(Generator, GablesKinksFloorsAndSlopedGround) {
+    SceneSpec spec = specOf(SceneKind::City);
+    spec.blocks = 6;
+    spec.boxBlockShare = 0.5;
+    spec.gableShare = 1;
+    spec.kinkShare = 1;
+    spec.floors = true;
+    spec.terrainSlope = 0.05;
+    const InputScene s = generateScene(spec);
+    std::vector<glm::dvec3> centre(s.buildingCount, glm::dvec3(0));
+    std::vector<double> count(s.buildingCount, 0), lowest(s.buildingCount, 1e30), floorY(s.buildingCount, -1e30);
+    for (const InputFace& f : s.faces)
+        for (uint32_t k = 0; k < f.cornerCount; ++k) {
+            centre[f.building] += s.corner(f, k);
+            count[f.building] += 1;
+            lowest[f.building] = std::min(lowest[f.building], s.corner(f, k).y);
+        }
+    std::size_t gableEnds = 0, kinked = 0, floors = 0, roofs = 0;
+    double baseLo = 1e30, baseHi = -1e30;
+    for (const InputFace& f : s.faces) {
+        const glm::dvec3 n = newellNormal(s, f);
+        const glm::dvec3 c = centre[f.building] / count[f.building];
+        glm::dvec3 mid(0);
+        for (uint32_t k = 0; k < f.cornerCount; ++k) mid += s.corner(f, k) / double(f.cornerCount);
+        if (std::fabs(n.y) < 0.02 * glm::length(n)) { // kinked walls bend by millimetres
+            EXPECT_GT(glm::dot(glm::dvec2(n.x, n.z), glm::dvec2(mid.x - c.x, mid.z - c.z)), 0); // outwards
+            double ymax = -1e30;
+            std::size_t atTop = 0;
+            for (uint32_t k = 0; k < f.cornerCount; ++k) ymax = std::max(ymax, s.corner(f, k).y);
+            for (uint32_t k = 0; k < f.cornerCount; ++k) atTop += s.corner(f, k).y == ymax;
+            gableEnds += atTop == 1; // one corner above the others: the ridge
+            if (f.cornerCount == 6 && atTop != 1) {
+                // bottom a, kink, b: the kink lies 5..20 mm off the line a-b
+                const glm::dvec3 a = s.corner(f, 0), k = s.corner(f, 1), b = s.corner(f, 2);
+                const glm::dvec2 ab = glm::normalize(glm::dvec2(b.x - a.x, b.z - a.z));
+                const double off = std::fabs(ab.x * (k.z - a.z) - ab.y * (k.x - a.x));
+                EXPECT_GE(off, 0.004);
+                EXPECT_LE(off, 0.021);
+                ++kinked;
+            }
+        } else if (n.y > 0) {
+            ++roofs;
+            EXPECT_GT(mid.y, c.y);
+        } else {
+            ++floors;
+            EXPECT_LT(n.y, -0.99 * glm::length(n));
+            for (uint32_t k = 0; k < f.cornerCount; ++k) EXPECT_EQ(s.corner(f, k).y, lowest[f.building]);
+            floorY[f.building] = mid.y;
+        }
+    }
+    for (uint32_t b = 0; b < s.buildingCount; ++b) {
+        EXPECT_DOUBLE_EQ(floorY[b], lowest[b]) << "building " << b << " has one floor at its base";
+        baseLo = std::min(baseLo, lowest[b]);
+        baseHi = std::max(baseHi, lowest[b]);
+    }
+    EXPECT_EQ(floors, s.buildingCount);
+    EXPECT_EQ(roofs, 4 * s.buildingCount); // two slopes of two triangles each
+    EXPECT_EQ(gableEnds, 2 * s.buildingCount);
+    EXPECT_GT(kinked, s.buildingCount / 2);
+    EXPECT_GT(baseHi - baseLo, 10.0); // the ground slopes
+}
+
+// The documented whole-city stand-in (issue 5): at least 60,000 buildings and about 2.5 million triangles.
+TEST(Generator, ScaleCityHasSixtyThousandBuildingsAndTwoAndAHalfMillionTriangles) {
+    SceneSpec spec = specOf(SceneKind::City);
+    spec.blocks = 2300;
+    spec.gableShare = 0.7;
+    spec.kinkShare = 0.7;
+    spec.floors = true;
+    spec.terrainSlope = 0.02;
+    uint64_t triangles = 0, buildings = 0;
+    generateBuildings(spec, [&](const InputScene& b) {
+        for (const InputFace& f : b.faces) triangles += f.cornerCount - 2; // as --triangulate writes them
+        ++buildings;
+    });
+    EXPECT_GE(buildings, 60'000u);
+    EXPECT_GE(triangles, 2'400'000u);
+    EXPECT_LE(triangles, 2'700'000u);
+}
+
 TEST(Generator, WriterReportsUnwritableOutput) {
     SceneWriteOptions out;
     out.obj = "/nonexistent-dir/x.obj";
