@@ -5,6 +5,16 @@
 // covered by exactly one triangle of exactly one span: one fragment per pixel, independent of line
 // rasterization rules (GL_LINES would rely on the diamond-exit rule, where llvmpipe and drivers differ at
 // endpoints). Adjacent spans share their edge vertices exactly. The strip costs 2 vertices a span.
+// With the exact projection (uWedgeMode = 1) one invocation draws one wedge between two screen lines
+// through the vertical vanishing point instead of a column: the same strip, its quads bounded by the two
+// boundary lines. Neighbouring wedges must share their boundary exactly although their spans end at
+// different rows (T-junctions). So each boundary is a polyline whose fixed vertices lie every
+// uFixedRows = S rows on a grid of S subpixels (G = S * 2^-subpixel bits, rounded from the exact line:
+// at most G/2 off it, and in the same order as the exact lines, so boundaries never cross); a vertex at
+// any other whole row is interpolated between two fixed vertices and lands exactly on a subpixel and
+// exactly on the polyline. Every vertex on a boundary is then exactly on the line both neighbours'
+// edges follow, rasterization decides each pixel centre on it once, and every pixel gets exactly one
+// fragment. Quads are split at the fixed rows, and rows where the wedge is off screen are not drawn.
 // Every attribute is flat; the provoking vertex (the last of each triangle, i.e. the span's top pair)
 // carries the span's class and segment, and the fragment shader derives texture coordinates and depth
 // per pixel from them (perspective-correct by construction).
@@ -29,20 +39,57 @@ uniform int uSpansPerPass;
 int gPairs = 0;      // strip pairs generated so far (emitted or not)
 int gWindowBegin, gWindowEnd; // pair indices this pass emits: [begin, end]
 float gX0, gX1;      // NDC x of the column's left and right pixel edges
+int gWedge = -1;     // exact projection: the wedge drawn, else -1
+int gRowLo = 0, gRowHi = 0; // rows drawn (the wedge's rows on screen)
+int gSplit = 1 << 30; // quads are split at multiples of this row count
 #ifdef CITY_COUNTERS
 uint gCountSpans = 0u;
 #endif
 
+uniform int uWedgeMode;  // 1: wedges (exact projection), 0: columns
+uniform int uFixedRows;  // S, a power of two
+uniform float uFixedGrid; // G in pixels (a power of two)
+uniform float uVertexBias; // a quarter subpixel, so the rasterizer's snapping cannot round a vertex away
+uniform float uOffscreenMargin; // pixels
+uniform vec4 uPadding; // the widened viewport: margin x, y and its size (the screen sits at the margin)
+
+// Fixed rows are counted from the screen edge nearest to V (uFixedAnchor: the top row for V above, 0 for
+// V below), so no polyline segment reaches past V, where the lines' order flips.
+uniform int uFixedAnchor;
+
+// Fixed vertices, computed once per frame on the CPU (so both neighbours read the very same numbers):
+// boundary k's vertex j, at row anchor -+ j * S, is uFixed[k * uFixedCount + j].
+layout(std430, binding = 3) readonly buffer Fixed { float uFixed[]; };
+uniform int uFixedCount;
+
+// Boundary `k` at a whole row: exactly on its polyline, exactly on a subpixel.
+float boundaryX(int k, int row)
+{
+    int side = uVanish.z > 0.0 ? 1 : -1;
+    int u = side * (uFixedAnchor - row); // rows away from the anchor, >= 0 on screen
+    int j = clamp(u / uFixedRows, 0, uFixedCount - 2);
+    int u0 = j * uFixedRows;
+    float f0 = uFixed[k * uFixedCount + j];
+    float f1 = uFixed[k * uFixedCount + j + 1];
+    precise float x = f0 + float(u - u0) * ((f1 - f0) / float(uFixedRows)); // exact: all multiples of 2^-8
+    return x;
+}
+
 void emitPair(int row, uint info, vec2 hit)
 {
-    float y = rowToNdc(row);
+    float y = rowToNdc(row), x0 = gX0, x1 = gX1;
+    if (gWedge >= 0) {
+        y = (float(row) + uPadding.y + uVertexBias) * (2.0 / uPadding.w) - 1.0;
+        x0 = (boundaryX(gWedge, row) + uPadding.x + uVertexBias) * (2.0 / uPadding.z) - 1.0;
+        x1 = (boundaryX(gWedge + 1, row) + uPadding.x + uVertexBias) * (2.0 / uPadding.z) - 1.0;
+    }
     gInfo = info;
     gHit = hit;
-    gl_Position = vec4(gX0, y, 0.0, 1.0);
+    gl_Position = vec4(x0, y, 0.0, 1.0);
     EmitVertex();
     gInfo = info;
     gHit = hit;
-    gl_Position = vec4(gX1, y, 0.0, 1.0);
+    gl_Position = vec4(x1, y, 0.0, 1.0);
     EmitVertex();
 }
 
@@ -59,8 +106,17 @@ void stripPair(int row, uint info, vec2 hit)
 
 void outputQuad(int bottom, int top, uint info, vec2 hit)
 {
+    bottom = max(bottom, gRowLo);
+    top = min(top, gRowHi);
+    if (top <= bottom) {
+        return;
+    }
     if (gPairs == 0) {
         stripPair(bottom, info, hit);
+    }
+    int phase = ((bottom - uFixedAnchor) % gSplit + gSplit) % gSplit;
+    for (int row = bottom + gSplit - phase; row < top && !outputFull(); row += gSplit) {
+        stripPair(row, info, hit);
     }
     stripPair(top, info, hit);
 }
@@ -73,9 +129,30 @@ void main()
     int column = vColumn[0];
     gWindowBegin = uPass * uSpansPerPass;
     gWindowEnd = gWindowBegin + uSpansPerPass;
-    gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
-    gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;
-    traceColumn(column);
+    gRowHi = uViewport.y;
+    if (uWedgeMode != 0) {
+        gWedge = column;
+        gSplit = uFixedRows;
+        // Rows where the whole wedge is beyond the left or right screen edge are not drawn.
+        float tL = uWedges[gWedge].x, tR = uWedges[gWedge + 1].x;
+        float tOut = tL > 0.0 ? tL : (tR < 0.0 ? -tR : 0.0);
+        if (tOut > 0.0) {
+            float reach = min((0.5 * float(uViewport.x) + uOffscreenMargin) / tOut, 1e7);
+            float h = float(uViewport.y);
+            if (uVanish.z > 0.0) {
+                gRowLo = int(clamp(floor(uVanish.y - reach), 0.0, h));
+            } else {
+                gRowHi = int(clamp(ceil(uVanish.y + reach), 0.0, h));
+            }
+        }
+        if (gRowLo < gRowHi) {
+            traceRay(wedgeRay(gWedge));
+        }
+    } else {
+        gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
+        gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;
+        traceRay(columnRay(column));
+    }
     atomicMax(uNeeded, uint(max(gPairs - 1, 0)));
 #ifdef CITY_COUNTERS
     atomicAdd(uCellsVisited, gCountCells);

@@ -384,16 +384,15 @@ void traverse()
     }
 }
 
-// Traces the ray of screen column `column` and emits its spans, bottom to top.
-void traceColumn(int column)
+// Traces the 2D ray `dir` (XZ) from the eye and emits its spans, bottom to top.
+void traceRay(vec2 dir)
 {
-    float ndcX = (2.0 * (float(column) + 0.5)) / float(uViewport.x) - 1.0;
     gEye = uEye.xz;
-    gDir = normalize(uColumnBase + uColumnStep * ndcX);
+    gDir = normalize(dir);
 
-    // Horizon: the vanishing row of horizontal directions along this column's ray.
+    // Horizon: the vanishing row of horizontal directions along this ray.
     vec4 h = uViewProj * vec4(gDir.x, 0.0, gDir.y, 0.0);
-    // h.w = dot(dir, forward) > 0 for every column while |pitch| < 90 degrees (the camera clamps it).
+    // h.w = dot(dir, forward) > 0 for every ray on screen while |pitch| < 90 degrees (the camera clamps it).
     gHorizonRow = h.w > 1e-6 ? ndcToRow(clamp(h.y / h.w, -kBig, kBig)) : uViewport.y;
 
     traverse();
@@ -402,3 +401,27 @@ void traceColumn(int column)
         span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);
     }
 }
+
+// The thesis' ray of screen column `column`.
+vec2 columnRay(int column)
+{
+    float ndcX = (2.0 * (float(column) + 0.5)) / float(uViewport.x) - 1.0;
+    return uColumnBase + uColumnStep * ndcX;
+}
+
+// --- Exact projection: screen lines through the vertical vanishing point V (hard case 8). ---
+// Every vertical world line projects onto a screen line through V, and the world points seen along one
+// such line are those of one vertical plane through the eye: its 2D ray is the thesis' ray, exactly.
+// Screen lines are x = V.x + D(y) * t in pixels, D(y) = |y - V.y| (V lies above or below the screen);
+// wedge k lies between boundaries t_k and t_k+1 (uWedges[k].x), traced with the ray of its middle line
+// (uWedges[k].z), spaced by the renderer so that no wedge is wider than a pixel on screen.
+// Rows still index the spans: along a line through V, rows rise with the elevation seen from the eye.
+uniform vec4 uVanish;    // V.x, V.y (pixels), +1 when V is above the screen (pitch > 0), else -1
+uniform vec2 uWedgeBase; // 2D ray of the line t = 0 ...
+uniform vec2 uWedgeStep; // ... plus t times this
+
+layout(std430, binding = 2) readonly buffer Wedges { vec4 uWedges[]; };
+
+float vanishDistance(float row) { return uVanish.z * (uVanish.y - row); }
+
+vec2 wedgeRay(int wedge) { return uWedgeBase + uWedgeStep * uWedges[wedge].z; }

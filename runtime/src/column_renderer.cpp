@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 
 namespace city {
@@ -116,6 +118,81 @@ GLuint uploadDistance(const std::vector<uint16_t>& distance, uint32_t width, uin
 
 constexpr int kCounterCount = 5;
 
+// The exact projection's fan of wedges (see shaders/column.geom.glsl): screen lines x = V.x + D(y) t
+// through the vertical vanishing point V, D(y) = |y - V.y| in pixels.
+struct WedgeFan {
+    int wedges = 0; // 0: draw screen columns instead
+    float vanishX = 0, vanishY = 0, side = 1;
+    int fixedRows = 64;
+    int fixedAnchor = 0; // the screen row nearest to V
+    float fixedGrid = 0.25f, vertexBias = 0;
+    std::vector<float> table; // per boundary k: (t_k, 0, t of wedge k's middle line, 0)
+    int fixedCount = 0;       // fixed vertices per boundary
+    std::vector<float> fixed; // boundary k's fixed vertex j: x at row anchor -+ j * fixedRows, on the grid
+};
+
+constexpr double kExactPitchLimit = 60.0;   // degrees: V is on the screen's edge there
+constexpr double kParallelPitch = 1e-4;     // degrees: below, V is treated as infinitely far (columns)
+
+WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subpixelBits)
+{
+    WedgeFan fan;
+    const double pitch = pose.pitchDegrees;
+    if (std::abs(pitch) < kParallelPitch || std::abs(pitch) > kExactPitchLimit + 1e-9) {
+        return fan;
+    }
+    const double w = viewport.width, h = viewport.height;
+    const double p = glm::radians(pitch);
+    const double tanY = std::tan(glm::radians(kVerticalFovDegrees) / 2.0);
+    // World up seen from the camera: (0, cos p, sin p) in (right, up, forward), so V's NDC y is
+    // cot(p) / tan(fovY / 2): above the screen when looking up, below when looking down.
+    const double side = pitch > 0 ? 1.0 : -1.0;
+    double vanishY = 0.5 * h * (1.0 + std::cos(p) / (std::sin(p) * tanY));
+    vanishY = side > 0 ? std::max(vanishY, h) : std::min(vanishY, 0.0); // never inside the screen (|pitch| <= 60)
+    const double nearest = std::max(side > 0 ? vanishY - h : -vanishY, 0.0); // V to the nearest screen edge
+    const double halfWidth = 0.5 * w;
+    // Every pixel centre is within |x - V.x| <= W/2 - 1/2 and D >= nearest + 1/2.
+    const double tMax = halfWidth / (nearest + 0.5);
+    const double farthest = std::hypot(halfWidth, nearest + h); // V to the far corners
+    const double step = 1.0 / farthest;                          // one pixel across at the far corners
+    const double phiMax = std::atan(tMax); // beyond every pixel centre, short of 90 degrees
+    const int wedges = int(std::ceil(2.0 * phiMax / step));
+    const double dPhi = 2.0 * phiMax / wedges;
+    fan.wedges = wedges;
+    fan.vanishX = float(halfWidth);
+    fan.vanishY = float(vanishY);
+    fan.side = float(side);
+    fan.fixedAnchor = side > 0 ? viewport.height : 0;
+    // Vertices stay within ~32768 px of V so that every multiple of 1/256 px is a float.
+    while (fan.fixedRows > 1 && tMax * fan.fixedRows > 32768.0) {
+        fan.fixedRows /= 2;
+    }
+    const double subpixel = std::ldexp(1.0, -subpixelBits);
+    fan.fixedGrid = float(fan.fixedRows * subpixel);
+    fan.vertexBias = float(subpixel / 4);
+    fan.table.assign(size_t(wedges + 1) * 4, 0.0f);
+    for (int k = 0; k <= wedges; ++k) {
+        const double phi = -phiMax + k * dPhi;
+        fan.table[size_t(k) * 4] = float(std::tan(phi));
+        fan.table[size_t(k) * 4 + 2] = float(std::tan(phi + 0.5 * dPhi));
+    }
+    // Fixed vertices: the exact lines (with the float t the shader uses) rounded to the grid, in double;
+    // for every row they are non-decreasing in k, so boundaries never cross.
+    fan.fixedCount = (viewport.height + fan.fixedRows - 1) / fan.fixedRows + 1;
+    fan.fixed.assign(size_t(wedges + 1) * size_t(fan.fixedCount), 0.0f);
+    const double grid = fan.fixedGrid;
+    for (int k = 0; k <= wedges; ++k) {
+        const double t = fan.table[size_t(k) * 4];
+        for (int j = 0; j < fan.fixedCount; ++j) {
+            const double row = fan.fixedAnchor - side * j * fan.fixedRows;
+            const double x = halfWidth + side * (double(fan.vanishY) - row) * t;
+            const double snapped = std::floor(std::clamp(x, -65536.0, 65536.0) / grid + 0.5) * grid;
+            fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j)] = float(snapped);
+        }
+    }
+    return fan;
+}
+
 } // namespace
 
 std::vector<uint16_t> emptyCellDistance(const Texture& grid)
@@ -171,6 +248,9 @@ struct ColumnRenderer::Impl {
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
     bool hasStatistics = false;
+    GLuint wedgeBuffer = 0, fixedBuffer = 0;
+    size_t wedgeBufferBytes = 0, fixedBufferBytes = 0;
+    int subpixelBits = 8;
 
     GLint location(const char* name) const { return glGetUniformLocation(program, name); }
 };
@@ -248,6 +328,10 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     }
     glCreateQueries(GL_TIME_ELAPSED, 1, &s.timerQuery);
     s.hasStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
+    glGetIntegerv(GL_SUBPIXEL_BITS, &s.subpixelBits);
+    s.subpixelBits = std::clamp(s.subpixelBits, 2, 8); // points on a 2^-8 grid are on any finer grid too
+    glCreateBuffers(1, &s.wedgeBuffer);
+    glCreateBuffers(1, &s.fixedBuffer);
     if (s.hasStatistics) {
         glGenQueries(1, &s.statsQuery); // Mesa rejects this target in glCreateQueries
     }
@@ -263,6 +347,8 @@ ColumnRenderer::~ColumnRenderer()
     if (s.counterBuffer != 0) {
         glDeleteBuffers(1, &s.counterBuffer);
     }
+    glDeleteBuffers(1, &s.wedgeBuffer);
+    glDeleteBuffers(1, &s.fixedBuffer);
     glDeleteVertexArrays(1, &s.vao);
     glDeleteProgram(s.program);
     glDeleteQueries(1, &s.timerQuery);
@@ -322,6 +408,53 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     glProgramUniform1i(p, s.location("uSpansPerPass"), s.spansPerPass);
     const GLint passLocation = s.location("uPass");
 
+    // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
+    const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.subpixelBits) : WedgeFan{};
+    const int rays = fan.wedges > 0 ? fan.wedges : viewport.width;
+    glProgramUniform1i(p, s.location("uWedgeMode"), fan.wedges > 0 ? 1 : 0);
+    if (fan.wedges > 0) {
+        const size_t bytes = fan.table.size() * sizeof(float);
+        if (bytes > s.wedgeBufferBytes) {
+            glNamedBufferData(s.wedgeBuffer, GLsizeiptr(bytes), nullptr, GL_DYNAMIC_DRAW);
+            s.wedgeBufferBytes = bytes;
+        }
+        glNamedBufferSubData(s.wedgeBuffer, 0, GLsizeiptr(bytes), fan.table.data());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, s.wedgeBuffer);
+        const size_t fixedBytes = fan.fixed.size() * sizeof(float);
+        if (fixedBytes > s.fixedBufferBytes) {
+            glNamedBufferData(s.fixedBuffer, GLsizeiptr(fixedBytes), nullptr, GL_DYNAMIC_DRAW);
+            s.fixedBufferBytes = fixedBytes;
+        }
+        glNamedBufferSubData(s.fixedBuffer, 0, GLsizeiptr(fixedBytes), fan.fixed.data());
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s.fixedBuffer);
+        glProgramUniform1i(p, s.location("uFixedCount"), fan.fixedCount);
+        glProgramUniform4f(p, s.location("uVanish"), fan.vanishX, fan.vanishY, fan.side, 0.0f);
+        const glm::vec2 right = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
+        const glm::vec2 ahead = float(std::abs(std::sin(glm::radians(clamped.pitchDegrees)))) *
+                                glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
+        glProgramUniform2fv(p, s.location("uWedgeBase"), 1, glm::value_ptr(ahead));
+        glProgramUniform2fv(p, s.location("uWedgeStep"), 1, glm::value_ptr(right));
+        glProgramUniform1i(p, s.location("uFixedRows"), fan.fixedRows);
+        glProgramUniform1i(p, s.location("uFixedAnchor"), fan.fixedAnchor);
+        glProgramUniform1f(p, s.location("uFixedGrid"), fan.fixedGrid);
+        glProgramUniform1f(p, s.location("uVertexBias"), fan.vertexBias);
+        glProgramUniform1f(p, s.location("uOffscreenMargin"), 2.0f);
+    }
+    // Wedges reach beyond the screen's sides. Triangles crossing the clip volume would be clipped, and
+    // clipping moves their vertices off the boundary lines (llvmpipe): so the viewport is widened by a
+    // margin (the framebuffer's edges still bound the pixels drawn) and the shader maps pixels into it.
+    GLint savedViewport[4] = {0, 0, viewport.width, viewport.height};
+    glGetIntegerv(GL_VIEWPORT, savedViewport);
+    if (fan.wedges > 0) {
+        GLint maxViewport[2] = {16384, 16384};
+        glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
+        const int padX = std::clamp((maxViewport[0] - viewport.width) / 2, 0, 4096);
+        const int padY = std::clamp((maxViewport[1] - viewport.height) / 2, 0, 64);
+        glViewport(savedViewport[0] - padX, savedViewport[1] - padY, viewport.width + 2 * padX, viewport.height + 2 * padY);
+        glProgramUniform4f(p, s.location("uPadding"), float(padX), float(padY), float(viewport.width + 2 * padX),
+                           float(viewport.height + 2 * padY));
+    }
+
     glUseProgram(p);
     glBindVertexArray(s.vao);
     const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance};
@@ -347,7 +480,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     uint32_t needed = 0;
     for (int pass = 0;; ++pass) {
         glProgramUniform1i(p, passLocation, pass);
-        glDrawArrays(GL_POINTS, 0, viewport.width);
+        glDrawArrays(GL_POINTS, 0, rays);
         ++stats.passes;
         glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
         glGetNamedBufferSubData(s.neededBuffer, 0, sizeof needed, &needed);
@@ -358,6 +491,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         }
     }
     stats.maxColumnSpans = needed;
+    glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
     if (s.counterBuffer != 0) {
         uint32_t counts[kCounterCount] = {};
         glGetNamedBufferSubData(s.counterBuffer, 0, sizeof counts, counts);
