@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
         ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
         ("no-counters", "no second, counting render per frame (no cells visited / segment tests)")
+        ("no-calibration", "skip the GL calibration (screen patterns without the traversal)")
         ("no-plots", "write the gnuplot scripts but do not run gnuplot")
         ("no-images", "no comparison PNGs")
         ("h,help", "show this help");
@@ -145,6 +146,7 @@ int main(int argc, char** argv) {
         o.thesisProjection = args.count("thesis") > 0;
         o.counters = !args.count("no-counters");
         o.plots = !args.count("no-plots");
+        o.calibrate = !args.count("no-calibration");
         o.images = !args.count("no-images");
         const city::BenchResult result = city::runCityBench(o, std::cerr);
         for (const city::BenchSceneSummary& s : result.scenes)

@@ -479,6 +479,23 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
            << "at 1280x720: " << formatNumber(1.28 * b * 1000, 0) << " ms for the columns, " << formatNumber(c * 921.6, 0)
            << " ms for the pixels).\n";
     }
+    {
+        md << "\n### Shading\n\nThe walk's middle frame, column renderer only (median of 3): class view against textured "
+              "shading (procedural textures).\n\n| scene | class view ms | textured ms |\n|---|---|---|\n";
+        for (const BenchSceneData& sc : data.scenes)
+            md << "| " << sc.name << " | " << formatNumber(sc.classesMs, 1) << " | " << formatNumber(sc.texturedMs, 1) << " |\n";
+    }
+    if (!data.calibration.empty()) {
+        md << "\n### This GL, without the column renderer's traversal\n\nThe same " << size << " screen filled by a trivial "
+              "shader in the ways the column renderer fills it (" << data.calibrationSpans
+           << " spans per column, the walk's median; max_vertices " << data.calibrationMaxVertices
+           << " as the renderer declares for K spans), timed like the renderers (median of 3, glFinish to glFinish):\n\n"
+              "| pattern | ms | fragments/pixel |\n|---|---|---|\n";
+        for (const CalibrationRow& c : data.calibration)
+            md << "| " << c.name << " | " << formatNumber(c.ms, 1) << " | " << formatNumber(c.fragmentsPerPixel, 3) << " |\n";
+        md << "\nReading: compare each row with the one above it; what a row adds is the cost of that feature on this GL. "
+              "The column renderer pays for all of them on top of its grid walk.\n\n";
+    }
     md << "- The geometry shader runs one invocation per screen column: on llvmpipe (" << data.glRenderer
        << ") geometry shaders execute on the CPU threads without the SIMD width the fragment stage gets, and every emitted "
           "vertex is stored and re-read by the rasterizer; DESIGN's calibration measured ~78 ms for 1280 columns of 2000 "

@@ -5,6 +5,7 @@
 #include "city/camera.h"
 #include "city/citybench.h"
 #include "city/image.h"
+#include "calibration.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -61,6 +62,8 @@ struct BenchSceneData {
     std::vector<BenchFrame> walk, fly;
     BenchImages images, flyImages; // the walk's middle frame, the first fly-over frame
     std::vector<std::string> notes;
+    // The walk's middle pose, column renderer only, median of 3: class view against textured shading.
+    double classesMs = 0, texturedMs = 0;
 };
 
 struct BenchData {
@@ -68,6 +71,8 @@ struct BenchData {
     Viewport viewport;
     std::vector<BenchSceneData> scenes;
     std::vector<BenchSweepRow> sweeps;
+    std::vector<CalibrationRow> calibration; // at the main viewport
+    int calibrationSpans = 0, calibrationMaxVertices = 0;
 };
 
 std::string formatNumber(double value, int decimals);

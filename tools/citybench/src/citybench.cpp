@@ -334,6 +334,27 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                                    std::to_string(walk.size()) + " walk, " + std::to_string(fly.size()) + " fly-over");
             }
         }
+        {
+            // Shading cost: the same frame in the class view and textured (procedural textures), column only.
+            const CameraPose& pose = walk[walk.size() / 2];
+            RenderTarget& target = r.target(options.viewport);
+            auto time = [&](Shading shading) {
+                std::vector<double> ms;
+                for (int k = 0; k < 4; ++k) {
+                    target.bind();
+                    glFinish();
+                    const auto t0 = Clock::now();
+                    r.column->render(pose, options.viewport, shading, false);
+                    glFinish();
+                    if (k > 0)
+                        ms.push_back(msSince(t0));
+                }
+                std::sort(ms.begin(), ms.end());
+                return ms[ms.size() / 2];
+            };
+            sd.classesMs = time(Shading::Classes);
+            sd.texturedMs = time(Shading::Textured);
+        }
         for (size_t k = 0; k < walk.size(); ++k) {
             const bool keep = options.images && k == walk.size() / 2;
             sd.walk.push_back(measure(r, walk[k], options.viewport, k % 2 == 0, keep, &sd.images));
@@ -465,6 +486,22 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         data.scenes.push_back(std::move(sd));
     }
 
+    if (options.calibrate) {
+        // Spans per column like a street frame (the walk's median), the GS size the renderer declares (2K + 2).
+        std::vector<double> spans;
+        int k = 63;
+        for (const BenchSceneData& sd : data.scenes) {
+            k = sd.spansPerPass;
+            for (const BenchFrame& f : sd.walk)
+                if (f.counters)
+                    spans.push_back(f.spansPerRay());
+        }
+        std::sort(spans.begin(), spans.end());
+        data.calibrationSpans = spans.empty() ? 3 : std::max(1, int(std::lround(spans[spans.size() / 2])));
+        data.calibrationMaxVertices = 2 * k + 2;
+        data.calibration = runCalibration(options.viewport, data.calibrationSpans, data.calibrationMaxVertices);
+        log << "citybench: calibration done\n" << std::flush;
+    }
     BenchResult result;
     result.report = writeBenchReport(data, options, log);
     for (const BenchSceneData& sd : data.scenes)

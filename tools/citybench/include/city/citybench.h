@@ -49,6 +49,7 @@ struct BenchOptions {
     std::vector<double> pitches{-60, -45, -30, -15, 0, 15, 30, 45, 60};
     std::vector<int> budgets{0, 32, 16, 8, 4};
     uint64_t maxSweepCells = uint64_t(1) << 25; // cell-size sweep: grids larger than this are skipped
+    bool calibrate = true; // time the column renderer's pixel pattern without its traversal (see calibration.h)
     bool plots = true;  // run gnuplot on the generated .gp scripts
     bool images = true; // comparison PNGs (column | reference | diff) of one walk frame per scene
 };
