@@ -97,6 +97,9 @@ void main()
         }
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         float planeY = uGroundHeight;
+#ifdef CITY_TERRAIN
+        planeY = gHit.x; // the terrain height where the ground span ends
+#endif
         if (cls == uint(CITY_CLASS_CEILING)) {
             planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
         }

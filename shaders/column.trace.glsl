@@ -19,6 +19,9 @@
 //   CITY_EARLY_EXIT      the walk stops once the ray is above the tallest wall for good (thesis ch. 6)
 //   CITY_EMPTY_SPACE     the walk jumps over empty cells with the distance texture (see traverse())
 //   CITY_COUNTERS        per-frame work counters (SSBO binding 1)
+//   CITY_TERRAIN         the ground is the baked height field, not the plane y = uGroundHeight: as the
+//                        ray walks, the ground between consecutive steps rises to the terrain height at
+//                        each step (Voxel Space), and walls stand on it
 
 layout(binding = 0) uniform usampler2D uGrid;
 layout(binding = 1) uniform usampler2D uLists;
@@ -51,7 +54,30 @@ uniform ivec2 uViewport;
 uniform vec2 uColumnBase; // horizontal ray of the centre column (never zero)
 uniform vec2 uColumnStep; // added per unit of NDC x
 uniform float uGroundHeight;
-uniform float uTallestWall;
+uniform float uTallestWall; // with terrain: the higher of the tallest wall and the highest terrain sample
+
+#ifdef CITY_TERRAIN
+uniform int uTerrainJump; // the longest empty-space jump (cells) that still samples every terrain cell
+layout(binding = 8) uniform usampler2D uTerrain; // R32UI float bits (gpu_layout.h "terrain")
+uniform vec2 uTerrainOrigin;
+uniform float uTerrainCell;
+uniform ivec2 uTerrainSamples;
+
+float terrainSample(ivec2 ij) { return uintBitsToFloat(texelFetch(uTerrain, clamp(ij, ivec2(0), uTerrainSamples - 1), 0).r); }
+
+// Bilinear between samples, clamped outside (gpu_layout.h).
+float terrainAt(vec2 xz)
+{
+    vec2 g = clamp((xz - uTerrainOrigin) / uTerrainCell, vec2(0.0), vec2(uTerrainSamples - 1));
+    ivec2 i = ivec2(floor(g));
+    vec2 f = g - vec2(i);
+    float a = mix(terrainSample(i), terrainSample(i + ivec2(1, 0)), f.x);
+    float b = mix(terrainSample(i + ivec2(0, 1)), terrainSample(i + ivec2(1, 1)), f.x);
+    return mix(a, b, f.y);
+}
+#else
+float terrainAt(vec2 xz) { return uGroundHeight; }
+#endif
 
 const float kBig = 4.0;        // NDC beyond the screen: clamped projections of near / behind points
 const float kInf = 1e30;
@@ -173,8 +199,20 @@ void generateLines(uint id, float t, uint key)
         uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
         // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall
         // (nothing stacked below it) its own facade continued downwards.
+        float ground = terrainAt(hit);
+#ifdef CITY_TERRAIN
+        uint gapClass = ymin <= ground + 0.05 ? uint(CITY_CLASS_GROUND) : wallClass;
+#else
         uint gapClass = ymin <= uGroundHeight + 0.01 ? uint(CITY_CLASS_GROUND) : wallClass;
-        span(ndcToRow(projectNdcY(hit, ymin)), gapClass, gapClass == uint(CITY_CLASS_GROUND) ? 0u : id, hit);
+#endif
+        // Ground spans carry the ground height they end at (the fragment stage's plane).
+#ifdef CITY_TERRAIN
+        float foot = max(ymin, ground); // a foot below the terrain is hidden by it
+#else
+        float foot = ymin;
+#endif
+        span(ndcToRow(projectNdcY(hit, foot)), gapClass, gapClass == uint(CITY_CLASS_GROUND) ? 0u : id,
+             gapClass == uint(CITY_CLASS_GROUND) ? vec2(ground, 0.0) : hit);
         span(rowMax, wallClass, id, hit);
     } else {
         span(rowMax, uint(CITY_CLASS_CEILING), id, hit);
@@ -356,6 +394,9 @@ void traverse()
 #ifdef CITY_EMPTY_SPACE
         if ((g.r >> CITY_CELL_OFFSET_BITS) == 0u) {
             int d = int(texelFetch(uEmptyDistance, cell, 0).r);
+#ifdef CITY_TERRAIN
+            d = min(d, uTerrainJump); // the ground is sampled at least once per terrain cell
+#endif
             if (d >= 2) {
                 jumpEmptySquare(cell, tEnter, stepDir, d);
                 if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
@@ -369,6 +410,11 @@ void traverse()
         float tz = nextCrossing(1, cell, stepDir);
         float tExit = max(tEnter, min(min(tx, tz), t1));
         processCell(g, tEnter, tExit);
+#ifdef CITY_TERRAIN
+        // Voxel Space: the ground up to the step's end rises to the terrain there.
+        float groundAt = terrainAt(gEye + gDir * tExit);
+        span(rowAt(tExit, groundAt), uint(CITY_CLASS_GROUND), 0u, vec2(groundAt, 0.0));
+#endif
         if (columnDone() || tExit >= t1) {
             return;
         }
@@ -397,7 +443,7 @@ void traceRay(vec2 dir)
 
     traverse();
     if (!columnDone()) { // finishColumn (thesis 4.2.5)
-        span(gHorizonRow, uint(CITY_CLASS_GROUND), 0u, gEye);
+        span(gHorizonRow, uint(CITY_CLASS_GROUND), 0u, vec2(terrainAt(gEye + gDir * 1e4), 0.0));
         span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);
     }
 }

@@ -243,7 +243,9 @@ struct ColumnRenderer::Impl {
     int spansPerPass = 0;
     ColumnRendererOptions options;
     GLuint program = 0, vao = 0, neededBuffer = 0, counterBuffer = 0;
-    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0;
+    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0;
+    bool hasTerrain = false;
+    float terrainTop = 0;
     GLuint facades = 0, shops = 0, ground = 0, sky = 0;
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
@@ -291,6 +293,23 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         std::vector<uint16_t> distance = city.grid.width == 0 ? std::vector<uint16_t>{65535} : emptyCellDistance(city.grid);
         s.emptyDistance = uploadDistance(distance, width, height);
     }
+    {
+        // The ground height field (format v2). A flat one (one sample at groundHeight) draws the ground
+        // plane exactly as before; anything else compiles the terrain path.
+        const Texture& t = city.terrain;
+        const bool valid = t.width >= 1 && t.height >= 1 && t.channels == 1 && t.texels.size() == size_t(t.width) * t.height;
+        s.terrain = valid ? uploadIntegerTexture(t, GL_R32UI, GL_RED_INTEGER, "terrain", maxTexture)
+                          : uploadIntegerTexture(Texture{1, 1, 1, {floatBits(city.manifest.groundHeight)}}, GL_R32UI,
+                                                 GL_RED_INTEGER, "terrain", maxTexture);
+        s.terrainTop = city.manifest.groundHeight;
+        if (valid) {
+            for (uint32_t bits : t.texels) {
+                const float height = bitsFloat(bits);
+                s.hasTerrain = s.hasTerrain || height != city.manifest.groundHeight;
+                s.terrainTop = std::max(s.terrainTop, height);
+            }
+        }
+    }
     s.listWidth = int(std::max(city.lists.width, 1u));
     s.rowSegments = int(std::max(city.segments.width / CITY_SEGMENT_TEXELS, 1u));
 
@@ -308,7 +327,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     const std::pair<bool, const char*> flags[] = {
         {options.gpuCounters, "CITY_COUNTERS"},      {options.skipLowCells, "CITY_SKIP_CELLS"},
         {options.skipLowSegments, "CITY_SKIP_SEGMENTS"}, {options.earlyExit, "CITY_EARLY_EXIT"},
-        {options.emptySpaceSkipping, "CITY_EMPTY_SPACE"},
+        {options.emptySpaceSkipping, "CITY_EMPTY_SPACE"}, {s.hasTerrain, "CITY_TERRAIN"},
     };
     for (const auto& [on, name] : flags) {
         if (on) {
@@ -341,7 +360,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance};
+    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.neededBuffer);
     if (s.counterBuffer != 0) {
@@ -399,7 +418,14 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     glProgramUniform2fv(p, s.location("uColumnBase"), 1, glm::value_ptr(columnBase));
     glProgramUniform2fv(p, s.location("uColumnStep"), 1, glm::value_ptr(columnStep));
     glProgramUniform1f(p, s.location("uGroundHeight"), s.manifest.groundHeight);
-    glProgramUniform1f(p, s.location("uTallestWall"), s.manifest.tallestWall);
+    glProgramUniform1f(p, s.location("uTallestWall"), std::max(s.manifest.tallestWall, s.terrainTop));
+    if (s.hasTerrain) {
+        const TerrainSpec& t = s.manifest.terrain;
+        glProgramUniform2f(p, s.location("uTerrainOrigin"), t.originX, t.originZ);
+        glProgramUniform1f(p, s.location("uTerrainCell"), t.cellSize);
+        glProgramUniform2i(p, s.location("uTerrainSamples"), GLint(t.samplesX), GLint(t.samplesZ));
+        glProgramUniform1i(p, s.location("uTerrainJump"), 1 + int(std::floor(t.cellSize / grid.cellSize)));
+    }
     glProgramUniform1f(p, s.location("uGroundTile"), kGroundTileMetres);
     glProgramUniform1f(p, s.location("uFarDistance"), kFarPlane * 0.99f);
     glProgramUniform1i(p, s.location("uClassShading"), shading == Shading::Classes ? 1 : 0);
@@ -457,7 +483,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
 
     glUseProgram(p);
     glBindVertexArray(s.vao);
-    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance};
+    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
     glBindTextures(0, GLsizei(std::size(units)), units);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.neededBuffer);
     const uint32_t zero = 0;

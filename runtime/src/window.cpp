@@ -120,7 +120,11 @@ void runWindow(const PlayerSettings& settings)
         }
         ColumnRenderer renderer(city, std::move(options));
         std::unique_ptr<RenderTarget> target;
-        const double walkY = city.manifest.origin[1] + double(city.manifest.groundHeight) + kEyeHeight;
+        // Walk mode: the eye stays kEyeHeight above the terrain under the camera (issue 5).
+        const auto walkY = [&city](const glm::dvec3& position) {
+            const Manifest& m = city.manifest;
+            return m.origin[1] + double(terrainHeightAt(m.terrain, city.terrain, position.x - m.origin[0], position.z - m.origin[2])) + kEyeHeight;
+        };
         auto last = std::chrono::steady_clock::now();
         double smoothedMs = 0;
         std::string note;
@@ -147,7 +151,7 @@ void runWindow(const PlayerSettings& settings)
             if (controls.fly && glfwGetKey(window, GLFW_KEY_Q) == GLFW_PRESS) move.y -= 1.0;
             controls.pose.position += move * speed * dt;
             if (!controls.fly) {
-                controls.pose.position.y = walkY;
+                controls.pose.position.y = walkY(controls.pose.position);
             }
 
             int width = 0, height = 0;
