@@ -53,6 +53,17 @@ int main(int argc, char** argv) {
             cxxopts::value<uint32_t>()->default_value("16384"))
         ("vertical-tolerance", "a face is vertical when |normal.y| is at most this",
             cxxopts::value<double>()->default_value("0.02"))
+        ("wall-tolerance", "metres the rectangles covering a non-rectangular wall (gable, sloped top, step, kinked "
+            "footprint) may deviate from its true outline: fewer segments against more error",
+            cxxopts::value<double>()->default_value("0.25"))
+        ("angle-tolerance", "degrees: faces leaning at most this are walls, and edge-connected faces whose normals "
+            "differ by at most this form one wall face", cxxopts::value<double>()->default_value("6"))
+        ("plane-tolerance", "metres: the faces of one wall face lie within a vertical slab this thick (default: "
+            "the wall tolerance)", cxxopts::value<double>())
+        ("keep-inside-out", "do not flip closed buildings whose faces all point inwards")
+        ("keep-hidden-walls", "keep back-to-back walls that no viewer can see")
+        ("tolerance-sweep", "also report walls and represented wall area for wall tolerances 0.05, 0.1, 0.25, 0.5, 1 "
+            "and 2 m (summary and --report)")
         ("q,quiet", "no progress lines on stderr")
         ("version", "print the version")
         ("h,help", "show this help");
@@ -80,6 +91,17 @@ int main(int argc, char** argv) {
         o.bake.seed = args["seed"].as<uint64_t>();
         o.bake.maxTextureSize = args["max-texture-size"].as<uint32_t>();
         o.bake.extract.verticalTolerance = args["vertical-tolerance"].as<double>();
+        o.bake.extract.wallTolerance = args["wall-tolerance"].as<double>();
+        o.bake.extract.angleTolerance = args["angle-tolerance"].as<double>();
+        if (args.count("plane-tolerance"))
+            o.bake.extract.planeTolerance = args["plane-tolerance"].as<double>();
+        o.bake.extract.fixInsideOut = args.count("keep-inside-out") == 0;
+        o.bake.hidden.enabled = args.count("keep-hidden-walls") == 0;
+        o.toleranceSweep = args.count("tolerance-sweep") > 0;
+        if (!(o.bake.extract.wallTolerance > 0) || !(o.bake.extract.angleTolerance >= 0) ||
+            !(o.bake.extract.angleTolerance < 90) || (args.count("plane-tolerance") && !(o.bake.extract.planeTolerance >= 0)))
+            throw city::Error(city::ExitCode::Usage, "--wall-tolerance must be positive, --angle-tolerance in [0, 90), "
+                                                     "--plane-tolerance not negative");
         o.format = parseFormat(args["format"].as<std::string>());
         if (args.count("report"))
             o.reportFile = args["report"].as<std::string>();

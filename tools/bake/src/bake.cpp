@@ -136,6 +136,8 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.wallsKept = extracted.walls.size();
     report.mergedTrianglePairs = extracted.mergedTrianglePairs;
     report.discarded = extracted.discarded;
+    report.coverage = extracted.coverage, report.flippedBuildings = extracted.flippedBuildings;
+    report.hidden = removeHiddenWalls(extracted.walls, options.hidden); // issue 5: walls nobody can see
     if (extracted.walls.empty())
         throw Error(ExitCode::Input, scene.sourceName + ": empty scene: no vertical rectangular walls among " +
                                          std::to_string(extracted.inputFaces) + " faces");

@@ -54,6 +54,11 @@ nlohmann::json optionsJson(const BakeOptions& o, TextureFileFormat format) {
             {"planar_tolerance", o.extract.planarTolerance},
             {"rectangle_tolerance", o.extract.rectangleTolerance},
             {"texture_metres", o.extract.textureMetres},
+            {"wall_tolerance", o.extract.wallTolerance},
+            {"angle_tolerance", o.extract.angleTolerance},
+            {"plane_tolerance", o.extract.planeTolerance},
+            {"fix_inside_out", o.extract.fixInsideOut},
+            {"remove_hidden_walls", o.hidden.enabled},
             {"format", formats[int(format)]}};
 }
 
@@ -78,6 +83,12 @@ struct Outcome {
     ExitCode code = ExitCode::Ok;
 };
 
+// Threads each input may use: all the jobs when there is one input, else one each (the inputs run in parallel).
+unsigned threadsPerInput(const BatchOptions& options) {
+    const size_t inputs = std::max<size_t>(options.inputs.size(), 1);
+    return std::max(1u, unsigned(std::max<size_t>(options.jobs, 1) / std::min<size_t>(inputs, std::max<size_t>(options.jobs, 1))));
+}
+
 Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchOptions& options, std::ostream& err,
                 std::mutex& errMutex) {
     Outcome o;
@@ -96,6 +107,8 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
         const double readSeconds = secondsSince(start);
         progress("read " + std::to_string(scene.faces.size()) + " faces; extracting walls and rasterizing");
         BakedCity city = bakeScene(scene, options.bake, o.report);
+        if (options.toleranceSweep)
+            o.report.toleranceSweep = sweepWallTolerance(scene, options.bake.extract);
         o.report.input = input.string();
         o.report.secondsRead = readSeconds;
         city.manifest.inputName = input.filename().string();
@@ -105,8 +118,8 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
         progress(std::to_string(o.report.wallsKept) + " walls in " + std::to_string(o.report.cellsX) + " x " +
                  std::to_string(o.report.cellsZ) + " cells; writing " + destination.string());
         start = std::chrono::steady_clock::now();
-        validateBakedCity(city, destination.string());
-        writeBakedCity(city, destination, options.format);
+        // writeBakedCity validates the city, writes and verifies the files on the threads this input may use.
+        writeBakedCity(city, destination, options.format, threadsPerInput(options));
         o.report.secondsWrite = secondsSince(start);
     } catch (const Error& e) {
         o.error = e.what();
@@ -167,6 +180,23 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
             t << sep << discardReasonName(DiscardReason(k)) << " " << r.discarded[k];
             sep = ", ";
         }
+    const WallCoverage& c = r.coverage;
+    t << "\n  wall area " << c.coveredArea << " of " << c.inputWallArea << " m2 represented ("
+      << 100.0 * c.share() << "%); " << c.coverRectangles << " rectangles cover " << c.coveredFaces
+      << " non-rectangular faces, outside the true outline at most " << c.maxOutside << " m (" << c.outsideArea
+      << " m2)";
+    if (r.flippedBuildings)
+        t << "; " << r.flippedBuildings << " inside-out buildings flipped";
+    const HiddenWallStats& h = r.hidden;
+    t << "\n  hidden walls: " << h.wallsBefore - h.wallsAfter << " segments saved (" << h.wallsRemoved << " removed, "
+      << h.wallsSplit << " cut to their exposed part), " << h.areaRemoved << " m2, " << humanBytes(h.segmentBytesSaved)
+      << " of segment texture";
+    if (!r.toleranceSweep.empty()) {
+        t << "\n  tolerance sweep (m: walls, represented %, outside m2):";
+        for (const ToleranceSweepRow& row : r.toleranceSweep)
+            t << " " << row.tolerance << ": " << row.walls << ", " << 100.0 * row.coverage.share() << "%, "
+              << row.coverage.outsideArea << ";";
+    }
     t << "\n  grid " << r.cellsX << " x " << r.cellsZ << " cells of " << r.cellSize << " m; " << r.nonEmptyCells
       << " non-empty; segments per cell max " << r.maxSegmentsPerCell << ", mean " << r.meanSegmentsPerNonEmptyCell
       << " (non-empty cells); " << r.listEntries << " list entries\n";
@@ -215,6 +245,37 @@ std::string reportJson(const BakeReport& r) {
           {"write", r.secondsWrite}}},
         {"notes", r.notes},
     };
+    auto coverageJson = [](const WallCoverage& c) {
+        return nlohmann::json{{"input_wall_area", c.inputWallArea},
+                              {"input_leaning_area", c.inputLeaningArea},
+                              {"segment_area", c.segmentArea},
+                              {"covered_area", c.coveredArea},
+                              {"share", c.share()},
+                              {"outside_area", c.outsideArea},
+                              {"max_outside", c.maxOutside},
+                              {"covered_faces", c.coveredFaces},
+                              {"cover_rectangles", c.coverRectangles}};
+    };
+    j["walls"] = coverageJson(r.coverage);
+    j["flipped_buildings"] = r.flippedBuildings;
+    j["hidden_walls"] = {{"segments_before", r.hidden.wallsBefore},
+                         {"segments_after", r.hidden.wallsAfter},
+                         {"segments_saved", r.hidden.wallsBefore - r.hidden.wallsAfter},
+                         {"walls_removed", r.hidden.wallsRemoved},
+                         {"walls_split", r.hidden.wallsSplit},
+                         {"area_removed", r.hidden.areaRemoved},
+                         {"segment_bytes_saved", r.hidden.segmentBytesSaved}};
+    if (!r.toleranceSweep.empty()) {
+        nlohmann::json rows = nlohmann::json::array();
+        for (const ToleranceSweepRow& row : r.toleranceSweep) {
+            nlohmann::json x = coverageJson(row.coverage);
+            x["tolerance"] = row.tolerance;
+            x["walls"] = row.walls;
+            x["seconds"] = row.seconds;
+            rows.push_back(x);
+        }
+        j["tolerance_sweep"] = rows;
+    }
     return j.dump();
 }
 

@@ -4,6 +4,7 @@
 #include "city/baked_city.h"
 #include "city/input_scene.h"
 #include "city/terrain_builder.h"
+#include "city/hidden_walls.h"
 #include "city/wall_extractor.h"
 
 #include <array>
@@ -21,6 +22,7 @@ struct BakeOptions {
     double dilation = 1e-3;  // metres each cell grows by when deciding coverage (hard case 1)
     ExtractOptions extract;
     TerrainOptions terrain;
+    HiddenWallOptions hidden; // back-to-back walls removed after extraction
 };
 
 struct BakeReport {
@@ -40,6 +42,10 @@ struct BakeReport {
     double terrainCellSize = 0;  // metres between terrain samples (0 for a flat 1x1 terrain)
     double terrainMaxGap = 0;    // metres: worst terrain below a building base sample (TerrainResult::maxGap)
     double terrainMaxBurial = 0; // metres: worst terrain above a building base sample
+    WallCoverage coverage;          // share of the input's wall area the segments represent, outside bound
+    uint64_t flippedBuildings = 0;  // inside-out buildings turned right side out
+    HiddenWallStats hidden;         // back-to-back walls removed (segments and bytes saved)
+    std::vector<ToleranceSweepRow> toleranceSweep; // filled by citybake --tolerance-sweep (empty otherwise)
     std::vector<std::string> notes; // decisions the baker took, e.g. a finer grid after a cell overflowed
     double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsTerrain = 0, secondsPack = 0, secondsWrite = 0;
 };

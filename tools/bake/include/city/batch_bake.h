@@ -20,6 +20,7 @@ struct BatchOptions {
     std::optional<std::filesystem::path> reportFile; // JSON report of every input, written atomically
     unsigned jobs = 1;  // inputs baked at the same time
     bool quiet = false; // no progress lines on `err`
+    bool toleranceSweep = false; // also extract at defaultToleranceSweep() and report walls and coverage
 };
 
 // Bakes every input (each one's folder complete or absent), prints a human summary per input on `out`,
