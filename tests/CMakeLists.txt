@@ -21,7 +21,7 @@ function(city_add_test name)
 endfunction()
 
 file(GLOB CITY_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-set(CITY_GL_TEST_DIRS render runtime bench) # need city_runtime, i.e. CITY_BUILD_PLAYER
+set(CITY_GL_TEST_DIRS render runtime bench bake_gl) # need city_runtime, i.e. CITY_BUILD_PLAYER
 foreach(dir ${CITY_TEST_DIRS})
   get_filename_component(dirname ${dir} NAME)
   if(NOT CITY_BUILD_PLAYER AND dirname IN_LIST CITY_GL_TEST_DIRS)
