@@ -1,7 +1,6 @@
 // Column renderer, fragment stage (thesis 4.2.4). Every attribute is flat: the span's class, its segment
-// and the XZ of the ray hit. Texture coordinates and depth are computed per pixel from the view ray,
-// which makes ground and roof texturing perspective-correct (hard case 9) and writes true depth so
-// other geometry can share the frame. Location 1 receives 1.0 per fragment: the exact fragment counter.
+// and the XZ of the ray hit; column.shade.glsl (compiled in front) computes colour and depth per pixel.
+// Location 1 receives 1.0 per fragment: the exact fragment counter.
 
 flat in uint gInfo;
 flat in vec2 gHit;
@@ -9,120 +8,11 @@ flat in vec2 gHit;
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out float outCount;
 
-layout(binding = 2) uniform usampler2D uSegments;
-layout(binding = 3) uniform sampler2DArray uFacades;
-layout(binding = 4) uniform sampler2DArray uShops;
-layout(binding = 5) uniform sampler2D uGroundTexture;
-layout(binding = 6) uniform sampler2D uSkyTexture;
-
-uniform int uRowSegments;
-uniform mat4 uViewProj;
-uniform vec3 uEye;
-uniform vec3 uForward;
-uniform vec3 uRight;
-uniform vec3 uUp;
-uniform vec2 uTanHalf; // tan of half the horizontal and vertical field of view
-uniform ivec2 uViewport;
-uniform float uGroundHeight;
-uniform float uGroundTile; // metres per repeat of the ground texture
-uniform float uFarDistance;
-uniform int uClassShading; // 1: flat class colours (the class view), 0: textured
-uniform int uFacadeLayers;
-uniform int uShopLayers;
-
-const vec3 kClassColors[5] = vec3[5](vec3(0.0, 1.0, 0.0), vec3(1.0, 1.0, 0.0), vec3(1.0, 128.0 / 255.0, 0.0),
-                                     vec3(0.0, 0.0, 1.0), vec3(0.0, 1.0, 1.0));
-const vec3 kSun = vec3(0.42, 0.80, 0.43);
-
-ivec2 segmentTexel(uint id, int k)
-{
-    return ivec2(CITY_SEGMENT_TEXELS * int(id % uint(uRowSegments)) + k, int(id / uint(uRowSegments)));
-}
-
-vec3 viewRay()
-{
-    vec2 ndc = gl_FragCoord.xy / vec2(uViewport) * 2.0 - 1.0;
-    return normalize(uForward + ndc.x * uTanHalf.x * uRight + ndc.y * uTanHalf.y * uUp);
-}
-
-float windowDepth(vec3 p)
-{
-    vec4 c = uViewProj * vec4(p, 1.0);
-    if (c.w <= 0.0) {
-        return 1.0;
-    }
-    return clamp(c.z / c.w * 0.5 + 0.5, 0.0, 1.0);
-}
-
-// The point of the horizontal plane y = planeY seen through this pixel, or the far point of the ray.
-vec3 planePoint(float planeY, vec3 ray)
-{
-    float t = abs(ray.y) > 1e-7 ? (planeY - uEye.y) / ray.y : -1.0;
-    if (!(t > 0.0) || t > uFarDistance) {
-        t = uFarDistance;
-    }
-    return uEye + ray * t;
-}
-
-float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
-
 void main()
 {
-    uint cls = gInfo >> 24;
-    uint id = gInfo & 0xFFFFFFu;
     vec3 color;
     float depth;
-    if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
-        // The height on the hit's vertical line that projects to this row: clip = A + y * B, solved for y.
-        vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
-        vec4 B = uViewProj[1];
-        float ndcY = gl_FragCoord.y / float(uViewport.y) * 2.0 - 1.0;
-        float den = B.y - ndcY * B.w;
-        float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
-        vec3 p = vec3(gHit.x, y, gHit.y);
-        depth = windowDepth(p);
-        if (uClassShading != 0) {
-            color = kClassColors[cls];
-        } else {
-            vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
-            vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
-            uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
-            vec2 along = ends.zw - ends.xy;
-            float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
-            float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
-            vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, float(int(layer) % uShopLayers)))
-                                                       : texture(uFacades, vec3(s, t, float(int(layer) % uFacadeLayers)));
-            color = texel.rgb * shade(normal);
-        }
-    } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
-        float planeY = uGroundHeight;
-#ifdef CITY_TERRAIN
-        planeY = gHit.x; // the terrain height where the ground span ends
-#endif
-        if (cls == uint(CITY_CLASS_CEILING)) {
-            planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
-        }
-        vec3 p = planePoint(planeY, viewRay());
-        depth = windowDepth(p);
-        if (uClassShading != 0) {
-            color = kClassColors[cls];
-        } else {
-            vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
-            color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
-                                                   : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
-        }
-    } else {
-        depth = 1.0;
-        if (uClassShading != 0) {
-            color = kClassColors[CITY_CLASS_SKY];
-        } else {
-            vec3 ray = viewRay();
-            float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
-            float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-            color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
-        }
-    }
+    shadeFragment(gl_FragCoord.xy, gInfo, gHit, color, depth);
     gl_FragDepth = depth;
     outColor = vec4(color, 1.0);
     outCount = 1.0;

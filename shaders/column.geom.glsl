@@ -39,41 +39,13 @@ uniform int uSpansPerPass;
 int gPairs = 0;      // strip pairs generated so far (emitted or not)
 int gWindowBegin, gWindowEnd; // pair indices this pass emits: [begin, end]
 float gX0, gX1;      // NDC x of the column's left and right pixel edges
-int gWedge = -1;     // exact projection: the wedge drawn, else -1
-int gRowLo = 0, gRowHi = 0; // rows drawn (the wedge's rows on screen)
 int gSplit = 1 << 30; // quads are split at multiples of this row count
 #ifdef CITY_COUNTERS
 uint gCountSpans = 0u;
 #endif
 
-uniform int uWedgeMode;  // 1: wedges (exact projection), 0: columns
-uniform int uFixedRows;  // S, a power of two
-uniform float uFixedGrid; // G in pixels (a power of two)
 uniform float uVertexBias; // a quarter subpixel, so the rasterizer's snapping cannot round a vertex away
-uniform float uOffscreenMargin; // pixels
 uniform vec4 uPadding; // the widened viewport: margin x, y and its size (the screen sits at the margin)
-
-// Fixed rows are counted from the screen edge nearest to V (uFixedAnchor: the top row for V above, 0 for
-// V below), so no polyline segment reaches past V, where the lines' order flips.
-uniform int uFixedAnchor;
-
-// Fixed vertices, computed once per frame on the CPU (so both neighbours read the very same numbers):
-// boundary k's vertex j, at row anchor -+ j * S, is uFixed[k * uFixedCount + j].
-layout(std430, binding = 3) readonly buffer Fixed { float uFixed[]; };
-uniform int uFixedCount;
-
-// Boundary `k` at a whole row: exactly on its polyline, exactly on a subpixel.
-float boundaryX(int k, int row)
-{
-    int side = uVanish.z > 0.0 ? 1 : -1;
-    int u = side * (uFixedAnchor - row); // rows away from the anchor, >= 0 on screen
-    int j = clamp(u / uFixedRows, 0, uFixedCount - 2);
-    int u0 = j * uFixedRows;
-    float f0 = uFixed[k * uFixedCount + j];
-    float f1 = uFixed[k * uFixedCount + j + 1];
-    precise float x = f0 + float(u - u0) * ((f1 - f0) / float(uFixedRows)); // exact: all multiples of 2^-8
-    return x;
-}
 
 void emitPair(int row, uint info, vec2 hit)
 {
@@ -129,25 +101,9 @@ void main()
     int column = vColumn[0];
     gWindowBegin = uPass * uSpansPerPass;
     gWindowEnd = gWindowBegin + uSpansPerPass;
-    gRowHi = uViewport.y;
     if (uWedgeMode != 0) {
-        gWedge = column;
         gSplit = uFixedRows;
-        // Rows where the whole wedge is beyond the left or right screen edge are not drawn.
-        float tL = uWedges[gWedge].x, tR = uWedges[gWedge + 1].x;
-        float tOut = tL > 0.0 ? tL : (tR < 0.0 ? -tR : 0.0);
-        if (tOut > 0.0) {
-            float reach = min((0.5 * float(uViewport.x) + uOffscreenMargin) / tOut, 1e7);
-            float h = float(uViewport.y);
-            if (uVanish.z > 0.0) {
-                gRowLo = int(clamp(floor(uVanish.y - reach), 0.0, h));
-            } else {
-                gRowHi = int(clamp(ceil(uVanish.y + reach), 0.0, h));
-            }
-        }
-        if (gRowLo < gRowHi) {
-            traceRay(wedgeRay(gWedge));
-        }
+        traceWedge(column);
     } else {
         gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
         gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;

@@ -25,7 +25,6 @@
 
 layout(binding = 0) uniform usampler2D uGrid;
 layout(binding = 1) uniform usampler2D uLists;
-layout(binding = 2) uniform usampler2D uSegments;
 layout(binding = 7) uniform usampler2D uEmptyDistance; // Chebyshev distance to the nearest non-empty cell
 
 #ifdef CITY_COUNTERS
@@ -47,13 +46,8 @@ uniform vec2 uGridOrigin;
 uniform float uCellSize;
 uniform ivec2 uCells;
 uniform int uListWidth;
-uniform int uRowSegments;
-uniform mat4 uViewProj;
-uniform vec3 uEye;
-uniform ivec2 uViewport;
 uniform vec2 uColumnBase; // horizontal ray of the centre column (never zero)
 uniform vec2 uColumnStep; // added per unit of NDC x
-uniform float uGroundHeight;
 uniform float uTallestWall; // with terrain: the higher of the tallest wall and the highest terrain sample
 
 #ifdef CITY_TERRAIN
@@ -85,6 +79,8 @@ const float kHitSlack = 1e-3;  // metres: segment ends and cell bounds, so no cr
 const int kMaxHits = 16;       // hits sorted in registers; more fall back to repeated selection
 
 int gLast = 0;      // lastPoint: first pixel row of the column not yet covered
+int gWedge = -1;    // exact projection: the wedge traced, else -1
+int gRowLo = 0, gRowHi = 1 << 30; // rows drawn (a wedge's rows on screen)
 int gHorizonRow;
 vec2 gEye = vec2(0.0), gDir = vec2(1.0, 0.0);
 
@@ -124,11 +120,6 @@ void span(int top, uint cls, uint segment, vec2 hit)
 }
 
 bool columnDone() { return gLast >= uViewport.y || outputFull(); }
-
-ivec2 segmentTexel(uint id, int k)
-{
-    return ivec2(CITY_SEGMENT_TEXELS * int(id % uint(uRowSegments)) + k, int(id / uint(uRowSegments)));
-}
 
 uint listEntry(uint index)
 {
@@ -471,3 +462,52 @@ layout(std430, binding = 2) readonly buffer Wedges { vec4 uWedges[]; };
 float vanishDistance(float row) { return uVanish.z * (uVanish.y - row); }
 
 vec2 wedgeRay(int wedge) { return uWedgeBase + uWedgeStep * uWedges[wedge].z; }
+
+uniform int uWedgeMode;  // 1: wedges (exact projection), 0: columns
+uniform int uFixedRows;  // S, a power of two
+uniform float uOffscreenMargin; // pixels
+
+// Wedge boundaries are polylines with fixed vertices every S rows, rounded to a grid of S subpixels
+// (see column.geom.glsl for why). Fixed rows are counted from the screen edge nearest to V
+// (uFixedAnchor: the top row for V above, 0 for V below), so no polyline segment reaches past V, where
+// the lines' order flips. The fixed vertices are computed once per frame on the CPU (so neighbouring
+// wedges read the very same numbers): boundary k's vertex j, at row anchor -+ j * S, is
+// uFixed[k * uFixedCount + j].
+uniform int uFixedAnchor;
+layout(std430, binding = 3) readonly buffer Fixed { float uFixed[]; };
+uniform int uFixedCount;
+
+// Boundary `k` at a whole row: exactly on its polyline, exactly on a subpixel.
+float boundaryX(int k, int row)
+{
+    int side = uVanish.z > 0.0 ? 1 : -1;
+    int u = side * (uFixedAnchor - row); // rows away from the anchor, >= 0 on screen
+    int j = clamp(u / uFixedRows, 0, uFixedCount - 2);
+    int u0 = j * uFixedRows;
+    float f0 = uFixed[k * uFixedCount + j];
+    float f1 = uFixed[k * uFixedCount + j + 1];
+    precise float x = f0 + float(u - u0) * ((f1 - f0) / float(uFixedRows)); // exact: all multiples of 2^-8
+    return x;
+}
+
+// Traces wedge `wedge`: rows where the whole wedge is beyond the left or right screen edge are skipped.
+void traceWedge(int wedge)
+{
+    gWedge = wedge;
+    gRowLo = 0;
+    gRowHi = uViewport.y;
+    float tL = uWedges[wedge].x, tR = uWedges[wedge + 1].x;
+    float tOut = tL > 0.0 ? tL : (tR < 0.0 ? -tR : 0.0);
+    if (tOut > 0.0) {
+        float reach = min((0.5 * float(uViewport.x) + uOffscreenMargin) / tOut, 1e7);
+        float h = float(uViewport.y);
+        if (uVanish.z > 0.0) {
+            gRowLo = int(clamp(floor(uVanish.y - reach), 0.0, h));
+        } else {
+            gRowHi = int(clamp(ceil(uVanish.y + reach), 0.0, h));
+        }
+    }
+    if (gRowLo < gRowHi) {
+        traceRay(wedgeRay(wedge));
+    }
+}

@@ -89,6 +89,8 @@ int main(int argc, char** argv)
             ("fly", "start the window in fly mode")
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
              cxxopts::value<std::string>()->default_value("exact"))
+            ("pipeline", "gs (the thesis' geometry shader) or compute (compute shader storing pixels, no output cap)",
+             cxxopts::value<std::string>()->default_value("gs"))
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
              cxxopts::value<std::string>())
@@ -156,6 +158,14 @@ int main(int argc, char** argv)
                 settings.renderer.projection = city::Projection::Thesis;
             } else if (projection != "exact") {
                 usage("--projection '" + projection + "': expected exact or thesis");
+            }
+        }
+        {
+            const std::string pipeline = args["pipeline"].as<std::string>();
+            if (pipeline == "compute") {
+                settings.renderer.pipeline = city::Pipeline::Compute;
+            } else if (pipeline != "gs") {
+                usage("--pipeline '" + pipeline + "': expected gs or compute");
             }
         }
         settings.renderer.gpuCounters = args.count("counters") > 0;

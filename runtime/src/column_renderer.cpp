@@ -251,6 +251,9 @@ struct ColumnRenderer::Impl {
     GLuint timerQuery = 0, statsQuery = 0;
     bool hasStatistics = false;
     GLuint wedgeBuffer = 0, fixedBuffer = 0;
+    GLuint blitProgram = 0;
+    GLuint images[3] = {0, 0, 0}; // compute pipeline: colour RGBA8, depth R32F, write count R32UI
+    int imageWidth = 0, imageHeight = 0;
     size_t wedgeBufferBytes = 0, fixedBufferBytes = 0;
     int subpixelBits = 8;
 
@@ -334,10 +337,17 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
             defines += std::string("#define ") + name + "\n";
         }
     }
-    s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
-                              {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.trace.glsl"}},
-                              {GL_FRAGMENT_SHADER, "column.frag.glsl"}},
-                             defines);
+    if (options.pipeline == Pipeline::Compute) {
+        s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl",
+                                   {"column.stage_compute.glsl", "column.common.glsl", "column.trace.glsl", "column.shade.glsl"}}},
+                                 defines);
+        s.blitProgram = buildProgram({{GL_VERTEX_SHADER, "column.blit.vert.glsl"}, {GL_FRAGMENT_SHADER, "column.blit.frag.glsl"}}, "");
+    } else {
+        s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
+                                  {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.common.glsl", "column.trace.glsl"}},
+                                  {GL_FRAGMENT_SHADER, "column.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
+                                 defines);
+    }
     glCreateVertexArrays(1, &s.vao);
     glCreateBuffers(1, &s.neededBuffer);
     glNamedBufferStorage(s.neededBuffer, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -370,6 +380,10 @@ ColumnRenderer::~ColumnRenderer()
     glDeleteBuffers(1, &s.fixedBuffer);
     glDeleteVertexArrays(1, &s.vao);
     glDeleteProgram(s.program);
+    if (s.blitProgram != 0) {
+        glDeleteProgram(s.blitProgram);
+        glDeleteTextures(3, s.images);
+    }
     glDeleteQueries(1, &s.timerQuery);
     if (s.statsQuery != 0) {
         glDeleteQueries(1, &s.statsQuery);
@@ -504,16 +518,47 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
     }
     uint32_t needed = 0;
-    for (int pass = 0;; ++pass) {
-        glProgramUniform1i(p, passLocation, pass);
-        glDrawArrays(GL_POINTS, 0, rays);
-        ++stats.passes;
-        glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-        glGetNamedBufferSubData(s.neededBuffer, 0, sizeof needed, &needed);
-        // Each pass stops a column one span past its window, so `needed` exceeds the windows drawn so
-        // far exactly when some column still has spans to draw.
-        if (needed <= uint32_t(pass + 1) * uint32_t(s.spansPerPass)) {
-            break;
+    if (s.blitProgram != 0) {
+        // Compute pipeline: trace and shade into images, then copy them into the frame.
+        if (s.imageWidth != viewport.width || s.imageHeight != viewport.height) {
+            if (s.images[0] != 0) {
+                glDeleteTextures(3, s.images);
+            }
+            const GLenum formats[3] = {GL_RGBA8, GL_R32F, GL_R32UI};
+            for (int i = 0; i < 3; ++i) {
+                glCreateTextures(GL_TEXTURE_2D, 1, &s.images[i]);
+                glTextureStorage2D(s.images[i], 1, formats[i], viewport.width, viewport.height);
+                glTextureParameteri(s.images[i], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+                glTextureParameteri(s.images[i], GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            }
+            s.imageWidth = viewport.width;
+            s.imageHeight = viewport.height;
+        }
+        const uint32_t zeroCount = 0;
+        glClearTexImage(s.images[2], 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &zeroCount);
+        glBindImageTexture(0, s.images[0], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
+        glBindImageTexture(1, s.images[1], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
+        glBindImageTexture(2, s.images[2], 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+        glProgramUniform1i(p, s.location("uRayCount"), rays);
+        glDispatchCompute(GLuint((rays + 63) / 64), 1, 1);
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+        glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
+        glUseProgram(s.blitProgram);
+        glBindTextures(0, 3, s.images);
+        glDrawArrays(GL_TRIANGLES, 0, 3);
+        stats.passes = 1;
+    } else {
+        for (int pass = 0;; ++pass) {
+            glProgramUniform1i(p, passLocation, pass);
+            glDrawArrays(GL_POINTS, 0, rays);
+            ++stats.passes;
+            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+            glGetNamedBufferSubData(s.neededBuffer, 0, sizeof needed, &needed);
+            // Each pass stops a column one span past its window, so `needed` exceeds the windows drawn so
+            // far exactly when some column still has spans to draw.
+            if (needed <= uint32_t(pass + 1) * uint32_t(s.spansPerPass)) {
+                break;
+            }
         }
     }
     stats.maxColumnSpans = needed;

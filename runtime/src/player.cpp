@@ -185,6 +185,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             {"max_column_spans", report.maxColumnSpans},
             {"spans_per_pass", renderer.spansPerPass()},
             {"projection", settings.renderer.projection == Projection::Thesis ? "thesis" : "exact"},
+            {"pipeline", settings.renderer.pipeline == Pipeline::Compute ? "compute" : "gs"},
             {"traversal",
              {{"skip_low_cells", settings.renderer.skipLowCells},
               {"skip_low_segments", settings.renderer.skipLowSegments},

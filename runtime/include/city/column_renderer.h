@@ -29,6 +29,12 @@ enum class Projection {
     Thesis,
 };
 
+// Which GPU stage traces the rays.
+enum class Pipeline {
+    Geometry, // the thesis: one geometry-shader invocation per ray emits its spans as quads (passes when a ray overflows)
+    Compute,  // one compute invocation per ray shades and stores its pixels itself (no output cap), then a copy pass
+};
+
 struct ColumnRendererOptions {
     // Spans one geometry-shader invocation may emit per pass; 0 = the most the GL output limit allows.
     // Smaller values force extra passes (tests use them to exercise the overflow path cheaply).
@@ -37,6 +43,7 @@ struct ColumnRendererOptions {
     std::optional<TextureSet> textures;
 
     Projection projection = Projection::Exact;
+    Pipeline pipeline = Pipeline::Geometry;
     // Per-frame work counters from the shader (FrameStats::counters). Off: compiled out, no cost.
     bool gpuCounters = false;
     // The thesis' future work (chapter 6); each leaves the image unchanged and only saves work.

@@ -1,0 +1,115 @@
+// Column renderer, shading: the colour and depth of one pixel of a span (thesis 4.2.4), shared by the
+// fragment stage and the compute pipeline. Texture coordinates and depth are computed per pixel from the
+// view ray, which makes ground and roof texturing perspective-correct (hard case 9) and writes true
+// depth so other geometry can share the frame.
+layout(binding = 3) uniform sampler2DArray uFacades;
+layout(binding = 4) uniform sampler2DArray uShops;
+layout(binding = 5) uniform sampler2D uGroundTexture;
+layout(binding = 6) uniform sampler2D uSkyTexture;
+
+uniform vec3 uForward;
+uniform vec3 uRight;
+uniform vec3 uUp;
+uniform vec2 uTanHalf; // tan of half the horizontal and vertical field of view
+uniform float uGroundTile; // metres per repeat of the ground texture
+uniform float uFarDistance;
+uniform int uClassShading; // 1: flat class colours (the class view), 0: textured
+uniform int uFacadeLayers;
+uniform int uShopLayers;
+
+const vec3 kClassColors[5] = vec3[5](vec3(0.0, 1.0, 0.0), vec3(1.0, 1.0, 0.0), vec3(1.0, 128.0 / 255.0, 0.0),
+                                     vec3(0.0, 0.0, 1.0), vec3(0.0, 1.0, 1.0));
+const vec3 kSun = vec3(0.42, 0.80, 0.43);
+
+// Compute shaders have no implicit derivatives: they sample the base level.
+#ifdef CITY_COMPUTE
+#define CITY_TEXTURE(s, c) textureLod(s, c, 0.0)
+#else
+#define CITY_TEXTURE(s, c) texture(s, c)
+#endif
+
+vec3 viewRay(vec2 fragCoord)
+{
+    vec2 ndc = fragCoord / vec2(uViewport) * 2.0 - 1.0;
+    return normalize(uForward + ndc.x * uTanHalf.x * uRight + ndc.y * uTanHalf.y * uUp);
+}
+
+float windowDepth(vec3 p)
+{
+    vec4 c = uViewProj * vec4(p, 1.0);
+    if (c.w <= 0.0) {
+        return 1.0;
+    }
+    return clamp(c.z / c.w * 0.5 + 0.5, 0.0, 1.0);
+}
+
+// The point of the horizontal plane y = planeY seen through this pixel, or the far point of the ray.
+vec3 planePoint(float planeY, vec3 ray)
+{
+    float t = abs(ray.y) > 1e-7 ? (planeY - uEye.y) / ray.y : -1.0;
+    if (!(t > 0.0) || t > uFarDistance) {
+        t = uFarDistance;
+    }
+    return uEye + ray * t;
+}
+
+float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
+
+// The colour and depth of the pixel at fragCoord (window coordinates) in a span of class and segment
+// `info` (class << 24 | id) with attribute `hit`.
+void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
+{
+    uint cls = info >> 24;
+    uint id = info & 0xFFFFFFu;
+    if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
+        // The height on the hit's vertical line that projects to this row: clip = A + y * B, solved for y.
+        vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
+        vec4 B = uViewProj[1];
+        float ndcY = fragCoord.y / float(uViewport.y) * 2.0 - 1.0;
+        float den = B.y - ndcY * B.w;
+        float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
+        vec3 p = vec3(gHit.x, y, gHit.y);
+        depth = windowDepth(p);
+        if (uClassShading != 0) {
+            color = kClassColors[cls];
+        } else {
+            vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+            vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
+            uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
+            vec2 along = ends.zw - ends.xy;
+            float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
+            float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
+            vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
+            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? CITY_TEXTURE(uShops, vec3(s, t, float(int(layer) % uShopLayers)))
+                                                       : CITY_TEXTURE(uFacades, vec3(s, t, float(int(layer) % uFacadeLayers)));
+            color = texel.rgb * shade(normal);
+        }
+    } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
+        float planeY = uGroundHeight;
+#ifdef CITY_TERRAIN
+        planeY = gHit.x; // the terrain height where the ground span ends
+#endif
+        if (cls == uint(CITY_CLASS_CEILING)) {
+            planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
+        }
+        vec3 p = planePoint(planeY, viewRay(fragCoord));
+        depth = windowDepth(p);
+        if (uClassShading != 0) {
+            color = kClassColors[cls];
+        } else {
+            vec3 ground = CITY_TEXTURE(uGroundTexture, p.xz / uGroundTile).rgb;
+            color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
+                                                   : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
+        }
+    } else {
+        depth = 1.0;
+        if (uClassShading != 0) {
+            color = kClassColors[CITY_CLASS_SKY];
+        } else {
+            vec3 ray = viewRay(fragCoord);
+            float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
+            float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
+            color = CITY_TEXTURE(uSkyTexture, vec2(azimuth, elevation)).rgb;
+        }
+    }
+}

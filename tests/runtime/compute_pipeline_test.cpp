@@ -1,0 +1,130 @@
+// The compute-shader pipeline (ColumnRendererOptions::pipeline = Compute) runs the geometry shader's
+// traversal (the shared column.trace.glsl) and stores pixels itself: its class view must be bitwise the
+// geometry shader's, its depth within 1e-6, exactly one write per pixel, on columns and on wedges.
+#include "city/column_renderer.h"
+#include "city/gl_context.h"
+#include "city/render_target.h"
+#include "scene_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace city {
+namespace {
+
+using test::Box;
+
+CameraPose pose(double x, double y, double z, double yaw, double pitch)
+{
+    CameraPose p;
+    p.position = {x, y, z};
+    p.yawDegrees = yaw;
+    p.pitchDegrees = pitch;
+    return p;
+}
+
+struct Frame {
+    ImageRGBA8 color;
+    std::vector<float> depth;
+    uint64_t fragments = 0;
+    std::vector<uint32_t> perPixel;
+    FrameStats stats;
+};
+
+Frame render(ColumnRenderer& renderer, const CameraPose& p, int w, int h)
+{
+    RenderTarget target(w, h);
+    target.bind();
+    Frame frame;
+    frame.stats = renderer.render(p, {w, h}, Shading::Classes, false);
+    frame.color = target.readColor();
+    frame.depth = target.readDepth();
+    frame.fragments = target.countFragments(&frame.perPixel);
+    return frame;
+}
+
+BakedCity blocks()
+{
+    std::vector<Box> boxes;
+    for (int i = 0; i < 5; ++i) {
+        for (int j = 0; j < 5; ++j) {
+            const float x = float(i) * 16.0f, z = float(j) * 16.0f;
+            boxes.push_back({x, z, x + 10, z + 10, 6.0f + float((i * 7 + j * 3) % 6) * 5.0f, (i + j) % 3 == 0});
+        }
+    }
+    return test::makeCity(test::boxWalls(boxes), 2.0f);
+}
+
+// Walls behind each other whose tops rise by half a degree each: columns overflow the geometry shader.
+BakedCity staircase()
+{
+    std::vector<Box> boxes;
+    for (int i = 0; i < 100; ++i) {
+        const double x = 5.0 + 0.5 * i;
+        const double angle = (-10.0 + 0.5 * i) * M_PI / 180.0;
+        boxes.push_back({float(x), -40, float(x + 0.2), 40, float(1.0 + x * std::tan(angle)), i % 2 == 1});
+    }
+    return test::makeCity(test::boxWalls(boxes), 8.0f);
+}
+
+void compare(const BakedCity& city, Projection projection, const std::vector<CameraPose>& cameras, int w, int h, const char* what)
+{
+    ColumnRendererOptions gsOptions, csOptions;
+    gsOptions.projection = csOptions.projection = projection;
+    gsOptions.gpuCounters = csOptions.gpuCounters = true;
+    csOptions.pipeline = Pipeline::Compute;
+    ColumnRenderer gs(city, gsOptions), cs(city, csOptions);
+    for (size_t k = 0; k < cameras.size(); ++k) {
+        const std::string name = std::string(what) + ", camera " + std::to_string(k);
+        const Frame a = render(gs, cameras[k], w, h), b = render(cs, cameras[k], w, h);
+        EXPECT_EQ(b.fragments, uint64_t(w) * h) << name;
+        size_t wrong = 0;
+        for (uint32_t count : b.perPixel) {
+            wrong += count != 1 ? 1 : 0;
+        }
+        EXPECT_EQ(wrong, 0u) << name << ": pixels the compute shader did not write exactly once";
+        size_t differing = 0, firstX = 0, firstY = 0;
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                if (a.color.rgb(x, y) != b.color.rgb(x, y) && differing++ == 0) {
+                    firstX = size_t(x);
+                    firstY = size_t(y);
+                }
+            }
+        }
+        EXPECT_EQ(differing, 0u) << name << ": class view differs, first at " << firstX << "," << firstY;
+        double worst = 0;
+        for (size_t i = 0; i < a.depth.size(); ++i) {
+            worst = std::max(worst, double(std::abs(a.depth[i] - b.depth[i])));
+        }
+        EXPECT_LE(worst, 1e-6) << name << ": depth";
+        if (a.stats.passes == 1) { // extra geometry-shader passes walk the ray again
+            EXPECT_EQ(a.stats.counters.cellsVisited, b.stats.counters.cellsVisited) << name << ": same traversal";
+            EXPECT_EQ(a.stats.counters.segmentTests, b.stats.counters.segmentTests) << name << ": same traversal";
+        }
+        EXPECT_EQ(b.stats.passes, 1u);
+    }
+}
+
+TEST(ComputePipelineTest, ColumnsMatchTheGeometryShader)
+{
+    OffscreenContext context;
+    const std::vector<CameraPose> cameras = {pose(-6, 1.7, 13, 0, 0), pose(-20, 40, -20, 45, -30), pose(40, 1.7, 13, 200, 10),
+                                             pose(13, 1.7, 13, 45, 0)};
+    compare(blocks(), Projection::Thesis, cameras, 160, 90, "blocks, thesis projection");
+    compare(staircase(), Projection::Thesis, {pose(0, 1.0, 0, 0, 10), pose(0, 1.0, 0, 0, 0)}, 160, 360, "staircase (GS passes)");
+}
+
+TEST(ComputePipelineTest, WedgesMatchTheGeometryShader)
+{
+    OffscreenContext context;
+    const std::vector<CameraPose> cameras = {pose(-6, 1.7, 13, 20, 30),   pose(-30, 70, -30, 45, -45), pose(-6, 1.7, 13, 20, 60),
+                                             pose(-30, 70, -30, 45, -60), pose(40, 1.7, 13, 200, 5),   pose(-6, 20, 13, 33, -20)};
+    compare(blocks(), Projection::Exact, cameras, 160, 90, "blocks, exact projection");
+    compare(blocks(), Projection::Exact, {pose(-6, 1.7, 13, 20, 45), pose(-30, 70, -30, 45, -59.9)}, 97, 131, "blocks, odd size");
+}
+
+} // namespace
+} // namespace city
