@@ -24,11 +24,11 @@ if [ -n "${QUICK:-}" ]; then
 else
   scenes+=(gen:city:10000)
   # The big city gets fewer frames: each scene's walk + fly-over must fit --scene-seconds.
-  args=(--walk-frames 16 --fly-frames 8 --scene-seconds 60 --sweep-frames 3)
+  args=(--walk-frames 12 --fly-frames 6 --scene-seconds 60 --sweep-frames 2)
 fi
-# Cell size, resolution, budget and optimisation sweeps on a generated 400-block city and the Linz tile;
-# the pitch sweep (projections compared) on every scene.
+# Cell size, resolution, budget and optimisation sweeps on a generated 400-block city; the pitch sweep
+# (both projections) on every scene (thinned for the 10,000-block city to fit --scene-seconds).
 start=$(date +%s)
 "$build/tools/citybench/citybench" "${scenes[@]}" --out "$out" --size 1280x720 \
-  --sweep-scenes city-400,linz_a_00_10 "${args[@]}" "$@"
+  --sweep-scenes city-400 "${args[@]}" "$@"
 echo "bench: $(( $(date +%s) - start )) s; report in $out/report.md"

@@ -300,7 +300,12 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         sd.meshTriangles = r.mesh->triangleCount();
         sd.meshWallTriangles = r.mesh->wallTriangles();
         sd.meshBadPolygons = r.mesh->badPolygons();
+        // The modelled scene: the walls as baked, standing on the flat ground plane (the column renderer
+        // continues a raised facade down to the ground, as the render tests' RaisedWalls::DownToGround),
+        // plus the input's flat roofs.
         ReferenceScene modelled = referenceSceneFromBaked(baked);
+        for (Segment& wall : modelled.walls)
+            wall.ymin = std::min(wall.ymin, baked.manifest.groundHeight);
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
         sd.modelledTriangles = r.modelled->triangleCount();
@@ -366,12 +371,22 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
 
         // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied, with
         // the exact projection and the thesis' one.
+        std::vector<double> pitches = options.pitches;
+        if (options.sceneSeconds > 0 && perFrame * double(4 * pitches.size()) > options.sceneSeconds && pitches.size() > 3) {
+            // A heavy scene: every other pitch (the ends kept), so that the sweep stays near the budget.
+            std::vector<double> thinned;
+            for (size_t k = 0; k < pitches.size(); ++k)
+                if (k % 2 == 0 || k + 1 == pitches.size())
+                    thinned.push_back(pitches[k]);
+            pitches = thinned;
+            sd.notes.push_back("pitch sweep thinned to " + std::to_string(pitches.size()) + " pitches to fit the time budget");
+        }
         if (wants("pitch")) {
             for (bool thesis : {false, true}) {
                 ColumnVariant v = base;
                 v.thesisProjection = thesis;
                 r.setColumn(baked, v, options.counters);
-                for (double pitch : options.pitches) {
+                for (double pitch : pitches) {
                     std::vector<BenchFrame> frames;
                     for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
                         pose.pitchDegrees = pitch;
