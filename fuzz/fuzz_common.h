@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <cerrno>
+#include <signal.h>
 #include <unistd.h>
 
 namespace city::fuzz {
@@ -19,6 +21,12 @@ inline const std::filesystem::path& scratch() {
         std::error_code ec;
         std::filesystem::path base = std::filesystem::is_directory("/dev/shm", ec) ? std::filesystem::path("/dev/shm")
                                                                                    : std::filesystem::temp_directory_path();
+        // Folders of earlier runs whose process is gone (libFuzzer may leave without running atexit).
+        for (const auto& entry : std::filesystem::directory_iterator(base, ec)) {
+            const std::string name = entry.path().filename().string();
+            if (name.rfind("city-fuzz-", 0) == 0 && ::kill(::atoi(name.c_str() + 10), 0) != 0 && errno == ESRCH)
+                std::filesystem::remove_all(entry.path(), ec);
+        }
         std::filesystem::path f = base / ("city-fuzz-" + std::to_string(::getpid()));
         std::filesystem::remove_all(f, ec);
         std::filesystem::create_directories(f);
