@@ -281,7 +281,14 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
     if (row.name == "input is a folder") fs::create_directory(work / "folder.obj");
     writeBytes(work / "unrelated.txt", "a file of the user's: -o {work} must not replace this folder\n");
 
-    const std::vector<std::string> change = words(row.change);
+    const auto expand = [&](std::string text) { // {version}: this build's format version, {next}: the one after
+        for (const auto& [key, value] : {std::pair<std::string, std::string>{"{version}", std::to_string(CITY_FORMAT_VERSION)},
+                                         {"{next}", std::to_string(CITY_FORMAT_VERSION + 1)}})
+            for (size_t at; (at = text.find(key)) != std::string::npos;) text.replace(at, key.size(), value);
+        return text;
+    };
+    const std::string message = expand(row.message);
+    const std::vector<std::string> change = words(expand(row.change));
     if (!change.empty() && change[0] != "truncate-all") applyChange(change, baked);
     if (::testing::Test::HasFatalFailure()) return;
 
@@ -320,8 +327,8 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
         const Result r = run(program, args, fsize);
         const std::string shown = row.exit == 0 ? r.out + r.err : r.err;
         EXPECT_EQ(r.exit, row.exit) << what << "\nstdout: " << r.out << "\nstderr: " << r.err;
-        EXPECT_NE(shown.find(row.message), std::string::npos)
-            << what << ": expected the message to contain '" << row.message << "'\nstderr: " << r.err;
+        EXPECT_NE(shown.find(message), std::string::npos)
+            << what << ": expected the message to contain '" << message << "'\nstderr: " << r.err;
         if (row.exit != 0) {
             EXPECT_EQ(listTree(work), before) << what << ": a failed run changed " << work;
             EXPECT_EQ(r.err.find("Sanitizer"), std::string::npos) << r.err;
@@ -361,6 +368,29 @@ TEST(CatalogueTable, HasEveryColumnAndCase) {
         EXPECT_GE(r.exit, 0) << r.name;
         EXPECT_FALSE(r.message.empty()) << r.name;
         EXPECT_TRUE(names.insert(r.program + r.name).second) << "two rows named " << r.name;
+    }
+}
+
+// Both programs' --help document every exit code of city::ExitCode (the README repeats the table).
+TEST(ExitCodes, DocumentedInBothHelps) {
+    std::vector<std::string> programs{CITYBAKE};
+#ifdef CITYPLAY
+    programs.push_back(CITYPLAY);
+#endif
+    for (const std::string& program : programs) {
+        const Result r = run(program, {"--help"}, 0);
+        EXPECT_EQ(r.exit, 0) << program;
+        const size_t table = r.out.find("Exit codes");
+        ASSERT_NE(table, std::string::npos) << program << " --help has no exit code table";
+        const std::string text = r.out.substr(table);
+        for (city::ExitCode code : {city::ExitCode::Ok, city::ExitCode::Usage, city::ExitCode::Input,
+                                    city::ExitCode::NoInput, city::ExitCode::Runtime, city::ExitCode::Output}) {
+            std::string number(1, ' '); // built piecewise: GCC 12 warns (-Wrestrict) on " " + to_string(...)
+            number += std::to_string(int(code));
+            number += ' ';
+            EXPECT_NE(text.find(number), std::string::npos)
+                << program << " --help does not document exit code " << int(code) << ":\n" << text;
+        }
     }
 }
 
