@@ -232,8 +232,9 @@ TEST(ExtractReject, DegenerateFaces) {
     EXPECT_EQ(count(r, DiscardReason::Sliver), 2u);
     EXPECT_EQ(r.absorbedSlivers, 1u);
     EXPECT_EQ(count(r, DiscardReason::NotRectangle), 0u);
-    // The triangle (top rising 0.3 m per metre) is covered by strips of 2 * 0.25 / 0.3 = 5/3 m: 6 walls.
-    EXPECT_EQ(r.walls.size(), 6u);
+    // The triangle (top rising 0.3 m per metre) is covered by strips holding (0.25 + 4 * 0.25) m of its
+    // top: 1.25 / 0.3 = 25/6 m wide, so 3 walls (the last one 10 - 50/6 m).
+    EXPECT_EQ(r.walls.size(), 3u);
     expectAccounted(r);
 }
 
@@ -308,10 +309,34 @@ void expectGableStrips(const city::ExtractResult& r, size_t first, double bottom
 
 } // namespace
 
-TEST(ExtractCover, GableWithinTolerance) {
+TEST(ExtractCover, GableDefault) {
+    // At 0.25 m with the default 1 m left uncovered, a strip holds 1.25 m of the top (3.125 m of a slope):
+    // [0, 3.125] top 3..4.25 -> 3.25; then from 4.25 over the ridge (5) down to 3.75 at 8.125 -> 4.0; then
+    // [8.125, 10] top 3.75..3 -> 3.25. Covered: 10.078125 + 19.921875 + 6.015625 = 36.015625 m2 of 40;
+    // outside: three 0.625 m pieces reaching 0.25 m over the slope, 3 * 0.078125 m2.
+    SceneBuilder poly;
+    poly.face({A, B, C, kRidge, D});
+    const city::ExtractResult r = poly.extract();
+    ASSERT_EQ(r.walls.size(), 3u);
+    const double x[4] = {0, 3.125, 8.125, 10}, top[3] = {3.25, 4.0, 3.25};
+    for (size_t k = 0; k < 3; ++k) {
+        expectSegment(r.walls[k], {x[k], 0}, {x[k + 1], 0}, 1e-9);
+        EXPECT_NEAR(r.walls[k].ymax, top[k], 1e-9);
+        EXPECT_EQ(r.walls[k].ymin, 0.0);
+    }
+    EXPECT_NEAR(r.coverage.coveredArea, 36.015625, 1e-9);
+    EXPECT_NEAR(r.coverage.outsideArea, 0.234375, 1e-9);
+    EXPECT_NEAR(r.coverage.segmentArea, 36.25, 1e-9);
+    EXPECT_NEAR(r.coverage.maxOutside, 0.25, 1e-9);
+    expectAccounted(r);
+}
+
+TEST(ExtractCover, GableWithinToleranceBothWays) {
     SceneBuilder poly;
     poly.face({A, B, C, kRidge, D}); // one pentagon
-    const city::ExtractResult r1 = poly.extract();
+    city::ExtractOptions both;
+    both.uncoveredTolerance = both.wallTolerance; // nothing more than 0.25 m below the outline either
+    const city::ExtractResult r1 = poly.extract(both);
     ASSERT_EQ(r1.walls.size(), 7u);
     expectGableStrips(r1, 0, 0.0);
     EXPECT_NEAR(r1.coverage.inputWallArea, 40.0, 1e-9); // 30 + 10
@@ -327,7 +352,7 @@ TEST(ExtractCover, GableWithinTolerance) {
     tris.face({A, B, C});
     tris.face({A, C, D});
     tris.face({D, C, kRidge});
-    const city::ExtractResult r2 = tris.extract();
+    const city::ExtractResult r2 = tris.extract(both);
     ASSERT_EQ(r2.walls.size(), 8u);
     expectSegment(r2.walls[0], {0, 0}, {10, 0});
     EXPECT_EQ(r2.walls[0].ymax, 3.0);
@@ -339,7 +364,7 @@ TEST(ExtractCover, GableWithinTolerance) {
     // faces of a back-to-back gable stay identical for hidden-wall removal.
     SceneBuilder back;
     back.face({D, kRidge, C, B, A});
-    const city::ExtractResult r3 = back.extract();
+    const city::ExtractResult r3 = back.extract(both);
     ASSERT_EQ(r3.walls.size(), 7u);
     for (size_t k = 0; k < 7; ++k) {
         bool found = false;
@@ -351,7 +376,7 @@ TEST(ExtractCover, GableWithinTolerance) {
 
     // A tighter tolerance: more, narrower strips, less error. 0.05 m: slope strips of 0.25 m.
     city::ExtractOptions o;
-    o.wallTolerance = 0.05;
+    o.wallTolerance = o.uncoveredTolerance = 0.05;
     const city::ExtractResult r4 = poly.extract(o);
     EXPECT_EQ(r4.walls.size(), 39u); // 20 pieces of 0.25 m per slope, the two at the ridge share a strip
     EXPECT_NEAR(r4.coverage.outsideArea, 40 * 0.25 / 16 * 0.2, 1e-9);
@@ -491,13 +516,13 @@ TEST(ExtractMerge, DifferentBuildingsDoNotMerge) {
     s.face({A, B, C}, 0);
     s.face({A, C, D}, 1);
     const city::ExtractResult r = s.extract();
-    // Each triangle is its own face, covered by 6 strips of 5/3 m (its slanted edge rises 0.3 m per metre);
-    // no wall spans both.
-    ASSERT_EQ(r.walls.size(), 12u);
+    // Each triangle is its own face, covered by 3 strips of 25/6 m (its slanted edge rises 0.3 m per metre,
+    // a strip holds 1.25 m of it); no wall spans both.
+    ASSERT_EQ(r.walls.size(), 6u);
     for (const city::Wall& w : r.walls) EXPECT_LE(w.sourceFaceCount, 1u);
     EXPECT_EQ(r.mergedGroups, 0u);
     EXPECT_EQ(r.walls[0].building, 0u);
-    EXPECT_EQ(r.walls[6].building, 1u);
+    EXPECT_EQ(r.walls[3].building, 1u);
     expectAccounted(r);
 }
 
@@ -514,10 +539,10 @@ TEST(ExtractMerge, KinkedWallWithinGroupTolerance) {
     o.wallTolerance = 0.001;
     const city::ExtractResult strict = s.extract(o);
     // The first triangle's corners span 1 cm across its vertical plane: more than the 1 mm slab. The second
-    // (A, C', D) is exactly vertical; alone, its bottom edge rises 0.3 m per metre, so 1 mm strips hold
-    // 2 mm / 0.3 = 1/150 m of it: 1500 walls (give or take rounding at the end).
+    // (A, C', D) is exactly vertical; alone, its bottom edge rises 0.3 m per metre, so strips holding
+    // 1 mm + 4 mm of it are 1/60 m wide: 600 walls (give or take rounding at the end).
     EXPECT_EQ(count(strict, DiscardReason::NonPlanar), 1u);
-    EXPECT_NEAR(double(strict.walls.size()), 1500.0, 1.0);
+    EXPECT_NEAR(double(strict.walls.size()), 600.0, 1.0);
     expectAccounted(strict);
 }
 
@@ -661,12 +686,12 @@ TEST(ExtractOrientation, InsideOutBuildingWithSliverAndDuplicatesInBothWindings)
     EXPECT_EQ(r.flippedBuildings, 1u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 2u);
     EXPECT_EQ(count(r, DiscardReason::Sliver), 1u); // the +Z wall is a quad (no group to absorb it)
-    // 4 box walls + the gable in 7 strips (see ExtractCover.GableWithinTolerance), all facing out.
-    ASSERT_EQ(r.walls.size(), 11u);
-    EXPECT_EQ(outwardWalls(r), 11u);
+    // 4 box walls + the gable in 3 strips (see ExtractCover.GableDefault), all facing out.
+    ASSERT_EQ(r.walls.size(), 7u);
+    EXPECT_EQ(outwardWalls(r), 7u);
     size_t gable = 0;
     for (const city::Wall& w : r.walls) gable += w.ymin == 3.0;
-    EXPECT_EQ(gable, 7u);
+    EXPECT_EQ(gable, 3u);
     expectAccounted(r);
 }
 
@@ -728,14 +753,14 @@ TEST(ExtractAccounting, MixedSceneSumsUp) {
     s.face({A + off, C + off, D + off});
     s.face({dvec3(0, 3, 0), dvec3(0, 3, -10), dvec3(10, 3, -10), dvec3(10, 3, 0)});    // not vertical
     s.face({A + 2.0 * off, B + 2.0 * off, dvec3(10, 3, 0.05) + 2.0 * off, D + 2.0 * off}); // 1 cm off plane: 1 wall
-    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // gable: 7 walls
+    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // gable: 3 walls
     s.face({A, dvec3(5, 0, 0), B});                                                    // sliver, absorbed by the gable
     s.face({A, B, dvec3(10, std::numeric_limits<double>::quiet_NaN(), 0), D});         // invalid
     s.face({A, B, B});                                                                 // degenerate
     s.face({A + off, B + off, dvec3(5, 0.0001, 50)});                                  // a sliver alone
     const city::ExtractResult r = s.extract();
     EXPECT_EQ(r.inputFaces, 11u);
-    EXPECT_EQ(r.walls.size(), 10u);
+    EXPECT_EQ(r.walls.size(), 6u);
     EXPECT_EQ(r.keptFaces, 6u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 1u);
     EXPECT_EQ(count(r, DiscardReason::NotVertical), 1u);

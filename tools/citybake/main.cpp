@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
         ("wall-tolerance", "metres the rectangles covering a non-rectangular wall (gable, sloped top, step, kinked "
             "footprint) may deviate from its true outline: fewer segments against more error",
             cxxopts::value<double>()->default_value("0.25"))
+        ("uncovered-tolerance", "metres of a non-rectangular wall's top the covering rectangles may leave uncovered "
+            "(default: 4 x the wall tolerance; equal to it: the outline is matched within the tolerance both ways)",
+            cxxopts::value<double>())
         ("angle-tolerance", "degrees: faces leaning at most this are walls, and edge-connected faces whose normals "
             "differ by at most this form one wall face", cxxopts::value<double>()->default_value("6"))
         ("plane-tolerance", "metres: the faces of one wall face lie within a vertical slab this thick (default: "
@@ -93,15 +96,18 @@ int main(int argc, char** argv) {
         o.bake.extract.verticalTolerance = args["vertical-tolerance"].as<double>();
         o.bake.extract.wallTolerance = args["wall-tolerance"].as<double>();
         o.bake.extract.angleTolerance = args["angle-tolerance"].as<double>();
+        if (args.count("uncovered-tolerance"))
+            o.bake.extract.uncoveredTolerance = args["uncovered-tolerance"].as<double>();
         if (args.count("plane-tolerance"))
             o.bake.extract.planeTolerance = args["plane-tolerance"].as<double>();
         o.bake.extract.fixInsideOut = args.count("keep-inside-out") == 0;
         o.bake.hidden.enabled = args.count("keep-hidden-walls") == 0;
         o.toleranceSweep = args.count("tolerance-sweep") > 0;
         if (!(o.bake.extract.wallTolerance > 0) || !(o.bake.extract.angleTolerance >= 0) ||
-            !(o.bake.extract.angleTolerance < 90) || (args.count("plane-tolerance") && !(o.bake.extract.planeTolerance >= 0)))
+            !(o.bake.extract.angleTolerance < 90) || (args.count("plane-tolerance") && !(o.bake.extract.planeTolerance >= 0)) ||
+            (args.count("uncovered-tolerance") && !(o.bake.extract.uncoveredTolerance >= 0)))
             throw city::Error(city::ExitCode::Usage, "--wall-tolerance must be positive, --angle-tolerance in [0, 90), "
-                                                     "--plane-tolerance not negative");
+                                                     "--plane-tolerance and --uncovered-tolerance not negative");
         o.format = parseFormat(args["format"].as<std::string>());
         if (args.count("report"))
             o.reportFile = args["report"].as<std::string>();

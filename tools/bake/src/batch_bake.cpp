@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -57,6 +59,7 @@ nlohmann::json optionsJson(const BakeOptions& o, TextureFileFormat format) {
             {"wall_tolerance", o.extract.wallTolerance},
             {"angle_tolerance", o.extract.angleTolerance},
             {"plane_tolerance", o.extract.planeTolerance},
+            {"uncovered_tolerance", o.extract.uncoveredTolerance},
             {"fix_inside_out", o.extract.fixInsideOut},
             {"remove_hidden_walls", o.hidden.enabled},
             {"format", formats[int(format)]}};
@@ -78,6 +81,9 @@ std::string humanBytes(uint64_t bytes) {
 
 struct Outcome {
     BakeReport report;
+    ObjReadReport objReport;         // OBJ inputs: the pre-pass counts and OpenMesh's cross-check
+    double secondsOpenMeshWait = 0;  // time the bake waited for OpenMesh after it was done
+    bool openMeshParallel = false;
     fs::path destination;
     std::string error; // empty on success
     ExitCode code = ExitCode::Ok;
@@ -103,7 +109,17 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
     try {
         auto start = std::chrono::steady_clock::now();
         progress("reading");
-        const InputScene scene = readInput(input);
+        // OBJ: OpenMesh's cross-check reads the file on a thread of its own while the pre-pass and the bake
+        // run (it is ~8x slower than the pre-pass); finished before writing. One thread: in line, as before.
+        std::string ext = input.extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        const bool obj = ext == ".obj";
+        std::optional<ObjOpenMeshCheck> openMesh;
+        if (obj && options.openMeshCheck && threadsPerInput(options) >= 2)
+            openMesh.emplace(input);
+        ObjReadOptions readOptions;
+        readOptions.openMeshCheck = options.openMeshCheck && !openMesh;
+        const InputScene scene = readInput(input, readOptions, &o.objReport);
         const double readSeconds = secondsSince(start);
         progress("read " + std::to_string(scene.faces.size()) + " faces; extracting walls and rasterizing");
         BakedCity city = bakeScene(scene, options.bake, o.report);
@@ -115,6 +131,13 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
         city.manifest.inputHash = inputHash(input);
         city.manifest.bakeOptions = optionsJson(options.bake, options.format).dump();
         city.manifest.bakerVersion = CITY_VERSION;
+        if (openMesh) {
+            const auto waited = std::chrono::steady_clock::now();
+            openMesh->finish(scene, o.objReport);
+            o.secondsOpenMeshWait = secondsSince(waited);
+            o.openMeshParallel = true;
+            openMesh.reset();
+        }
         progress(std::to_string(o.report.wallsKept) + " walls in " + std::to_string(o.report.cellsX) + " x " +
                  std::to_string(o.report.cellsZ) + " cells; writing " + destination.string());
         start = std::chrono::steady_clock::now();
@@ -139,6 +162,14 @@ void writeReportFile(const fs::path& file, const std::vector<Outcome>& outcomes)
     for (const Outcome& o : outcomes) {
         nlohmann::json j = nlohmann::json::parse(reportJson(o.report));
         j["output"] = o.destination.string();
+        if (o.objReport.openMeshChecked)
+            j["openmesh_check"] = {{"vertices", o.objReport.openMeshVertices},
+                                   {"faces", o.objReport.openMeshFaces},
+                                   {"dropped_faces", o.objReport.openMeshDroppedFaces},
+                                   {"altered_faces", o.objReport.openMeshAlteredFaces},
+                                   {"non_manifold_faces", o.objReport.openMeshNonManifoldFaces},
+                                   {"duplicated_vertices", o.objReport.openMeshDuplicatedVertices},
+                                   {"seconds_waited", o.secondsOpenMeshWait}};
         j["ok"] = o.error.empty();
         if (!o.error.empty())
             j["error"] = o.error;
@@ -325,6 +356,17 @@ int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) 
     for (const Outcome& o : outcomes) {
         if (o.error.empty()) {
             out << formatSummary(o.report, o.destination);
+            if (o.objReport.openMeshChecked)
+                out << "  OpenMesh cross-check: " << o.objReport.openMeshVertices << " vertices, "
+                    << o.objReport.openMeshFaces << " faces; dropped " << o.objReport.openMeshDroppedFaces
+                    << ", altered " << o.objReport.openMeshAlteredFaces << ", non-manifold "
+                    << o.objReport.openMeshNonManifoldFaces << ", duplicated vertices "
+                    << o.objReport.openMeshDuplicatedVertices;
+            if (o.openMeshParallel)
+                out << " (beside the bake, which then waited " << std::fixed << std::setprecision(3)
+                    << o.secondsOpenMeshWait << std::defaultfloat << " s for it)";
+            if (o.objReport.openMeshChecked)
+                out << "\n";
         } else {
             err << "citybake: error: " << o.error << std::endl;
             if (exitCode == 0)

@@ -80,7 +80,7 @@ double distanceToChord(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
 
 } // namespace
 
-void coverFace(std::vector<CoverEdge>& edges, double tol, double minWidth, double minHeight, bool fromHighU,
+void coverFace(std::vector<CoverEdge>& edges, double tol, double under, double minWidth, double minHeight, bool fromHighU,
                CoverScratch& sc, std::vector<CoverStrip>& out) {
     // Normalise: u0 < u1; drop vertical edges (they bound no slab). Mirror u for fromHighU.
     size_t kept = 0;
@@ -147,7 +147,7 @@ void coverFace(std::vector<CoverEdge>& edges, double tol, double minWidth, doubl
     }
 
     const size_t firstOut = out.size();
-    const double span = 2.0 * tol, thin = 0.02 * tol;
+    const double span = tol + under, thin = 0.02 * tol;
     const double inf = std::numeric_limits<double>::infinity();
     const size_t ns = sc.slabs.size();
     size_t i = 0;
@@ -261,7 +261,7 @@ void coverFace(std::vector<CoverEdge>& edges, double tol, double minWidth, doubl
                 }
             }
         const glm::dvec2 pEnd = footAtEnd();
-        const double ytop = std::min(tmax, tmin + tol), ybot = std::max(bmin, bmax - tol);
+        const double ytop = std::min(tmax, tmin + tol), ybot = std::max(bmin, bmax - tol); // at most tol outside
         if (end - s >= minWidth && ytop - ybot >= minHeight) {
             CoverStrip st{s, end, pStart, pEnd, ybot, ytop, 0.0, std::max({0.0, ytop - tmin, bmax - ybot, thinWidth})};
             for (size_t k = i; k <= last; ++k) {

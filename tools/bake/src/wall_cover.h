@@ -48,15 +48,16 @@ struct CoverScratch {
 };
 
 // Covers the face made of the polygons whose edges are `edges` (every edge of every polygon, tagged with
-// its polygon; the face is their union, so T-junctions, overlaps and slivers do no harm) with strips whose top and bottom stay within `tolerance` of
-// the outline: in each strip the outline's top (and bottom) varies by at most 2 * tolerance, the rectangle
-// reaches at most `tolerance` above the lowest top (below the highest bottom), and the footprint bends
-// away from the strip's chord by at most `tolerance`. Where a vertical line meets the face in several
-// intervals only the lowest one is covered. Strips narrower than minWidth or lower than minHeight are
-// dropped. With `fromHighU` the strips are laid out starting at the high-u end (so that the two faces of
-// a back-to-back wall, whose u axes run opposite ways, get the same strips). Strips are appended to `out`
-// in increasing u. `edges` is modified (normalised to u0 < u1).
-void coverFace(std::vector<CoverEdge>& edges, double tolerance, double minWidth, double minHeight, bool fromHighU,
+// its polygon; the face is their union, so T-junctions, overlaps and slivers do no harm) with strips: in
+// each strip the outline's top (and bottom) varies by at most tolerance + under, the rectangle reaches at
+// most `tolerance` above the lowest top (below the highest bottom) and stays at most `under` below the
+// highest top (above the lowest bottom), and the footprint bends away from the strip's chord by at most
+// `tolerance`. (under = tolerance: the rectangle deviates from the outline by at most the tolerance both
+// ways.) Where a vertical line meets the face in several intervals only the lowest one is covered. Strips
+// narrower than minWidth or lower than minHeight are dropped. With `fromHighU` the strips are laid out
+// starting at the high-u end (so that the two faces of a back-to-back wall, whose u axes run opposite
+// ways, get the same strips). Strips are appended to `out` in increasing u. `edges` is modified.
+void coverFace(std::vector<CoverEdge>& edges, double tolerance, double under, double minWidth, double minHeight, bool fromHighU,
                CoverScratch& scratch, std::vector<CoverStrip>& out);
 
 } // namespace city::detail

@@ -30,6 +30,9 @@ struct ExtractOptions {
                                    // edge-connected faces whose normals differ by at most this form one face
     double planeTolerance = -1;    // metres: the faces of one wall face lie within a vertical slab this thick
                                    // (kinks, lean); negative = wallTolerance
+    double uncoveredTolerance = -1; // metres a cover rectangle may stay below the face's top (above its
+                                    // bottom); negative = 4 * wallTolerance. Larger: fewer rectangles, less
+                                    // area; = wallTolerance: the outline is matched within it both ways
     double minCoverHeight = 1e-3;  // metres: cover rectangles lower than this are dropped
     bool fixInsideOut = true;      // flip every face of a closed building whose signed volume is negative
     double closedTolerance = 0.05; // closed: |sum of face vector areas| <= this * total area, and it faces up,
