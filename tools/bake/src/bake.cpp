@@ -155,13 +155,17 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     const bool automatic = !(options.cellSize > 0);
     GridSpec grid = fitGrid(segments, options.cellSize);
     CellLists lists;
+    std::string overflowed; // set once a cell overflowed: then a grid over the limit has no way out
     for (;;) {
         if (grid.cellsX > options.maxTextureSize || grid.cellsZ > options.maxTextureSize) {
             const std::string size = std::to_string(grid.cellsX) + " x " + std::to_string(grid.cellsZ);
-            if (!automatic)
+            // Doubling back to a grid that overflowed would alternate forever (found by fuzz/fuzz_obj).
+            if (!automatic || !overflowed.empty())
                 throw Error(ExitCode::Input, scene.sourceName + ": a grid of " + size + " cells of " +
                                                  std::to_string(grid.cellSize) + " m exceeds the texture limit of " +
-                                                 std::to_string(options.maxTextureSize) + ": use a larger --cell-size");
+                                                 std::to_string(options.maxTextureSize) +
+                                                 (overflowed.empty() ? ": use a larger --cell-size"
+                                                                     : ", and with larger cells " + overflowed));
             grid = fitGrid(segments, double(grid.cellSize) * 2.0);
             continue;
         }
@@ -172,8 +176,8 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         if (!automatic || grid.cellSize <= 0.05f)
             throw Error(ExitCode::Input, scene.sourceName + ": " + describeCell(worst, grid, m.origin) +
                                              ": use a smaller --cell-size");
-        report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + describeCell(worst, grid, m.origin) +
-                               "; halved the cell size");
+        overflowed = describeCell(worst, grid, m.origin);
+        report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + overflowed + "; halved the cell size");
         grid = fitGrid(segments, double(grid.cellSize) * 0.5);
     }
     if (lists.ids.size() > CITY_MAX_LIST_ENTRIES)
