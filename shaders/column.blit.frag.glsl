@@ -1,9 +1,9 @@
-// Compute pipeline, copy pass: the compute shader's colour and depth into the bound framebuffer, and its
-// per-pixel write count into the fragment counter (location 1), so RenderTarget::countFragments counts
-// what the compute shader wrote (exactly one per pixel when it is right).
-layout(binding = 0) uniform sampler2D uColorImage;
-layout(binding = 1) uniform sampler2D uDepthImage;
-layout(binding = 2) uniform usampler2D uCountImage;
+// Compute pipeline, copy pass: shades every pixel from the span attributes the compute shader stored
+// (column.shade.glsl, the geometry pipeline's fragment code), writes colour and depth into the bound
+// framebuffer and the compute shader's per-pixel write count into the fragment counter (location 1), so
+// RenderTarget::countFragments counts what the compute shader wrote (exactly one per pixel when right).
+layout(binding = 9) uniform usampler2D uSpanImage;
+layout(binding = 10) uniform usampler2D uCountImage;
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out float outCount;
@@ -11,7 +11,11 @@ layout(location = 1) out float outCount;
 void main()
 {
     ivec2 p = ivec2(gl_FragCoord.xy);
-    outColor = texelFetch(uColorImage, p, 0);
-    gl_FragDepth = texelFetch(uDepthImage, p, 0).r;
+    uvec4 span = texelFetch(uSpanImage, p, 0);
+    vec3 color;
+    float depth;
+    shadeFragment(gl_FragCoord.xy, span.x, uintBitsToFloat(span.yz), color, depth);
+    gl_FragDepth = depth;
+    outColor = vec4(color, 1.0);
     outCount = float(texelFetch(uCountImage, p, 0).r);
 }

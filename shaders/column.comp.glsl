@@ -1,16 +1,18 @@
 // Column renderer, compute pipeline: one invocation per ray (screen column, or wedge of the exact
 // projection) runs the same traversal as the geometry shader (column.trace.glsl) and, instead of emitting
-// quads, shades the pixels of each span itself (column.shade.glsl) and stores them: colour, depth and a
-// per-pixel write count. No output limit, so no passes. A wedge owns the pixels whose centres lie in
+// quads, stores each span's attributes (class, segment, hit: what the geometry shader's quads carry) into
+// every pixel of the span, with a per-pixel write count. No output limit, so no passes. The copy pass
+// (column.blit.frag.glsl) shades every pixel from them with the fragment stage's code, in parallel:
+// shading inside the ray's loop over its pixels was 4 times slower on llvmpipe (the SIMD lanes of a
+// workgroup wait for the longest span). A wedge owns the pixels whose centres lie in
 // [left boundary, right boundary) on the pixel's row, the rule rasterization applies to the geometry
 // shader's quads (a centre on a shared edge belongs to the triangle on its right: top-left rule), so both
-// pipelines give the same pixels to the same ray. The renderer then copies the images into the frame.
+// pipelines give the same pixels to the same ray.
 
 layout(local_size_x = 64) in;
 
-layout(binding = 0, rgba8) uniform writeonly image2D uColorImage;
-layout(binding = 1, r32f) uniform writeonly image2D uDepthImage;
-layout(binding = 2, r32ui) uniform uimage2D uCountImage;
+layout(binding = 0, rgba32ui) uniform writeonly uimage2D uSpanImage; // class << 24 | segment, hit x, hit z bits
+layout(binding = 1, r32ui) uniform uimage2D uCountImage;
 
 uniform int uRayCount;
 
@@ -21,12 +23,8 @@ uint gCountSpans = 0u;
 
 void storePixel(int x, int row, uint info, vec2 hit)
 {
-    vec3 color;
-    float depth;
-    shadeFragment(vec2(float(x) + 0.5, float(row) + 0.5), info, hit, color, depth);
     ivec2 p = ivec2(x, row);
-    imageStore(uColorImage, p, vec4(color, 1.0));
-    imageStore(uDepthImage, p, vec4(depth));
+    imageStore(uSpanImage, p, uvec4(info, floatBitsToUint(hit), 0u));
     imageAtomicAdd(uCountImage, p, 1u);
 }
 

@@ -1,5 +1,5 @@
 // Column renderer, shading: the colour and depth of one pixel of a span (thesis 4.2.4), shared by the
-// fragment stage and the compute pipeline. Texture coordinates and depth are computed per pixel from the
+// geometry pipeline's fragment stage and the compute pipeline's copy pass. Texture coordinates and depth are computed per pixel from the
 // view ray, which makes ground and roof texturing perspective-correct (hard case 9) and writes true
 // depth so other geometry can share the frame.
 layout(binding = 3) uniform sampler2DArray uFacades;
@@ -21,12 +21,6 @@ const vec3 kClassColors[5] = vec3[5](vec3(0.0, 1.0, 0.0), vec3(1.0, 1.0, 0.0), v
                                      vec3(0.0, 0.0, 1.0), vec3(0.0, 1.0, 1.0));
 const vec3 kSun = vec3(0.42, 0.80, 0.43);
 
-// Compute shaders have no implicit derivatives: they sample the base level.
-#ifdef CITY_COMPUTE
-#define CITY_TEXTURE(s, c) textureLod(s, c, 0.0)
-#else
-#define CITY_TEXTURE(s, c) texture(s, c)
-#endif
 
 vec3 viewRay(vec2 fragCoord)
 {
@@ -80,8 +74,8 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
             float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
             vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? CITY_TEXTURE(uShops, vec3(s, t, float(int(layer) % uShopLayers)))
-                                                       : CITY_TEXTURE(uFacades, vec3(s, t, float(int(layer) % uFacadeLayers)));
+            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, float(int(layer) % uShopLayers)))
+                                                       : texture(uFacades, vec3(s, t, float(int(layer) % uFacadeLayers)));
             color = texel.rgb * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
@@ -97,7 +91,7 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
         if (uClassShading != 0) {
             color = kClassColors[cls];
         } else {
-            vec3 ground = CITY_TEXTURE(uGroundTexture, p.xz / uGroundTile).rgb;
+            vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
             color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
                                                    : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
         }
@@ -109,7 +103,7 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             vec3 ray = viewRay(fragCoord);
             float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
             float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-            color = CITY_TEXTURE(uSkyTexture, vec2(azimuth, elevation)).rgb;
+            color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
         }
     }
 }

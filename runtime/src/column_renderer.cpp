@@ -252,7 +252,7 @@ struct ColumnRenderer::Impl {
     bool hasStatistics = false;
     GLuint wedgeBuffer = 0, fixedBuffer = 0;
     GLuint blitProgram = 0;
-    GLuint images[3] = {0, 0, 0}; // compute pipeline: colour RGBA8, depth R32F, write count R32UI
+    GLuint images[2] = {0, 0}; // compute pipeline: span attributes RGBA32UI, write count R32UI
     int imageWidth = 0, imageHeight = 0;
     size_t wedgeBufferBytes = 0, fixedBufferBytes = 0;
     int subpixelBits = 8;
@@ -338,10 +338,10 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         }
     }
     if (options.pipeline == Pipeline::Compute) {
-        s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl",
-                                   {"column.stage_compute.glsl", "column.common.glsl", "column.trace.glsl", "column.shade.glsl"}}},
-                                 defines);
-        s.blitProgram = buildProgram({{GL_VERTEX_SHADER, "column.blit.vert.glsl"}, {GL_FRAGMENT_SHADER, "column.blit.frag.glsl"}}, "");
+        s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl", {"column.common.glsl", "column.trace.glsl"}}}, defines);
+        s.blitProgram = buildProgram({{GL_VERTEX_SHADER, "column.blit.vert.glsl"},
+                                      {GL_FRAGMENT_SHADER, "column.blit.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
+                                     defines);
     } else {
         s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
                                   {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.common.glsl", "column.trace.glsl"}},
@@ -382,7 +382,7 @@ ColumnRenderer::~ColumnRenderer()
     glDeleteProgram(s.program);
     if (s.blitProgram != 0) {
         glDeleteProgram(s.blitProgram);
-        glDeleteTextures(3, s.images);
+        glDeleteTextures(2, s.images);
     }
     glDeleteQueries(1, &s.timerQuery);
     if (s.statsQuery != 0) {
@@ -417,35 +417,41 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     const GridSpec& grid = s.manifest.grid;
 
     const GLuint p = s.program;
-    glProgramUniform2f(p, s.location("uGridOrigin"), grid.originX, grid.originZ);
-    glProgramUniform1f(p, s.location("uCellSize"), grid.cellSize);
-    glProgramUniform2i(p, s.location("uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
-    glProgramUniform1i(p, s.location("uListWidth"), s.listWidth);
-    glProgramUniform1i(p, s.location("uRowSegments"), s.rowSegments);
-    glProgramUniformMatrix4fv(p, s.location("uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
-    glProgramUniform3fv(p, s.location("uEye"), 1, glm::value_ptr(camera.eye));
-    glProgramUniform3fv(p, s.location("uForward"), 1, glm::value_ptr(camera.forward));
-    glProgramUniform3fv(p, s.location("uRight"), 1, glm::value_ptr(camera.right));
-    glProgramUniform3fv(p, s.location("uUp"), 1, glm::value_ptr(camera.up));
-    glProgramUniform2f(p, s.location("uTanHalf"), tanX, tanY);
-    glProgramUniform2i(p, s.location("uViewport"), viewport.width, viewport.height);
-    glProgramUniform2fv(p, s.location("uColumnBase"), 1, glm::value_ptr(columnBase));
-    glProgramUniform2fv(p, s.location("uColumnStep"), 1, glm::value_ptr(columnStep));
-    glProgramUniform1f(p, s.location("uGroundHeight"), s.manifest.groundHeight);
-    glProgramUniform1f(p, s.location("uTallestWall"), std::max(s.manifest.tallestWall, s.terrainTop));
-    if (s.hasTerrain) {
-        const TerrainSpec& t = s.manifest.terrain;
-        glProgramUniform2f(p, s.location("uTerrainOrigin"), t.originX, t.originZ);
-        glProgramUniform1f(p, s.location("uTerrainCell"), t.cellSize);
-        glProgramUniform2i(p, s.location("uTerrainSamples"), GLint(t.samplesX), GLint(t.samplesZ));
-        glProgramUniform1i(p, s.location("uTerrainJump"), 1 + int(std::floor(t.cellSize / grid.cellSize)));
+    // The trace stage's uniforms, and the shading uniforms of the compute pipeline's copy pass.
+    for (const GLuint q : {s.program, s.blitProgram}) {
+        if (q == 0) {
+            continue;
+        }
+        glProgramUniform2f(q, glGetUniformLocation(q, "uGridOrigin"), grid.originX, grid.originZ);
+        glProgramUniform1f(q, glGetUniformLocation(q, "uCellSize"), grid.cellSize);
+        glProgramUniform2i(q, glGetUniformLocation(q, "uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
+        glProgramUniform1i(q, glGetUniformLocation(q, "uListWidth"), s.listWidth);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uRowSegments"), s.rowSegments);
+        glProgramUniformMatrix4fv(q, glGetUniformLocation(q, "uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
+        glProgramUniform3fv(q, glGetUniformLocation(q, "uEye"), 1, glm::value_ptr(camera.eye));
+        glProgramUniform3fv(q, glGetUniformLocation(q, "uForward"), 1, glm::value_ptr(camera.forward));
+        glProgramUniform3fv(q, glGetUniformLocation(q, "uRight"), 1, glm::value_ptr(camera.right));
+        glProgramUniform3fv(q, glGetUniformLocation(q, "uUp"), 1, glm::value_ptr(camera.up));
+        glProgramUniform2f(q, glGetUniformLocation(q, "uTanHalf"), tanX, tanY);
+        glProgramUniform2i(q, glGetUniformLocation(q, "uViewport"), viewport.width, viewport.height);
+        glProgramUniform2fv(q, glGetUniformLocation(q, "uColumnBase"), 1, glm::value_ptr(columnBase));
+        glProgramUniform2fv(q, glGetUniformLocation(q, "uColumnStep"), 1, glm::value_ptr(columnStep));
+        glProgramUniform1f(q, glGetUniformLocation(q, "uGroundHeight"), s.manifest.groundHeight);
+        glProgramUniform1f(q, glGetUniformLocation(q, "uTallestWall"), std::max(s.manifest.tallestWall, s.terrainTop));
+        if (s.hasTerrain) {
+            const TerrainSpec& t = s.manifest.terrain;
+            glProgramUniform2f(q, glGetUniformLocation(q, "uTerrainOrigin"), t.originX, t.originZ);
+            glProgramUniform1f(q, glGetUniformLocation(q, "uTerrainCell"), t.cellSize);
+            glProgramUniform2i(q, glGetUniformLocation(q, "uTerrainSamples"), GLint(t.samplesX), GLint(t.samplesZ));
+            glProgramUniform1i(q, glGetUniformLocation(q, "uTerrainJump"), 1 + int(std::floor(t.cellSize / grid.cellSize)));
+        }
+        glProgramUniform1f(q, glGetUniformLocation(q, "uGroundTile"), kGroundTileMetres);
+        glProgramUniform1f(q, glGetUniformLocation(q, "uFarDistance"), kFarPlane * 0.99f);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uClassShading"), shading == Shading::Classes ? 1 : 0);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uFacadeLayers"), s.facadeLayers);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uShopLayers"), s.shopLayers);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uSpansPerPass"), s.spansPerPass);
     }
-    glProgramUniform1f(p, s.location("uGroundTile"), kGroundTileMetres);
-    glProgramUniform1f(p, s.location("uFarDistance"), kFarPlane * 0.99f);
-    glProgramUniform1i(p, s.location("uClassShading"), shading == Shading::Classes ? 1 : 0);
-    glProgramUniform1i(p, s.location("uFacadeLayers"), s.facadeLayers);
-    glProgramUniform1i(p, s.location("uShopLayers"), s.shopLayers);
-    glProgramUniform1i(p, s.location("uSpansPerPass"), s.spansPerPass);
     const GLint passLocation = s.location("uPass");
 
     // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
@@ -522,10 +528,10 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         // Compute pipeline: trace and shade into images, then copy them into the frame.
         if (s.imageWidth != viewport.width || s.imageHeight != viewport.height) {
             if (s.images[0] != 0) {
-                glDeleteTextures(3, s.images);
+                glDeleteTextures(2, s.images);
             }
-            const GLenum formats[3] = {GL_RGBA8, GL_R32F, GL_R32UI};
-            for (int i = 0; i < 3; ++i) {
+            const GLenum formats[2] = {GL_RGBA32UI, GL_R32UI};
+            for (int i = 0; i < 2; ++i) {
                 glCreateTextures(GL_TEXTURE_2D, 1, &s.images[i]);
                 glTextureStorage2D(s.images[i], 1, formats[i], viewport.width, viewport.height);
                 glTextureParameteri(s.images[i], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -535,21 +541,20 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             s.imageHeight = viewport.height;
         }
         const uint32_t zeroCount = 0;
-        glClearTexImage(s.images[2], 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &zeroCount);
-        glBindImageTexture(0, s.images[0], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
-        glBindImageTexture(1, s.images[1], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
-        glBindImageTexture(2, s.images[2], 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
+        glClearTexImage(s.images[1], 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &zeroCount);
+        glBindImageTexture(0, s.images[0], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32UI);
+        glBindImageTexture(1, s.images[1], 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
         glProgramUniform1i(p, s.location("uRayCount"), rays);
         glDispatchCompute(GLuint((rays + 63) / 64), 1, 1);
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
         glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
         glUseProgram(s.blitProgram);
-        glBindTextures(0, 3, s.images);
+        glBindTextures(9, 2, s.images); // units 2..6 (segments, textures) stay bound for the shading
         glDrawArrays(GL_TRIANGLES, 0, 3);
         stats.passes = 1;
     } else {
         for (int pass = 0;; ++pass) {
-            glProgramUniform1i(p, passLocation, pass);
+        glProgramUniform1i(p, passLocation, pass);
             glDrawArrays(GL_POINTS, 0, rays);
             ++stats.passes;
             glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
