@@ -7,9 +7,13 @@
 #include "exr_texture_file.h"
 #include "file_io.h"
 #include "manifest_json.h"
+#include "parallel.h"
 #include "staging_folder.h"
 
 #include <sys/stat.h>
+
+#include <algorithm>
+#include <array>
 
 namespace city {
 
@@ -26,30 +30,86 @@ std::vector<std::string> bakedFileNames() {
     return names;
 }
 
-void writeFolderContents(const BakedCity& city, const fs::path& folder, TextureFileFormat format) {
-    ManifestFile file;
-    file.manifest = city.manifest;
-    file.bakeId = bakeIdValue(city);
-    file.manifest.bakeId = hex64(file.bakeId);
+// One file of the folder to write or verify: a texture in one format, or the manifest (kind unset).
+struct FileTask {
+    TextureKind kind = TextureKind::Grid;
+    TextureFileFormat format = TextureFileFormat::Binary;
+    uint64_t cost = 0; // bytes, for ordering: largest first
+};
+
+// Writes every file of the folder (textures in parallel, each fsynced and closed, then the manifest), and
+// returns the manifest record it wrote.
+ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, TextureFileFormat format,
+                                 unsigned threads) {
     const bool exr = format != TextureFileFormat::Binary;
     const bool binary = format != TextureFileFormat::Exr;
+    ManifestFile file;
+    file.manifest = city.manifest;
+    std::array<uint32_t, 4> crcs{};
+    runTasks(std::size(kAllTextures), threads,
+             [&](size_t k) { crcs[k] = texelCrc32(textureOf(city, kAllTextures[k])); });
+    file.bakeId = bakeIdValue(city, crcs);
+    file.manifest.bakeId = hex64(file.bakeId);
+    std::vector<FileTask> tasks;
     for (TextureKind kind : kAllTextures) {
         const Texture& texture = textureOf(city, kind);
         TextureRecord& record = file.textures[size_t(kind)];
         record.shape = {texture.width, texture.height, texture.channels};
-        record.crc32 = texelCrc32(texture);
+        record.crc32 = crcs[size_t(kind)];
         record.hasExr = exr;
         record.hasBinary = binary;
-        const TextureFileInfo info{kind, record.shape, record.crc32, file.bakeId};
+        // EXR costs more per byte (ZIP compression) than a plain binary write.
         if (exr)
-            writeExrTexture(folder / textureFileName(kind, TextureFileFormat::Exr), texture, info);
+            tasks.push_back({kind, TextureFileFormat::Exr, texture.bytes() * 4});
         if (binary)
-            writeBinaryTexture(folder / textureFileName(kind, TextureFileFormat::Binary), texture, info);
+            tasks.push_back({kind, TextureFileFormat::Binary, texture.bytes()});
     }
+    std::stable_sort(tasks.begin(), tasks.end(), [](const FileTask& a, const FileTask& b) { return a.cost > b.cost; });
+    runTasks(tasks.size(), threads, [&](size_t k) {
+        const FileTask& t = tasks[k];
+        const TextureRecord& record = file.textures[size_t(t.kind)];
+        const TextureFileInfo info{t.kind, record.shape, record.crc32, file.bakeId};
+        const fs::path path = folder / textureFileName(t.kind, t.format);
+        if (t.format == TextureFileFormat::Exr)
+            writeExrTexture(path, textureOf(city, t.kind), info);
+        else
+            writeBinaryTexture(path, textureOf(city, t.kind), info);
+    });
     const std::string text = manifestToJson(file);
     OutputFile manifest = OutputFile::create(folder / kManifestFileName);
     manifest.write(text.data(), text.size());
     manifest.syncAndClose();
+    return file;
+}
+
+// Reads back what was just written, as a player would, but by checksum only: the city was validated in
+// memory before writing, so each file need only prove it holds exactly those texels (every header field,
+// the EXR attributes and the CRC32 of the decoded texels) and the manifest must parse to the same record.
+void verifyFolderContents(const fs::path& folder, const ManifestFile& written, unsigned threads) {
+    const fs::path manifestPath = folder / kManifestFileName;
+    const ManifestFile file = parseManifest(readSmallFile(manifestPath, kMaxManifestBytes), manifestPath);
+    if (file.bakeId != written.bakeId || manifestToJson(file) != manifestToJson(written))
+        throw Error(ExitCode::Input, manifestPath.string() + ": does not read back as written");
+    std::vector<FileTask> tasks;
+    for (TextureKind kind : kAllTextures) {
+        const TextureRecord& record = file.textures[size_t(kind)];
+        const uint64_t bytes = uint64_t(record.shape.width) * record.shape.height * record.shape.channels * 4;
+        if (record.hasExr)
+            tasks.push_back({kind, TextureFileFormat::Exr, bytes * 4});
+        if (record.hasBinary)
+            tasks.push_back({kind, TextureFileFormat::Binary, bytes});
+    }
+    std::stable_sort(tasks.begin(), tasks.end(), [](const FileTask& a, const FileTask& b) { return a.cost > b.cost; });
+    runTasks(tasks.size(), threads, [&](size_t k) {
+        const FileTask& t = tasks[k];
+        const TextureRecord& record = file.textures[size_t(t.kind)];
+        const TextureFileInfo info{t.kind, record.shape, record.crc32, file.bakeId};
+        const fs::path path = folder / textureFileName(t.kind, t.format);
+        if (t.format == TextureFileFormat::Exr)
+            (void)readExrTexture(path, info);
+        else
+            verifyBinaryTexture(path, info);
+    });
 }
 
 Texture readTexture(const fs::path& folder, const TextureFileInfo& info, const TextureRecord& record,
@@ -70,22 +130,32 @@ Texture readTexture(const fs::path& folder, const TextureFileInfo& info, const T
 } // namespace
 
 void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFormat format) {
+    writeBakedCity(city, folder, format, 0);
+}
+
+void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFormat format, unsigned threads) {
+    if (threads == 0)
+        threads = defaultThreads();
     try {
         validateBakedCity(city, folder.string());
     } catch (const Error& e) {
         throw Error(ExitCode::Runtime, std::string("refusing to write an invalid baked city: ") + e.what());
     }
     StagingFolder staging(folder, bakedFileNames());
+    ManifestFile written;
     try {
-        writeFolderContents(city, staging.path(), format);
+        written = writeFolderContents(city, staging.path(), format, threads);
     } catch (const fs::filesystem_error& e) {
         throw Error(ExitCode::Output, e.path1().string() + ": " + e.code().message());
     }
-    // Read back what was written, as the player will (KTX's "convert re-validates" habit): a writer
-    // bug must not produce a folder the player refuses.
+    // Read back what was written (KTX's "convert re-validates" habit): a writer bug must not produce a
+    // folder the player refuses. The semantic validation ran on the city above; here every file must
+    // decode to the texels whose CRCs the manifest records.
     try {
-        (void)readBakedCity(staging.path(), TextureFileFormat::Both);
+        verifyFolderContents(staging.path(), written, threads);
     } catch (const Error& e) {
+        if (e.code() == ExitCode::Output)
+            throw;
         throw Error(ExitCode::Runtime, std::string("the folder just written does not read back: ") + e.what());
     }
     staging.commit();
@@ -103,12 +173,14 @@ BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
 
     BakedCity city;
     city.manifest = file.manifest;
+    std::array<uint32_t, 4> crcs{};
     for (TextureKind kind : kAllTextures) {
         const TextureRecord& record = file.textures[size_t(kind)];
         const TextureFileInfo info{kind, record.shape, record.crc32, file.bakeId};
-        textureOf(city, kind) = readTexture(folder, info, record, prefer);
+        textureOf(city, kind) = readTexture(folder, info, record, prefer); // its texels' CRC is record.crc32
+        crcs[size_t(kind)] = record.crc32;
     }
-    const uint64_t bakeId = bakeIdValue(city);
+    const uint64_t bakeId = bakeIdValue(city, crcs);
     if (bakeId != file.bakeId)
         throw Error(ExitCode::Input, manifestPath.string() + ": bake id " + hex64(file.bakeId) +
                                          " does not match the manifest's own values (" + hex64(bakeId) +

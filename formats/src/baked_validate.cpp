@@ -101,11 +101,11 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
     for (uint32_t s = 0; s < perRow * segments.height; ++s) {
         const size_t base = (size_t(s / perRow) * segments.width + size_t(s % perRow) * CITY_SEGMENT_TEXELS) * 4;
         const uint32_t* texel = segments.texels.data() + base;
-        const std::string name = "segment " + n(s);
+        auto name = [s] { return "segment " + n(s); }; // built only for a message: a city has millions
         if (s >= segmentCount) {
             for (int i = 0; i < 12; ++i)
                 if (texel[i] != 0)
-                    check.fail(name + " is padding past the segment count (" + n(segmentCount) +
+                    check.fail(name() + " is padding past the segment count (" + n(segmentCount) +
                                ") but is not zero");
             continue;
         }
@@ -113,21 +113,22 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         const float values[8] = {seg.x0, seg.z0, seg.x1, seg.z1, seg.ymin, seg.ymax, seg.sRepeat, seg.tRepeat};
         const char* names[8] = {"x0", "z0", "x1", "z1", "ymin", "ymax", "sRepeat", "tRepeat"};
         for (int i = 0; i < 8; ++i)
-            check.finite(values[i], name + " " + names[i]);
+            if (!std::isfinite(values[i]))
+                check.finite(values[i], name() + " " + names[i]);
         if (seg.ymin > seg.ymax)
-            check.fail(name + ": ymin > ymax (" + std::to_string(seg.ymin) + " > " + std::to_string(seg.ymax) + ")");
+            check.fail(name() + ": ymin > ymax (" + std::to_string(seg.ymin) + " > " + std::to_string(seg.ymax) + ")");
         if (seg.ymax > m.tallestWall)
-            check.fail(name + ": ymax " + std::to_string(seg.ymax) + " above tallestWall " +
+            check.fail(name() + ": ymax " + std::to_string(seg.ymax) + " above tallestWall " +
                        std::to_string(m.tallestWall));
         if (seg.flags & ~uint32_t(CITY_FLAG_SHOP))
-            check.fail(name + ": unknown flags (" + n(seg.flags) + ")");
+            check.fail(name() + ": unknown flags (" + n(seg.flags) + ")");
         const bool shop = (seg.flags & CITY_FLAG_SHOP) != 0;
         const uint32_t layers = shop ? CITY_SHOP_TEXTURES : CITY_FACADE_TEXTURES;
         if (seg.textureLayer >= layers)
-            check.fail(name + ": texture layer " + n(seg.textureLayer) + " out of range (" +
+            check.fail(name() + ": texture layer " + n(seg.textureLayer) + " out of range (" +
                        (shop ? "shop" : "facade") + " textures: " + n(layers) + ")");
         if (texel[10] != 0 || texel[11] != 0)
-            check.fail(name + ": texel 2 channels B, A must be zero");
+            check.fail(name() + ": texel 2 channels B, A must be zero");
     }
 
     const Texture& lists = city.lists;
@@ -154,11 +155,14 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
                 check.fail(cellName(x, z) + ": list range " + n(offset) + "+" + n(count) + " outside the " +
                            n(m.listEntryCount) + " list entries");
             const float top = bitsFloat(city.grid.at(x, z, 1));
-            check.finite(top, cellName(x, z) + " height");
+            if (!std::isfinite(top))
+                check.finite(top, cellName(x, z) + " height");
             // The renderer may skip a cell whose recorded height is below the ray: it must cover
             // every wall listed there.
             for (uint32_t i = 0; i < count; ++i) {
-                const float ymax = readSegment(segments, listEntry(lists, uint64_t(offset) + i)).ymax;
+                const uint32_t id = listEntry(lists, uint64_t(offset) + i);
+                const size_t base = (size_t(id / perRow) * segments.width + size_t(id % perRow) * CITY_SEGMENT_TEXELS) * 4;
+                const float ymax = bitsFloat(segments.texels[base + 5]); // texel 1, G
                 if (ymax > top)
                     check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its segment's top " +
                                std::to_string(ymax));

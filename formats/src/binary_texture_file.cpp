@@ -3,7 +3,9 @@
 #include "city/error.h"
 #include "file_io.h"
 
+#include <bit>
 #include <cstring>
+#include <zlib.h>
 #include <vector>
 
 namespace city::detail {
@@ -72,6 +74,11 @@ void writeBinaryTexture(const std::filesystem::path& path, const Texture& textur
 
     OutputFile file = OutputFile::create(path);
     file.write(header, sizeof header);
+    if constexpr (std::endian::native == std::endian::little) {
+        file.write(texture.texels.data(), texture.texels.size() * 4); // the texels are the payload bytes
+        file.syncAndClose();
+        return;
+    }
     constexpr size_t kChunkTexels = size_t(1) << 16;
     std::vector<unsigned char> chunk(std::min(kChunkTexels, texture.texels.size()) * 4);
     for (size_t first = 0; first < texture.texels.size(); first += kChunkTexels) {
@@ -82,8 +89,10 @@ void writeBinaryTexture(const std::filesystem::path& path, const Texture& textur
     file.syncAndClose();
 }
 
-Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected) {
-    const InputFile file(path);
+namespace {
+
+// Every header check of readBinaryTexture; returns the header size (the payload's offset).
+uint32_t checkHeader(const InputFile& file, const std::filesystem::path& path, const TextureFileInfo& expected) {
     const uint64_t fileSize = file.size();
     unsigned char header[kBinaryHeaderSize] = {};
     file.readAt(0, header, size_t(std::min<uint64_t>(fileSize, kBinaryHeaderSize)));
@@ -136,6 +145,33 @@ Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileIn
     const uint32_t headerCrc = get32(header + kPayloadCrc);
     if (headerCrc != expected.crc32)
         reject(path, "header CRC32 " + hex32(headerCrc) + " differs from the manifest's " + hex32(expected.crc32));
+    return headerSize;
+}
+
+} // namespace
+
+void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected) {
+    const InputFile file(path);
+    const uint64_t headerSize = checkHeader(file, path, expected);
+    const uint64_t payload = file.size() - headerSize;
+    std::vector<unsigned char> chunk(size_t(std::min<uint64_t>(payload, uint64_t(1) << 20)));
+    uLong crc = crc32(0L, Z_NULL, 0);
+    for (uint64_t done = 0; done < payload;) {
+        const size_t n = size_t(std::min<uint64_t>(chunk.size(), payload - done));
+        file.readAt(headerSize + done, chunk.data(), n);
+        crc = crc32(crc, chunk.data(), uInt(n));
+        done += n;
+    }
+    if (uint32_t(crc) != expected.crc32)
+        reject(path, "payload is corrupt (CRC32 " + hex32(uint32_t(crc)) + ", expected " + hex32(expected.crc32) + ")");
+}
+
+Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected) {
+    const InputFile file(path);
+    const uint32_t headerSize = checkHeader(file, path, expected);
+    const TextureShape& shape = expected.shape;
+    const uint64_t payloadLength = file.size() - headerSize;
+    const uint32_t headerCrc = expected.crc32;
 
     Texture texture;
     texture.width = shape.width;

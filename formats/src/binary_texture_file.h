@@ -19,4 +19,7 @@ void writeBinaryTexture(const std::filesystem::path& path, const Texture& textur
 // missing, Error(Input, "<path>: <what> (<values>)") on any mismatch.
 Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected);
 
+// readBinaryTexture's checks without keeping the texels (the payload is streamed through the CRC).
+void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected);
+
 } // namespace city::detail

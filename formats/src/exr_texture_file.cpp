@@ -167,6 +167,9 @@ void writeExrTexture(const std::filesystem::path& path, const Texture& texture, 
     try {
         Imf::Header header(int(texture.width), int(texture.height));
         header.compression() = compression == ExrCompression::Zip ? Imf::ZIP_COMPRESSION : Imf::NO_COMPRESSION;
+        // zlib level 1: deflate at the default level 6 was 55% of writing a city in both formats, for
+        // files only a little smaller. Fixed, so equal input still gives equal bytes.
+        header.zipCompressionLevel() = kExrZipLevel;
         for (uint32_t c = 0; c < texture.channels; ++c)
             header.channels().insert(kChannelNames[c], Imf::Channel(Imf::UINT));
         header.insert(kExrVersionAttribute, Imf::IntAttribute(CITY_FORMAT_VERSION));

@@ -15,6 +15,7 @@ inline constexpr const char* kExrTextureAttribute = "cityTexture";       // stri
 // The baker writes Zip. Uncompressed exists so that tests can check the reader's CRC catches the bit
 // flips OpenEXR itself does not notice in uncompressed files.
 enum class ExrCompression { Zip, None };
+inline constexpr int kExrZipLevel = 1; // zlib level of the ZIP compression the baker writes
 
 // Writes a new file at `path` (it must not exist), fsyncs and closes it. Throws Error(Output).
 void writeExrTexture(const std::filesystem::path& path, const Texture& texture, const TextureFileInfo& info,

@@ -115,6 +115,13 @@ struct Fnv64 {
 } // namespace
 
 uint64_t bakeIdValue(const BakedCity& city) {
+    std::array<uint32_t, 4> crcs{};
+    for (TextureKind kind : kAllTextures)
+        crcs[size_t(kind)] = texelCrc32(textureOf(city, kind));
+    return bakeIdValue(city, crcs);
+}
+
+uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs) {
     const Manifest& m = city.manifest;
     Fnv64 h;
     h.add(uint64_t(m.formatVersion));
@@ -144,7 +151,7 @@ uint64_t bakeIdValue(const BakedCity& city) {
         h.add(uint64_t(t.width));
         h.add(uint64_t(t.height));
         h.add(uint64_t(t.channels));
-        h.add(uint64_t(texelCrc32(t)));
+        h.add(uint64_t(crcs[size_t(kind)]));
     }
     return h.state;
 }

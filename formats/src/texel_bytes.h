@@ -4,6 +4,7 @@
 
 #include "city/baked_io.h"
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -35,6 +36,8 @@ void texelsToLittleEndian(const uint32_t* texels, size_t count, unsigned char* o
 void littleEndianToTexels(const unsigned char* bytes, size_t count, uint32_t* out);
 
 uint64_t bakeIdValue(const BakedCity& city);
+// The same from CRCs already computed (texelCrc32 of each texture, indexed by TextureKind).
+uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs);
 std::string hex64(uint64_t value); // 16 lower-case digits
 std::string hex32(uint32_t value); // 8 lower-case digits
 // Parses exactly 8/16 hex digits; false on anything else.

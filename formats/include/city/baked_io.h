@@ -30,6 +30,10 @@ std::string computeBakeId(const BakedCity& city);
 // replaced only if it holds nothing but baked-city file names (else Output, untouched). A city that
 // fails validateBakedCity is refused with ExitCode::Runtime before anything is created.
 void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, TextureFileFormat format);
+// The same on up to `threads` threads (0: one per core): checksums, the texture files and their
+// read-back verification run in parallel. The files are the same whatever the thread count.
+void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, TextureFileFormat format,
+                    unsigned threads);
 
 // Reads and fully validates a baked folder: format version, texture sizes and channel layouts against
 // the manifest, checksums, every cell's offset+count inside the list texture, every list entry inside
