@@ -25,11 +25,11 @@ namespace fs = std::filesystem;
 namespace {
 
 struct Run {
-    double read = 0, extract = 0, rasterize = 0, pack = 0, writeBin = 0, writeBoth = 0;
+    double read = 0, extract = 0, rasterize = 0, terrain = 0, pack = 0, writeBin = 0, writeBoth = 0;
     uint64_t faces = 0, segments = 0, listEntries = 0, bytes = 0;
     uint32_t cellsX = 0, cellsZ = 0, maxPerCell = 0;
     double cellSize = 0;
-    double bakeSeconds() const { return extract + rasterize + pack + writeBin; }
+    double bakeSeconds() const { return extract + rasterize + terrain + pack + writeBin; }
 };
 
 double since(std::chrono::steady_clock::time_point t) {
@@ -44,6 +44,7 @@ Run bakeAndWrite(const InputScene& scene, double readSeconds, const fs::path& wo
     BakedCity city = bakeScene(scene, BakeOptions{}, report);
     r.extract = report.secondsExtract;
     r.rasterize = report.secondsRasterize;
+    r.terrain = report.secondsTerrain;
     r.pack = report.secondsPack;
     auto t = std::chrono::steady_clock::now();
     writeBakedCity(city, work / "bin", TextureFileFormat::Binary);
@@ -78,7 +79,7 @@ std::vector<Run> isolated(Work&& work, double& peakMiB) {
         int code = 0;
         try {
             for (const Run& r : work())
-                s << r.read << ' ' << r.extract << ' ' << r.rasterize << ' ' << r.pack << ' ' << r.writeBin << ' '
+                s << r.read << ' ' << r.extract << ' ' << r.rasterize << ' ' << r.terrain << ' ' << r.pack << ' ' << r.writeBin << ' '
                   << r.writeBoth << ' ' << r.faces << ' ' << r.segments << ' ' << r.listEntries << ' ' << r.bytes << ' '
                   << r.cellsX << ' ' << r.cellsZ << ' ' << r.maxPerCell << ' ' << r.cellSize << '\n';
         } catch (const std::exception& e) {
@@ -106,7 +107,7 @@ std::vector<Run> isolated(Work&& work, double& peakMiB) {
     std::vector<Run> runs;
     std::istringstream in(text);
     Run r;
-    while (in >> r.read >> r.extract >> r.rasterize >> r.pack >> r.writeBin >> r.writeBoth >> r.faces >> r.segments >>
+    while (in >> r.read >> r.extract >> r.rasterize >> r.terrain >> r.pack >> r.writeBin >> r.writeBoth >> r.faces >> r.segments >>
            r.listEntries >> r.bytes >> r.cellsX >> r.cellsZ >> r.maxPerCell >> r.cellSize)
         runs.push_back(r);
     return runs;
@@ -134,12 +135,12 @@ std::string report(const std::vector<Row>& rows, std::string& csv) {
     std::ostringstream md, c;
     md << std::fixed;
     md << "# citybake benchmark\n\n"
-       << "Median of the runs (fastest in brackets), seconds. `bake` = extract + rasterize + pack + write (binary): "
+       << "Median of the runs (fastest in brackets), seconds. `bake` = extract + rasterize + terrain + pack + write (binary): "
           "the issue's target excludes parsing. Peak memory is the whole child process (scene generation or parsing "
           "included). Machine: " << sysconf(_SC_NPROCESSORS_ONLN) << " cores.\n\n";
-    md << "| scene | faces | segments | grid | max/cell | read | extract | rasterize | pack | write bin | write exr+bin | "
-          "bake | segments/s | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    c << "scene,faces,segments,cells_x,cells_z,cell_size,read_s,extract_s,rasterize_s,pack_s,write_bin_s,write_both_s,"
+    md << "| scene | faces | segments | grid | max/cell | read | extract | rasterize | terrain | pack | write bin | write exr+bin | "
+          "bake | segments/s | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    c << "scene,faces,segments,cells_x,cells_z,cell_size,read_s,extract_s,rasterize_s,terrain_s,pack_s,write_bin_s,write_both_s,"
          "bake_s,segments_per_s,peak_mib\n";
     for (const Row& row : rows) {
         const Run& f = row.runs.front();
@@ -156,12 +157,13 @@ std::string report(const std::vector<Row>& rows, std::string& csv) {
         const double rate = double(f.segments) / bakeMedian;
         md << "| " << row.scene << " | " << f.faces << " | " << f.segments << " | " << f.cellsX << "x" << f.cellsZ << " @ "
            << std::setprecision(2) << f.cellSize << " m | " << f.maxPerCell << " | " << cell(&Run::read) << " | "
-           << cell(&Run::extract) << " | " << cell(&Run::rasterize) << " | " << cell(&Run::pack) << " | "
+           << cell(&Run::extract) << " | " << cell(&Run::rasterize) << " | " << cell(&Run::terrain) << " | " << cell(&Run::pack) << " | "
            << cell(&Run::writeBin) << " | " << cell(&Run::writeBoth) << " | " << std::setprecision(3) << bakeMedian
            << " | " << std::setprecision(0) << rate << " | " << std::setprecision(0) << row.peakMiB << " |\n";
         c << row.scene << ',' << f.faces << ',' << f.segments << ',' << f.cellsX << ',' << f.cellsZ << ',' << f.cellSize
           << ',' << pick(row.runs, &Run::read, false) << ',' << pick(row.runs, &Run::extract, false) << ','
-          << pick(row.runs, &Run::rasterize, false) << ',' << pick(row.runs, &Run::pack, false) << ','
+          << pick(row.runs, &Run::rasterize, false) << ',' << pick(row.runs, &Run::terrain, false) << ','
+          << pick(row.runs, &Run::pack, false) << ','
           << pick(row.runs, &Run::writeBin, false) << ',' << pick(row.runs, &Run::writeBoth, false) << ',' << bakeMedian
           << ',' << rate << ',' << row.peakMiB << '\n';
     }

@@ -19,10 +19,14 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <cmath>
+#include <cstdio>
+#include <exception>
+#include <memory>
 #include <iostream>
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <thread>
 #include <unordered_map>
 
 namespace city {
@@ -301,22 +305,31 @@ bool sameFace(const ObjPolyMesh& mesh, OpenMesh::FaceHandle fh, const InputScene
     return false;
 }
 
-void crossCheckWithOpenMesh(const std::string& name, const PrePass& pp, ObjReadReport& report) {
-    const InputScene& scene = pp.scene;
+// OpenMesh's own reading of the file (the first half of the cross-check; needs nothing from the pre-pass).
+struct OpenMeshReading {
     ObjPolyMesh mesh;
-    mesh.request_vertex_status();
-    mesh.request_face_status();
+    bool ok = false;
+    std::string log;
+};
+
+void readWithOpenMesh(const std::string& name, bool texcoords, OpenMeshReading& out) {
+    out.mesh.request_vertex_status();
+    out.mesh.request_face_status();
     OpenMesh::IO::Options opt;
-    if (pp.facesWithUV > 0) {
-        mesh.request_halfedge_texcoords2D();
+    if (texcoords) {
+        out.mesh.request_halfedge_texcoords2D();
         opt += OpenMesh::IO::Options::FaceTexCoord;
     }
-    bool ok = false;
-    {
-        OpenMeshLogCapture capture;
-        ok = OpenMesh::IO::read_mesh(mesh, name, opt);
-        report.openMeshLog = capture.text().substr(0, 4096);
-    }
+    OpenMeshLogCapture capture;
+    out.ok = OpenMesh::IO::read_mesh(out.mesh, name, opt);
+    out.log = capture.text().substr(0, 4096);
+}
+
+// The second half: OpenMesh's mesh against the pre-pass scene, face by face.
+void compareWithOpenMesh(const OpenMeshReading& reading, const InputScene& scene, ObjReadReport& report) {
+    const ObjPolyMesh& mesh = reading.mesh;
+    const bool ok = reading.ok;
+    report.openMeshLog = reading.log;
     report.openMeshChecked = true;
     report.openMeshVertices = mesh.n_vertices();
     report.openMeshFaces = mesh.n_faces();
@@ -367,8 +380,61 @@ InputScene readObj(const std::filesystem::path& file, ObjReadReport& report, con
         const std::string data = input_detail::readWholeFile(file);
         pp = prePass(name, data, report);
     }
-    if (options.openMeshCheck) crossCheckWithOpenMesh(name, pp, report);
+    if (options.openMeshCheck) {
+        OpenMeshReading reading;
+        readWithOpenMesh(name, pp.facesWithUV > 0, reading);
+        compareWithOpenMesh(reading, pp.scene, report);
+    }
     return std::move(pp.scene);
+}
+
+// Does the file have any `vt` line? (Decides whether OpenMesh must keep per-corner texture coordinates
+// before the pre-pass has told us; a plain scan, far cheaper than either reading.)
+static bool fileHasTexcoords(const std::filesystem::path& file) {
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f) return false;
+    std::vector<char> buffer(1 << 20);
+    char previous = '\n';
+    bool found = false;
+    size_t n;
+    while (!found && (n = std::fread(buffer.data(), 1, buffer.size() - 2, f)) > 0) {
+        for (size_t i = 0; i + 2 < n && !found; ++i)
+            found = (i == 0 ? previous : buffer[i - 1]) == '\n' && buffer[i] == 'v' && buffer[i + 1] == 't' &&
+                    (buffer[i + 2] == ' ' || buffer[i + 2] == '\t');
+        previous = buffer[n - 1];
+    }
+    std::fclose(f);
+    return found;
+}
+
+struct ObjOpenMeshCheck::Impl {
+    std::string name;
+    OpenMeshReading reading;
+    std::exception_ptr failure;
+    std::thread thread;
+};
+
+ObjOpenMeshCheck::ObjOpenMeshCheck(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()) {
+    impl_->name = file.string();
+    Impl* impl = impl_.get();
+    impl_->thread = std::thread([impl, file] {
+        try {
+            readWithOpenMesh(impl->name, fileHasTexcoords(file), impl->reading);
+        } catch (...) {
+            impl->failure = std::current_exception();
+        }
+    });
+}
+
+ObjOpenMeshCheck::~ObjOpenMeshCheck() {
+    if (impl_ && impl_->thread.joinable()) impl_->thread.join();
+}
+
+void ObjOpenMeshCheck::finish(const InputScene& scene, ObjReadReport& report) {
+    if (impl_->thread.joinable()) impl_->thread.join();
+    if (impl_->failure) std::rethrow_exception(impl_->failure);
+    compareWithOpenMesh(impl_->reading, scene, report);
+    impl_->reading = OpenMeshReading{}; // free the mesh now
 }
 
 InputScene readObj(const std::filesystem::path& file) {

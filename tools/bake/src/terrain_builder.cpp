@@ -191,8 +191,12 @@ std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::ve
             base[slot(face.building)] = std::min(base[slot(face.building)], scene.corner(face, k).y);
     }
     std::vector<TerrainSample> samples;
-    samples.reserve(walls.size() * 2);
+    // Only walls standing on their building's base say where the building meets the ground; walls higher
+    // up (upper storeys, the rectangles covering a gable) would only repeat the same base elsewhere.
+    constexpr double kOnBase = 0.25;
     for (const Wall& w : walls) {
+        if (w.ymin > base[slot(w.building)] + kOnBase)
+            continue;
         const double y = base[slot(w.building)] - origin[1];
         const double top = w.ymax - origin[1];
         samples.push_back({w.p0.x - origin[0], w.p0.y - origin[2], y, top});

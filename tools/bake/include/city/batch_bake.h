@@ -18,7 +18,9 @@ struct BatchOptions {
     BakeOptions bake;
     TextureFileFormat format = TextureFileFormat::Both;
     std::optional<std::filesystem::path> reportFile; // JSON report of every input, written atomically
-    unsigned jobs = 1;  // inputs baked at the same time
+    unsigned jobs = 1;  // threads: inputs baked at the same time; one input uses them all (OpenMesh's
+                        // cross-check beside the bake, parallel file writing)
+    bool openMeshCheck = true; // OBJ: also read through OpenMesh and compare (ObjReadOptions::openMeshCheck)
     bool quiet = false; // no progress lines on `err`
     bool toleranceSweep = false; // also extract at defaultToleranceSweep() and report walls and coverage
 };

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 namespace city {
@@ -42,6 +43,23 @@ struct ObjReadOptions {
 
 // readObj with its report and options.
 InputScene readObj(const std::filesystem::path& file, ObjReadReport& report, const ObjReadOptions& options = {});
+
+// The OpenMesh cross-check of readObj on a thread of its own, so that it overlaps the pre-pass and the
+// bake (OpenMesh reads about 8x slower than the pre-pass). The constructor starts OpenMesh reading `file`;
+// finish() waits for it and compares its mesh with the pre-pass scene, filling the openMesh* fields of
+// `report` exactly as readObj with ObjReadOptions::openMeshCheck does. Use it with openMeshCheck = false.
+class ObjOpenMeshCheck {
+public:
+    explicit ObjOpenMeshCheck(const std::filesystem::path& file);
+    ~ObjOpenMeshCheck(); // waits for the reading thread
+    ObjOpenMeshCheck(const ObjOpenMeshCheck&) = delete;
+    ObjOpenMeshCheck& operator=(const ObjOpenMeshCheck&) = delete;
+    void finish(const InputScene& scene, ObjReadReport& report);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 // Picks the reader by extension: .obj -> readObj, .bcn / .txt -> readBarcelona; anything else is an error.
 InputScene readInput(const std::filesystem::path& file);
