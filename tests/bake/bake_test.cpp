@@ -262,6 +262,38 @@ TEST(Terrain, LinzTileGroundLiesUnderEveryBuildingsLowestWall) {
     EXPECT_NEAR(m.groundHeight + m.origin[1], lo, 1e-3);
 }
 
+TEST(Bake, EveryTextureIsCheckedAgainstTheTextureLimit) {
+    // 8 segments: a segment texture 24 texels wide. A limit of 16 fits the grid (automatic cells) but not it.
+    BakeOptions options;
+    options.maxTextureSize = 16;
+    BakeReport report;
+    try {
+        (void)bakeScene(twoBoxes(), options, report);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::Input);
+        EXPECT_NE(std::string(e.what()).find("the segment texture would be 24 x 1 texels, more than the texture limit of 16"),
+                  std::string::npos)
+            << e.what();
+    }
+    options.maxTextureSize = 24; // the segments fit now; the list texture (32 entries in a row) does not
+    try {
+        (void)bakeScene(twoBoxes(), options, report);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("the list texture would be 32 x 1 texels"), std::string::npos) << e.what();
+    }
+    options.maxTextureSize = 64;
+    EXPECT_NO_THROW((void)bakeScene(twoBoxes(), options, report));
+    options.cellSize = 0.25; // 121 x 41 cells: the grid itself is over the limit; with a given cell size an error
+    try {
+        (void)bakeScene(twoBoxes(), options, report);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("exceeds the texture limit of 64"), std::string::npos) << e.what();
+    }
+}
+
 TEST(Bake, SameInputAndSeedGiveIdenticalTextures) {
     BakeReport r1, r2, r3;
     BakeOptions options;

@@ -149,6 +149,21 @@ TEST(GridRasterizer, IdsInEachCellAreAscendingAndCsrIsConsistent) {
         EXPECT_TRUE(std::is_sorted(lists.ids.begin() + lists.first[c], lists.ids.begin() + lists.first[c + 1]));
 }
 
+TEST(GridRasterizer, ParallelBandsGiveTheSameListsAsOneThread) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> coord(-0.5f, 10.5f);
+    std::vector<Segment> segments;
+    for (int k = 0; k < 2000; ++k)
+        segments.push_back(seg(coord(rng), coord(rng), coord(rng), coord(rng)));
+    const CellLists one = rasterizeSegments(segments, grid10(), 1e-3, 1);
+    expectMatchesBruteForce(segments, grid10(), 1e-3);
+    for (unsigned threads : {2u, 3u, 7u, 64u, 0u}) { // more bands than rows, and one per core
+        const CellLists many = rasterizeSegments(segments, grid10(), 1e-3, threads);
+        EXPECT_EQ(many.first, one.first) << threads;
+        EXPECT_EQ(many.ids, one.ids) << threads;
+    }
+}
+
 TEST(GridRasterizer, FitGridIsTightAndKeepsMaxEdgeInside) {
     const std::vector<Segment> s = {seg(2.0f, 3.0f, 12.0f, 3.0f), seg(2.0f, 3.0f, 2.0f, 8.0f)};
     const GridSpec g = fitGrid(s, 2.5);

@@ -169,7 +169,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
             grid = fitGrid(segments, double(grid.cellSize) * 2.0);
             continue;
         }
-        lists = rasterizeSegments(segments, grid, options.dilation);
+        lists = rasterizeSegments(segments, grid, options.dilation, options.threads);
         CellOverflow worst;
         if (!findOverflow(lists, grid, worst))
             break;
@@ -183,6 +183,19 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     if (lists.ids.size() > CITY_MAX_LIST_ENTRIES)
         throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(lists.ids.size()) +
                                          " list entries, more than the format's 2^24: use a larger --cell-size");
+    // Every texture must fit the player's GL_MAX_TEXTURE_SIZE, not only the grid.
+    const auto checkTexture = [&](const char* name, std::array<uint32_t, 2> size, const std::string& advice) {
+        if (size[0] > options.maxTextureSize || size[1] > options.maxTextureSize)
+            throw Error(ExitCode::Input, scene.sourceName + ": the " + name + " texture would be " +
+                                             std::to_string(size[0]) + " x " + std::to_string(size[1]) +
+                                             " texels, more than the texture limit of " +
+                                             std::to_string(options.maxTextureSize) + " (--max-texture-size): " + advice);
+    };
+    checkTexture("segment", segmentTextureSize(segments.size()),
+                 std::to_string(segments.size()) + " segments need a limit of at least " +
+                     std::to_string(segmentTextureSize(segments.size())[0]) + " (rows of " +
+                     std::to_string(CITY_ROW_SEGMENTS) + " segments), or split the city");
+    checkTexture("list", listTextureSize(lists.ids.size()), "use a larger --cell-size, or split the city");
     report.secondsRasterize = secondsSince(start);
 
     start = std::chrono::steady_clock::now();

@@ -122,7 +122,9 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
         const InputScene scene = readInput(input, readOptions, &o.objReport);
         const double readSeconds = secondsSince(start);
         progress("read " + std::to_string(scene.faces.size()) + " faces; extracting walls and rasterizing");
-        BakedCity city = bakeScene(scene, options.bake, o.report);
+        BakeOptions bake = options.bake;
+        bake.threads = threadsPerInput(options);
+        BakedCity city = bakeScene(scene, bake, o.report);
         if (options.toleranceSweep)
             o.report.toleranceSweep = sweepWallTolerance(scene, options.bake.extract);
         o.report.input = input.string();

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <thread>
 
 namespace city {
 
@@ -41,13 +43,17 @@ bool cellRange(double a, double b, double origin, double cell, double dilation, 
 // Calls visit(cell index) for every cell the segment's dilated supercover touches. Row by row: the
 // part of the segment inside row j's dilated z-slab has an x-extent; the cells of that row whose dilated
 // x-interval overlaps it are exactly the cells whose dilated square meets the segment.
+// Only rows [rowLo, rowHi) are visited (a band of a parallel rasterization).
 template <class Visit>
-void forEachCoveredCell(const Segment& s, const GridSpec& grid, double dilation, Visit&& visit) {
+void forEachCoveredCell(const Segment& s, const GridSpec& grid, double dilation, int64_t rowLo, int64_t rowHi,
+                        Visit&& visit) {
     const double c = grid.cellSize, ox = grid.originX, oz = grid.originZ;
     const double x0 = s.x0, z0 = s.z0, x1 = s.x1, z1 = s.z1;
     int64_t j0, j1;
     if (!cellRange(std::min(z0, z1), std::max(z0, z1), oz, c, dilation, grid.cellsZ, j0, j1))
         return;
+    j0 = std::max(j0, rowLo);
+    j1 = std::min(j1, rowHi - 1);
     const double dz = z1 - z0;
     for (int64_t j = j0; j <= j1; ++j) {
         const double slabLo = oz + double(j) * c - dilation;
@@ -105,13 +111,44 @@ GridSpec fitGrid(const std::vector<Segment>& segments, double cellSize) {
     return g;
 }
 
-CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec& grid, double dilation) {
+CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec& grid, double dilation,
+                            unsigned threads) {
     const uint64_t cells = uint64_t(grid.cellsX) * grid.cellsZ;
     CellLists out;
     out.first.assign(cells + 1, 0);
+    if (threads == 0)
+        threads = std::max(1u, std::thread::hardware_concurrency());
+    // Bands of rows, each visiting every segment but touching only its own cells: no sharing, and each
+    // cell's ids come out in id order whatever the number of bands.
+    const uint32_t bands = std::max(1u, std::min<uint32_t>(threads, grid.cellsZ));
+    auto inBands = [&](auto&& work) {
+        std::vector<std::thread> pool;
+        std::vector<std::exception_ptr> failures(bands);
+        for (uint32_t b = 0; b < bands; ++b) {
+            const int64_t lo = int64_t(uint64_t(grid.cellsZ) * b / bands), hi = int64_t(uint64_t(grid.cellsZ) * (b + 1) / bands);
+            auto run = [&, b, lo, hi] {
+                try {
+                    work(lo, hi);
+                } catch (...) {
+                    failures[b] = std::current_exception();
+                }
+            };
+            if (b + 1 < bands)
+                pool.emplace_back(run);
+            else
+                run();
+        }
+        for (std::thread& t : pool)
+            t.join();
+        for (const std::exception_ptr& f : failures)
+            if (f)
+                std::rethrow_exception(f);
+    };
     // Pass 1: count per cell (stored shifted by one so the prefix sum lands in place).
-    for (const Segment& s : segments)
-        forEachCoveredCell(s, grid, dilation, [&](uint64_t cell) { ++out.first[cell + 1]; });
+    inBands([&](int64_t lo, int64_t hi) {
+        for (const Segment& s : segments)
+            forEachCoveredCell(s, grid, dilation, lo, hi, [&](uint64_t cell) { ++out.first[cell + 1]; });
+    });
     uint64_t total = 0;
     for (uint64_t c = 1; c <= cells; ++c) {
         total += out.first[c];
@@ -122,8 +159,11 @@ CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec
     out.ids.resize(total);
     // Pass 2: fill in id order, so each cell's ids come out ascending.
     std::vector<uint32_t> cursor(out.first.begin(), out.first.end() - 1);
-    for (uint32_t id = 0; id < segments.size(); ++id)
-        forEachCoveredCell(segments[id], grid, dilation, [&](uint64_t cell) { out.ids[cursor[cell]++] = id; });
+    inBands([&](int64_t lo, int64_t hi) {
+        for (uint32_t id = 0; id < segments.size(); ++id)
+            forEachCoveredCell(segments[id], grid, dilation, lo, hi,
+                               [&](uint64_t cell) { out.ids[cursor[cell]++] = id; });
+    });
     return out;
 }
 

@@ -18,10 +18,11 @@ struct BakeOptions {
     double cellSize = 0;     // metres; 0 = automatic from wall density
     double shopHeight = 4.0; // metres above the ground: walls starting below this get a shop texture
     uint64_t seed = 1;       // texture choice; same seed, same city
-    uint32_t maxTextureSize = 16384; // grid side limit in cells (GL 4.5 guarantees 16384)
+    uint32_t maxTextureSize = 16384; // limit on every texture's sides, the grid's in cells (GL 4.5 guarantees 16384)
     double dilation = 1e-3;  // metres each cell grows by when deciding coverage (hard case 1)
     ExtractOptions extract;
     TerrainOptions terrain;
+    unsigned threads = 0;    // for rasterization (by rows); 0 = one per core. The result does not depend on it
     HiddenWallOptions hidden; // back-to-back walls removed after extraction
 };
 

@@ -20,7 +20,9 @@ struct CellLists {
 GridSpec fitGrid(const std::vector<Segment>& segments, double cellSize);
 
 // Marks every cell whose closed square, grown by `dilation` metres on each side, the segment touches.
-// Computed in double. Ids within a cell are ascending.
-CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec& grid, double dilation = 1e-3);
+// Computed in double. Ids within a cell are ascending. Parallel by bands of grid rows on up to `threads`
+// threads (0: one per core); the lists are the same for any thread count.
+CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec& grid, double dilation = 1e-3,
+                            unsigned threads = 1);
 
 } // namespace city
