@@ -89,6 +89,7 @@ int main(int argc, char** argv)
             ("fly", "start the window in fly mode")
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
              cxxopts::value<std::string>()->default_value("exact"))
+            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels", cxxopts::value<float>()->default_value("1"))
             ("pipeline", "gs (the thesis' geometry shader) or compute (compute shader storing pixels, no output cap)",
              cxxopts::value<std::string>()->default_value("gs"))
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
@@ -167,6 +168,10 @@ int main(int argc, char** argv)
             } else if (pipeline != "gs") {
                 usage("--pipeline '" + pipeline + "': expected gs or compute");
             }
+        }
+        settings.renderer.wedgeWidth = args["wedge-width"].as<float>();
+        if (!(settings.renderer.wedgeWidth >= 0.05f && settings.renderer.wedgeWidth <= 4.0f)) {
+            usage("--wedge-width must be between 0.05 and 4 pixels");
         }
         settings.renderer.gpuCounters = args.count("counters") > 0;
         if (args.count("disable")) {

@@ -134,7 +134,7 @@ struct WedgeFan {
 constexpr double kExactPitchLimit = 60.0;   // degrees: V is on the screen's edge there
 constexpr double kParallelPitch = 1e-4;     // degrees: below, V is treated as infinitely far (columns)
 
-WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subpixelBits)
+WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subpixelBits, double wedgeWidth)
 {
     WedgeFan fan;
     const double pitch = pose.pitchDegrees;
@@ -154,7 +154,7 @@ WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subp
     // Every pixel centre is within |x - V.x| <= W/2 - 1/2 and D >= nearest + 1/2.
     const double tMax = halfWidth / (nearest + 0.5);
     const double farthest = std::hypot(halfWidth, nearest + h); // V to the far corners
-    const double step = 1.0 / farthest;                          // one pixel across at the far corners
+    const double step = wedgeWidth / farthest; // wedgeWidth pixels across at the far corners, less elsewhere
     const double phiMax = std::atan(tMax); // beyond every pixel centre, short of 90 degrees
     const int wedges = int(std::ceil(2.0 * phiMax / step));
     const double dPhi = 2.0 * phiMax / wedges;
@@ -455,7 +455,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     const GLint passLocation = s.location("uPass");
 
     // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
-    const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.subpixelBits) : WedgeFan{};
+    const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.subpixelBits, std::clamp(double(s.options.wedgeWidth), 0.05, 4.0)) : WedgeFan{};
     const int rays = fan.wedges > 0 ? fan.wedges : viewport.width;
     glProgramUniform1i(p, s.location("uWedgeMode"), fan.wedges > 0 ? 1 : 0);
     if (fan.wedges > 0) {

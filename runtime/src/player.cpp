@@ -185,6 +185,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             {"max_column_spans", report.maxColumnSpans},
             {"spans_per_pass", renderer.spansPerPass()},
             {"projection", settings.renderer.projection == Projection::Thesis ? "thesis" : "exact"},
+            {"wedge_width", settings.renderer.wedgeWidth},
             {"pipeline", settings.renderer.pipeline == Pipeline::Compute ? "compute" : "gs"},
             {"traversal",
              {{"skip_low_cells", settings.renderer.skipLowCells},

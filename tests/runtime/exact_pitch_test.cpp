@@ -188,5 +188,31 @@ TEST_F(ExactPitchTest, MatchesTheReferenceWhereTheThesisProjectionDrifts)
     }
 }
 
+TEST_F(ExactPitchTest, WedgeWidthTradesRaysForError)
+{
+    const std::vector<Box> boxes = blocks();
+    const BakedCity city = test::makeCity(test::boxWalls(boxes), 2.0f);
+    ReferenceRenderer referenceRenderer(referenceOf(city, boxes));
+    const Viewport view{320, 180};
+    const CameraPose up = pose(-6, 1.7, 13, 20, 30), down = pose(-30, 70, -30, 45, -30);
+    const ImageRGBA8 refUp = reference(referenceRenderer, up, view), refDown = reference(referenceRenderer, down, view);
+    for (float width : {0.25f, 0.5f, 1.0f, 2.0f}) {
+        ColumnRendererOptions options;
+        options.wedgeWidth = width;
+        options.gpuCounters = true;
+        ColumnRenderer renderer(city, options);
+        const Frame a = render(renderer, up, view), b = render(renderer, down, view);
+        expectExactlyOneFragmentPerPixel(a, "wedge width " + std::to_string(width));
+        expectExactlyOneFragmentPerPixel(b, "wedge width " + std::to_string(width));
+        const ImageComparison ca = compareClassImages(a.color, refUp), cb = compareClassImages(b.color, refDown);
+        std::printf("[ mismatch ] wedge width %.2f px: %llu rays, pitch +30 %.3f%% interior, pitch -30 %.3f%% interior\n", width,
+                    (unsigned long long)a.stats.counters.rays, 100 * ca.interiorFraction(), 100 * cb.interiorFraction());
+        if (width <= 1.0f) {
+            EXPECT_LE(ca.interiorFraction(), 0.005);
+            EXPECT_LE(cb.interiorFraction(), 0.005);
+        }
+    }
+}
+
 } // namespace
 } // namespace city

@@ -43,6 +43,10 @@ struct ColumnRendererOptions {
     std::optional<TextureSet> textures;
 
     Projection projection = Projection::Exact;
+    // Exact projection: the widest a wedge may be anywhere on screen, in pixels (0.05..4). Each wedge is
+    // drawn with its middle ray, so pixels are up to about half this (plus 1/8 px) off their ray: a speed
+    // against error knob (rays ~ 1 / width).
+    float wedgeWidth = 1.0f;
     Pipeline pipeline = Pipeline::Geometry;
     // Per-frame work counters from the shader (FrameStats::counters). Off: compiled out, no cost.
     bool gpuCounters = false;
