@@ -13,8 +13,9 @@
 namespace city {
 namespace {
 
-// A closed box (4 walls as quads wound counter-clockwise seen from outside, roof, floor) as one building.
-void addBox(InputScene& scene, double x0, double z0, double x1, double z1, double y0, double y1) {
+// A closed box (4 walls as quads wound counter-clockwise seen from outside, roof, floor) as part of
+// building `building` (a new one when negative).
+void addBox(InputScene& scene, double x0, double z0, double x1, double z1, double y0, double y1, int building = -1) {
     const uint32_t base = uint32_t(scene.vertices.size());
     const glm::dvec3 v[8] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1},
                              {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}};
@@ -24,11 +25,11 @@ void addBox(InputScene& scene, double x0, double z0, double x1, double z1, doubl
         InputFace face;
         face.firstCorner = uint32_t(scene.cornerVertex.size());
         face.cornerCount = 4;
-        face.building = scene.buildingCount;
+        face.building = building < 0 ? scene.buildingCount : uint32_t(building);
         for (uint32_t k : f) scene.cornerVertex.push_back(base + k);
         scene.faces.push_back(face);
     }
-    ++scene.buildingCount;
+    if (building < 0) ++scene.buildingCount;
 }
 
 // A street of row houses with party walls: equal tops (removed), a taller and a lower neighbour (kept), a
@@ -50,6 +51,28 @@ InputScene partyWallStreet() {
     addBox(s, 20, 30, 35, 42, 0, 18);
     addBox(s, 35, 30, 50, 42, 0, 11);
     return s;
+}
+
+// A gabled house: 10 m along x from x0, 8 m deep, eaves at 6 m, ridge (along x, at z = 4) at 9 m. Its two
+// gable ends are pentagons in the planes x = x0 and x = x0 + 10; all faces wound outwards.
+void addGabledHouse(InputScene& scene, double x0) {
+    const uint32_t base = uint32_t(scene.vertices.size());
+    const glm::dvec3 v[10] = {{x0, 0, 0},      {x0 + 10, 0, 0}, {x0 + 10, 0, 8}, {x0, 0, 8},     {x0, 6, 0},
+                              {x0 + 10, 6, 0}, {x0 + 10, 6, 8}, {x0, 6, 8},     {x0, 9, 4},     {x0 + 10, 9, 4}};
+    scene.vertices.insert(scene.vertices.end(), v, v + 10);
+    const std::vector<std::vector<uint32_t>> faces = {
+        {0, 4, 5, 1}, {1, 5, 9, 6, 2}, {2, 6, 7, 3}, {3, 7, 8, 4, 0}, // walls: -Z, +X gable, +Z, -X gable
+        {4, 8, 9, 5}, {6, 9, 8, 7},                                   // roof slopes
+        {0, 1, 2, 3}};                                                // floor
+    for (const auto& f : faces) {
+        InputFace face;
+        face.firstCorner = uint32_t(scene.cornerVertex.size());
+        face.cornerCount = uint32_t(f.size());
+        face.building = scene.buildingCount;
+        for (uint32_t k : f) scene.cornerVertex.push_back(base + k);
+        scene.faces.push_back(face);
+    }
+    ++scene.buildingCount;
 }
 
 class HiddenWallsGl : public ::testing::Test {
@@ -120,6 +143,80 @@ TEST_F(HiddenWallsGl, ClassViewIsUnchangedByRemovingHiddenWalls) {
             }
         EXPECT_EQ(differ, 0u) << v.what;
         EXPECT_GT(notSky, size_t(a.width) * size_t(a.height) / 10) << v.what << ": the view must see the buildings";
+    }
+}
+
+TEST_F(HiddenWallsGl, StackedStoreysKeepTheImage) {
+    // Buildings of a shop storey (0..4 m) with an upper part stacked on the same footprint, as citygen
+    // writes them: equal uppers (all four party walls go), different uppers (the shops go), a neighbour
+    // only a shop storey high (the taller one's shop wall goes, the low one's stays).
+    InputScene s;
+    s.sourceName = "stacked";
+    auto building = [&](double x0, double x1, double top) {
+        const int b = int(s.buildingCount++);
+        addBox(s, x0, 0, x1, 12, 0, 4, b);
+        if (top > 4) addBox(s, x0, 0, x1, 12, 4, top, b);
+    };
+    building(0, 10, 14);
+    building(10, 20, 14);
+    building(20, 30, 20);
+    building(30, 40, 4);
+    building(40, 50, 11);
+    BakeOptions keep, remove;
+    keep.hidden.enabled = false;
+    keep.cellSize = remove.cellSize = 2.0;
+    BakeReport r1, r2;
+    const BakedCity all = bakeScene(s, keep, r1);
+    const BakedCity fewer = bakeScene(s, remove, r2);
+    // By hand: x = 10: shops and uppers (14 = 14): 4. x = 20: shops (uppers 14 vs 20 stay): 2. x = 30: the
+    // 20 m building's shop (the 4 m neighbour's wall stays): 1. x = 40: the 11 m building's shop: 1.
+    EXPECT_EQ(all.manifest.segmentCount, 36u);
+    EXPECT_EQ(r2.hidden.wallsRemoved, 8u);
+    const CameraPose views[] = {pose(-15, 1.7, 20, -20, 0), pose(25, 1.7, 25, -90, 10), pose(25, 30, 30, -90, -40),
+                                pose(35, 8, -10, 60, -15), pose(60, 25, 6, 180, -35), pose(25, 40, 6, 0, -80)};
+    for (const CameraPose& v : views) {
+        const ImageRGBA8 a = render(all, v, 320, 180), b = render(fewer, v, 320, 180);
+        size_t differ = 0;
+        for (int y = 0; y < a.height; ++y)
+            for (int x = 0; x < a.width; ++x) differ += a.rgb(x, y) != b.rgb(x, y);
+        EXPECT_EQ(differ, 0u) << "camera " << v.position.x << "," << v.position.y << "," << v.position.z;
+    }
+}
+
+TEST_F(HiddenWallsGl, BackToBackGablesStay) {
+    // Two identical gabled houses side by side: their gable ends at x = 10 are covered by the same strips
+    // (laid out from the same world end). By hand, at 0.25 m with 1 m uncovered (a strip holds 1.25 m of a
+    // 0.75 m/m slope: 5/3 m), a gable end is 5 strips: [0, 5/3] [5/3, 10/3] [10/3, 17/3] (over the ridge)
+    // [17/3, 22/3] [22/3, 8], tops 6.25 7.5 8 6.75 6.25. They are back to back with the same tops, but above
+    // the 6 m eaves: from the street a ray over the eaves meets their back faces, which draw the house's
+    // upper part (removing them showed 59 and 36 different pixels from the first and fourth camera here).
+    // So they stay, and the image with them.
+    InputScene scene;
+    scene.sourceName = "gables";
+    addGabledHouse(scene, 0);
+    addGabledHouse(scene, 10);
+    BakeOptions keep, remove;
+    keep.hidden.enabled = false;
+    keep.cellSize = remove.cellSize = 1.0;
+    BakeReport r1, r2;
+    const BakedCity all = bakeScene(scene, keep, r1);
+    const BakedCity fewer = bakeScene(scene, remove, r2);
+    EXPECT_EQ(r1.flippedBuildings, 0u);
+    EXPECT_EQ(all.manifest.segmentCount, 4u * 5u + 4u); // 4 gable ends of 5 strips, 4 long walls
+    EXPECT_EQ(r2.hidden.wallsRemoved, 0u);
+    EXPECT_EQ(fewer.manifest.segmentCount, all.manifest.segmentCount);
+    const CameraPose views[] = {pose(-12, 1.7, -12, 45, 10), pose(10, 25, -15, 90, -45), pose(10, 12, 4, 0, -20),
+                                pose(30, 14, 20, 215, -25), pose(10, 30, 4, 0, -89)};
+    for (const CameraPose& v : views) {
+        const ImageRGBA8 a = render(all, v, 320, 180), b = render(fewer, v, 320, 180);
+        size_t differ = 0, notSky = 0;
+        for (int y = 0; y < a.height; ++y)
+            for (int x = 0; x < a.width; ++x) {
+                differ += a.rgb(x, y) != b.rgb(x, y);
+                notSky += a.rgb(x, y) != 0x00FFFFu;
+            }
+        EXPECT_EQ(differ, 0u) << "camera " << v.position.x << "," << v.position.y << "," << v.position.z;
+        EXPECT_GT(notSky, size_t(a.width) * size_t(a.height) / 20);
     }
 }
 

@@ -178,6 +178,49 @@ TEST(HiddenWalls, OneWallAgainstTwoNeighbours) {
     checkRemoval(in, walls, 0.02, removed);
 }
 
+TEST(HiddenWalls, StackedStoreysAndGableEnds) {
+    // Two buildings each a shop storey (0..4) and an upper part (4..10) stacked on the same footprint:
+    // all four party walls go (the uppers as facade tops of equal height, the shops as stacked below).
+    std::vector<Wall> walls;
+    addBox(walls, 0, 0, 10, 10, 0, 4, 0);
+    addBox(walls, 0, 0, 10, 10, 4, 10, 0);
+    addBox(walls, 10, 0, 20, 10, 0, 4, 1);
+    addBox(walls, 10, 0, 20, 10, 4, 10, 1);
+    const std::vector<Wall> in = walls;
+    city::HiddenWallStats s = city::removeHiddenWalls(walls);
+    EXPECT_EQ(s.wallsRemoved, 4u);
+    EXPECT_NEAR(s.areaRemoved, 2 * 10.0 * 10.0, 1e-9);
+    double removed = 0;
+    checkRemoval(in, walls, 0.02, removed);
+    // Uppers of different heights (10 and 16): the shops still go, the uppers stay.
+    std::vector<Wall> diff;
+    addBox(diff, 0, 0, 10, 10, 0, 4, 0);
+    addBox(diff, 0, 0, 10, 10, 4, 10, 0);
+    addBox(diff, 10, 0, 20, 10, 0, 4, 1);
+    addBox(diff, 10, 0, 20, 10, 4, 16, 1);
+    s = city::removeHiddenWalls(diff);
+    EXPECT_EQ(s.wallsRemoved, 2u);
+    for (const Wall& w : diff) EXPECT_FALSE(w.p0.x == 10 && w.p1.x == 10 && w.ymax == 4.0);
+    // A neighbour only a shop storey high: the first building's shop wall goes (its upper part stands
+    // above it), the neighbour's stays: from above the low neighbour its back face is its roof's edge.
+    std::vector<Wall> low;
+    addBox(low, 0, 0, 10, 10, 0, 4, 0);
+    addBox(low, 0, 0, 10, 10, 4, 10, 0);
+    addBox(low, 10, 0, 20, 10, 0, 4, 1);
+    s = city::removeHiddenWalls(low);
+    EXPECT_EQ(s.wallsRemoved, 1u);
+    bool neighbourKept = false;
+    for (const Wall& w : low) neighbourKept |= w.building == 1 && w.p0.x == 10 && w.p1.x == 10;
+    EXPECT_TRUE(neighbourKept);
+    // Party walls above the building's lowest facade (a gable strip over 6 m eaves) stay.
+    std::vector<Wall> gable;
+    addBox(gable, 0, 0, 10, 10, 0, 6, 0);
+    addBox(gable, 10, 0, 20, 10, 0, 6, 1);
+    for (Wall& w : gable)
+        if (w.p0.x == 10 && w.p1.x == 10) w.ymax = 8; // the gable strips on the party line
+    EXPECT_EQ(city::removeHiddenWalls(gable).wallsRemoved, 0u);
+}
+
 TEST(HiddenWalls, DisabledAndSameFacingCopiesStay) {
     std::vector<Wall> walls;
     addBox(walls, 0, 0, 10, 10, 0, 10, 0);

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace city {
 
@@ -61,6 +62,32 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
     const double tol = opt.tolerance;
     const double offsetStep = std::max(kOffsetStep, 4.0 * tol);
 
+    // Each building's lowest facade top: the highest top of the walls stacked on one footprint edge (same
+    // ends), lowest over its edges. A back face whose top is above that can be seen over the lower facade
+    // from below its top (e.g. a gable end's strips over the eaves): it draws the building's upper part.
+    uint32_t buildings = 0;
+    for (const Wall& w : walls) buildings = std::max(buildings, w.building + 1);
+    std::vector<double> lowestTop(buildings, std::numeric_limits<double>::infinity());
+    std::vector<double> stackTop(walls.size(), 0.0); // the highest top stacked on each wall's footprint edge
+    {
+        std::vector<uint32_t> order(walls.size());
+        for (uint32_t i = 0; i < walls.size(); ++i) order[i] = i;
+        auto edgeKey = [&](const Wall& w) {
+            return std::make_tuple(w.building, std::min(w.p0.x, w.p1.x), std::max(w.p0.x, w.p1.x), std::min(w.p0.y, w.p1.y),
+                                   std::max(w.p0.y, w.p1.y));
+        };
+        std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return edgeKey(walls[x]) < edgeKey(walls[y]); });
+        for (size_t x = 0; x < order.size();) {
+            size_t y = x;
+            double top = -std::numeric_limits<double>::infinity();
+            while (y < order.size() && edgeKey(walls[order[y]]) == edgeKey(walls[order[x]])) top = std::max(top, walls[order[y++]].ymax);
+            double& low = lowestTop[walls[order[x]].building];
+            low = std::min(low, top);
+            for (size_t k = x; k < y; ++k) stackTop[order[k]] = top;
+            x = y;
+        }
+    }
+
     std::vector<LineRecord> records;
     records.reserve(walls.size());
     std::vector<glm::dvec2> dirs(walls.size(), glm::dvec2(0));
@@ -94,6 +121,14 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
         const Wall& a = walls[ia];
         const Wall& b = walls[ib];
         if (std::abs(a.ymax - b.ymax) > tol || std::min(a.ymax, b.ymax) <= std::max(a.ymin, b.ymin)) return;
+        // A wall with more of its building stacked above it on its edge is hidden on its own: the part above
+        // draws the roof edge and the facade over the neighbour. Two facade tops go together or not at all
+        // (each one's back face is its roof's edge until the other is gone too), and only when no higher
+        // than their buildings' lowest facades.
+        const bool stackedA = a.ymax < stackTop[ia] - tol, stackedB = b.ymax < stackTop[ib] - tol;
+        const bool tops = !stackedA && !stackedB && a.ymax <= lowestTop[a.building] + tol && b.ymax <= lowestTop[b.building] + tol;
+        const bool hideA = stackedA || tops, hideB = stackedB || tops;
+        if (!hideA && !hideB) return;
         const glm::dvec2 ta = dirs[ia], tb = dirs[ib];
         if (glm::dot(ta, tb) > -0.999) return; // not opposite (more than ~2.6 degrees apart)
         // The common stretch along a, from a.p0.
@@ -104,10 +139,10 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
         // Both ends of the stretch lie on both lines within the tolerance.
         const glm::dvec2 e0 = a.p0 + ta * lo, e1 = a.p0 + ta * hi;
         if (distanceToLine(e0, b.p0, tb) > tol || distanceToLine(e1, b.p0, tb) > tol) return;
-        hidden.push_back({ia, lo, hi});
+        if (hideA) hidden.push_back({ia, lo, hi});
         const double lb = glm::length(b.p1 - b.p0);
         const double c0 = glm::dot(e0 - b.p0, tb), c1 = glm::dot(e1 - b.p0, tb);
-        hidden.push_back({ib, std::max(0.0, std::min(c0, c1)), std::min(lb, std::max(c0, c1))});
+        if (hideB) hidden.push_back({ib, std::max(0.0, std::min(c0, c1)), std::min(lb, std::max(c0, c1))});
     };
     // Each run of one key, swept along the line: a wall meets the opposite-facing walls still open.
     std::vector<const LineRecord*> open[2];

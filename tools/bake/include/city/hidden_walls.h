@@ -24,16 +24,20 @@ struct HiddenWallStats {
     uint64_t segmentBytesSaved = 0; // segment texture bytes (formats' segmentTextureSize), before minus after
 };
 
-// Removes the parts of walls that have an opposite-facing wall on the same line (within tolerance) with the
-// same top over the same stretch: there each face looks into the other building, and from either side the
-// near building's roof simply continues into the neighbour's at the same height. Bottoms may differ: the
-// lower base's extra part faces the ground under the neighbour's base (the terrain follows the bases).
-// Walls with different tops stay whole: in the column renderer (front face: ground, or for a raised wall
-// its own facade, up to ymin, then wall up to ymax; back face: ceiling up to ymax) the lower one's back
-// face draws its roof's edge seen from across it, so it must stay, and cutting the taller one down to its
-// exposed part saves no segment (and would change its shop flag, which follows its bottom). A partly
-// hidden wall is cut into its exposed pieces (ends exact; texture repeats scaled to each piece's length).
-// Walls keep their order; pieces take their wall's place. Deterministic.
+// Removes the parts of walls that nobody outside the buildings can see and whose absence the column
+// renderer (front face: ground, or for a raised wall its own facade, up to ymin, then wall up to ymax; back
+// face: ceiling up to ymax; back faces first at equal distance) does not show. A wall W qualifies over a
+// stretch where an opposite-facing wall O on the same line (within tolerance) has the same top:
+// - if more of W's building is stacked above W on the same footprint edge (a shop storey under the upper
+//   part), W goes on its own: the part above draws the roof edge and covers the neighbour's side;
+// - if W and O are both the tops of their facades, both go, but only when that top is no higher than
+//   either building's lowest facade (the highest top stacked on a footprint edge, lowest over the
+//   building's edges): then no ray from below the top reaches them over a lower facade, and from above
+//   each roof simply continues into the other at the same height. A gable end's strips over the eaves,
+//   or a wall facing a taller neighbour's upper part, stay: their back faces draw what is seen there.
+// Bottoms may differ: the lower base's extra part faces the ground under the neighbour's base (the terrain
+// follows the bases). A partly hidden wall is cut into its exposed pieces (ends exact; texture repeats
+// scaled to each piece's length). Walls keep their order; pieces take their wall's place. Deterministic.
 HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOptions& options = {});
 
 } // namespace city
