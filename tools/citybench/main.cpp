@@ -79,6 +79,8 @@ int main(int argc, char** argv) {
          cxxopts::value<std::string>()->default_value("320x180,640x360,960x540,1280x720,1280x180,320x720"))
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
         ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
+        ("pipeline", "column renderer pipeline: geometry (the thesis) or compute", cxxopts::value<std::string>()->default_value("geometry"))
+        ("no-compute", "do not also time the compute pipeline on the walk, fly-over and pitch sweep")
         ("no-counters", "no second, counting render per frame (no cells visited / segment tests)")
         ("no-calibration", "skip the GL calibration (screen patterns without the traversal)")
         ("no-plots", "write the gnuplot scripts but do not run gnuplot")
@@ -145,6 +147,11 @@ int main(int argc, char** argv) {
             o.budgets.push_back(int(number(s, "budgets")));
         o.thesisProjection = args.count("thesis") > 0;
         o.counters = !args.count("no-counters");
+        const std::string pipeline = args["pipeline"].as<std::string>();
+        if (pipeline != "geometry" && pipeline != "compute")
+            throw city::Error(city::ExitCode::Usage, "--pipeline: expected geometry or compute, not '" + pipeline + "'");
+        o.computePipeline = pipeline == "compute";
+        o.comparePipelines = !args.count("no-compute");
         o.plots = !args.count("no-plots");
         o.calibrate = !args.count("no-calibration");
         o.images = !args.count("no-images");

@@ -65,6 +65,12 @@ const Field kInteriorModelled = [](const BenchFrame& f) { return 100.0 * f.inter
 const Field kMismatchOriginal = [](const BenchFrame& f) { return 100.0 * f.mismatchOriginal; };
 const Field kInteriorOriginal = [](const BenchFrame& f) { return 100.0 * f.interiorOriginal; };
 const Field kPasses = [](const BenchFrame& f) { return double(f.passes); };
+const Field kComputeWall = [](const BenchFrame& f) { return f.computeWallMs; };
+const Field kRatioCompute = [](const BenchFrame& f) { return f.ratioComputeWall(); };
+const Field kComputeChanged = [](const BenchFrame& f) { return 100.0 * f.computeChanged; };
+bool haveCompute(const std::vector<BenchFrame>& frames) {
+    return !frames.empty() && std::all_of(frames.begin(), frames.end(), [](const BenchFrame& f) { return f.compute; });
+}
 const Field kCells = [](const BenchFrame& f) { return f.cellsPerRay(); };
 const Field kTests = [](const BenchFrame& f) { return f.testsPerRay(); };
 const Field kSpans = [](const BenchFrame& f) { return f.spansPerRay(); };
@@ -153,7 +159,8 @@ const char* kFrameCsvHeader =
 void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
     md << "| scene | frames | column ms | reference ms | column / reference | column faster | column GPU ms | reference GPU ms "
           "| fragments/pixel column | fragments/pixel reference | mismatch vs modelled % | vs original % | passes | cells/ray | "
-          "segment tests/ray |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "segment tests/ray | compute ms | compute / reference | compute faster | compute ≠ GS px % |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const BenchSceneData& s : data.scenes) {
         const std::vector<BenchFrame>& frames = walk ? s.walk : s.fly;
         if (frames.empty())
@@ -168,7 +175,16 @@ void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
            << (cf.min == cf.max ? formatNumber(cf.min, 4) : formatNumber(cf.min, 4) + "–" + formatNumber(cf.max, 4)) << " | "
            << mmm(over(frames, kReferenceFpp), 2) << " | " << mmm(over(frames, kMismatchModelled), 2) << " | "
            << mmm(over(frames, kMismatchOriginal), 2) << " | " << formatNumber(over(frames, kPasses).max, 0) << " | "
-           << counterCell(frames, kCells) << " | " << counterCell(frames, kTests) << " |\n";
+           << counterCell(frames, kCells) << " | " << counterCell(frames, kTests) << " | ";
+        if (haveCompute(frames)) {
+            size_t computeFaster = 0;
+            for (const BenchFrame& f : frames)
+                computeFaster += f.computeWallMs < f.referenceWallMs;
+            md << mmm(over(frames, kComputeWall), 1) << " | " << mmm(over(frames, kRatioCompute), 2) << " | " << computeFaster << "/"
+               << frames.size() << " | " << formatNumber(over(frames, kComputeChanged).max, 3) << " |\n";
+        } else {
+            md << "– | – | – | – |\n";
+        }
     }
 }
 
@@ -273,10 +289,25 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
                 fppMin = std::min(fppMin, f.columnFragmentsPerPixel);
                 fppMax = std::max(fppMax, f.columnFragmentsPerPixel);
             }
-        md << "\nReading: the column renderer was faster than the original-mesh rasterizer on " << faster << " of " << frames
+        size_t computeFrames = 0, computeFaster = 0;
+        double computeWorst = 0;
+        for (const BenchSceneData& sc : data.scenes)
+            for (const BenchFrame& f : sc.walk)
+                if (f.compute) {
+                    ++computeFrames;
+                    computeFaster += f.computeWallMs < f.referenceWallMs;
+                    computeWorst = std::max(computeWorst, f.ratioComputeWall());
+                }
+        md << "\nReading: the column renderer (geometry shader, the thesis' pipeline) was faster than the original-mesh "
+              "rasterizer on " << faster << " of " << frames
            << " walk frames; its worst frame took " << formatNumber(worst, 2) << "x the reference's time (" << worstScene
            << "). Column fragments per pixel ranged " << formatNumber(fppMin, 4) << "–" << formatNumber(fppMax, 4)
-           << " (the design's limit is exactly 1.0); the reference's overdraw is its median fragments per pixel.\n";
+           << " (the design's limit is exactly 1.0); the reference's overdraw is its median fragments per pixel.";
+        if (computeFrames)
+            md << " The compute pipeline was faster than the reference on " << computeFaster << " of " << computeFrames
+               << " walk frames (worst " << formatNumber(computeWorst, 2) << "x); its fragments are those of the final "
+                  "full-screen copy (1.0 per pixel).";
+        md << "\n";
     }
     md << "\n## Fly-over (" << size << ", pitch -25°, twice the tallest wall)\n\n";
     pathTable(md, data, false);
@@ -293,7 +324,7 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         md << "\n## Pitch sweep (" << size << "): exact projection against the thesis' projection\n\nTwo poses per pitch: the "
               "walk's middle pose (eye 1.7 m) and the first fly-over pose. Mismatch against the modelled scene in % of pixels, "
               "`street / fly`; ms are medians of the two poses.\n\n| scene | pitch | exact: mismatch % | thesis: mismatch % | "
-              "exact ms | thesis ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|\n";
+              "exact ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|---|\n";
         double worst[2] = {0, 0}, worstPitch[2] = {0, 0};
         std::string worstScene[2];
         for (const std::string& n : pitchScenes) {
@@ -318,7 +349,8 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
                 };
                 md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << mismatch(t, 1) << " | "
                    << (e ? med(over(e->frames, kColumnWall), 1) : "–") << " | " << (t ? med(over(t->frames, kColumnWall), 1) : "–")
-                   << " | " << (e ? med(over(e->frames, kReferenceWall), 1) : "–") << " | "
+                   << " | " << (e && haveCompute(e->frames) ? med(over(e->frames, kComputeWall), 1) : "–") << " | "
+                   << (e ? med(over(e->frames, kReferenceWall), 1) : "–") << " | "
                    << (e ? counterCell(e->frames, kCells) : "–") << " |\n";
             }
         }
@@ -336,14 +368,15 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     if (!resolutionScenes.empty()) {
         md << "\n## Resolution sweep\n\n"
            << options.sweepFrames << " walk poses per row.\n\n| scene | size | column ms | reference ms | column / reference | "
-              "column µs per screen column | column ns per pixel | mismatch vs modelled % | vs original % |\n"
-              "|---|---|---|---|---|---|---|---|---|\n";
+              "column µs per screen column | column ns per pixel | compute ms | mismatch vs modelled % | vs original % |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n";
         for (const std::string& n : resolutionScenes)
             for (const BenchSweepRow* r : rowsOf(data, "resolution", n)) {
                 const Range c = over(r->frames, kColumnWall);
                 md << "| " << n << " | " << r->value << " | " << med(c, 1) << " | " << med(over(r->frames, kReferenceWall), 1)
                    << " | " << med(over(r->frames, kRatioWall), 2) << " | " << formatNumber(1000.0 * c.median / r->x, 1)
                    << " | " << formatNumber(1e6 * c.median / (r->x * double(r->frames.empty() ? 1 : r->frames[0].height)), 0)
+                   << " | " << (haveCompute(r->frames) ? med(over(r->frames, kComputeWall), 1) : std::string("–"))
                    << " | " << med(over(r->frames, kMismatchModelled), 2) << " | " << med(over(r->frames, kMismatchOriginal), 2)
                    << " |\n";
             }
@@ -514,16 +547,19 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     {
         std::ostringstream dat, gp;
         gp << kPlotHeader << "set output 'walk_ms.png'\nset title 'Walk, " << size
-           << ": wall ms per frame (solid: column, dashed: reference)'\nset xlabel 'frame'\nset ylabel 'ms'\nset logscale y\nplot ";
+           << ": wall ms per frame (solid: column GS, dotted: column compute, dashed: reference)'\nset xlabel 'frame'\nset ylabel 'ms'\nset logscale y\nplot ";
         int index = 0;
         for (const BenchSceneData& s : data.scenes) {
             dat << "# " << s.name << "\n";
             for (size_t k = 0; k < s.walk.size(); ++k)
-                dat << k << ' ' << s.walk[k].columnWallMs << ' ' << s.walk[k].referenceWallMs << '\n';
+                dat << k << ' ' << s.walk[k].columnWallMs << ' ' << s.walk[k].referenceWallMs << ' '
+                    << (s.walk[k].compute ? s.walk[k].computeWallMs : 0.0) << '\n';
             dat << "\n\n";
             gp << (index ? ", " : "") << "'walk.dat' index " << index << " using 1:2 with linespoints lw 2 lc " << index + 1
                << " title '" << s.name << " column', '' index " << index << " using 1:3 with linespoints dt 2 lw 2 lc "
                << index + 1 << " title '" << s.name << " reference'";
+            if (haveCompute(s.walk))
+                gp << ", '' index " << index << " using 1:4 with linespoints dt 3 lw 2 lc " << index + 1 << " notitle";
             ++index;
         }
         gp << "\n";

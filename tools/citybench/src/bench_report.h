@@ -20,6 +20,12 @@ struct BenchFrame {
     int width = 0, height = 0;
     double columnGpuMs = 0, columnWallMs = 0;       // column renderer: timer query, glFinish wall clock
     double referenceGpuMs = 0, referenceWallMs = 0; // original-mesh rasterizer
+    // The compute-shader pipeline of the same renderer (Pipeline::Compute), when compared.
+    bool compute = false;
+    double computeGpuMs = 0, computeWallMs = 0, computeFragmentsPerPixel = 0;
+    double computeChanged = 0;   // share of pixels differing from the geometry-shader image
+    double computeMismatchModelled = 0;
+    double ratioComputeWall() const { return referenceWallMs > 0 ? computeWallMs / referenceWallMs : 0.0; }
     double columnFragmentsPerPixel = 0, referenceFragmentsPerPixel = 0;
     uint32_t passes = 0, maxColumnSpans = 0;
     double mismatchModelled = 0, interiorModelled = 0, seeThroughModelled = 0; // fractions of pixels

@@ -131,12 +131,14 @@ struct ColumnVariant {
     int spansPerPass = 0;
     bool thesisProjection = false;
     bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
+    bool compute = false; // Pipeline::Compute instead of the geometry shader
 };
 
 ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
     ColumnRendererOptions o;
     o.spansPerPass = v.spansPerPass;
     o.projection = v.thesisProjection ? Projection::Thesis : Projection::Exact;
+    o.pipeline = v.compute ? Pipeline::Compute : Pipeline::Geometry;
     o.gpuCounters = counters;
     o.skipLowCells = v.skipLowCells;
     o.skipLowSegments = v.skipLowSegments;
@@ -148,16 +150,23 @@ ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
 struct Renderers {
     std::unique_ptr<ColumnRenderer> column;   // timed, counters compiled out
     std::unique_ptr<ColumnRenderer> counting; // the same options with GPU counters, rendered untimed (may be null)
+    std::unique_ptr<ColumnRenderer> compute;  // the same options on the compute pipeline, timed too (may be null)
     std::unique_ptr<MeshRenderer> mesh;
     std::unique_ptr<ReferenceRenderer> modelled;
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
 
-    void setColumn(const BakedCity& city, const ColumnVariant& v, bool counters) {
+    void setColumn(const BakedCity& city, const ColumnVariant& v, bool counters, bool withCompute = false) {
         column.reset();
         counting.reset();
+        compute.reset();
         column = std::make_unique<ColumnRenderer>(city, columnOptions(v, false));
         if (counters)
             counting = std::make_unique<ColumnRenderer>(city, columnOptions(v, true));
+        if (withCompute && !v.compute) {
+            ColumnVariant c = v;
+            c.compute = true;
+            compute = std::make_unique<ColumnRenderer>(city, columnOptions(c, false));
+        }
     }
 
     RenderTarget& target(const Viewport& v) {
@@ -201,10 +210,27 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
         f.referenceFragmentsPerPixel = double(target.countFragments()) / pixels;
         meshImage = target.readColor();
     };
+    ImageRGBA8 computeImage;
+    auto runCompute = [&] {
+        if (!r.compute)
+            return;
+        target.bind();
+        glFinish();
+        const auto t = Clock::now();
+        const FrameStats stats = r.compute->render(pose, viewport, Shading::Classes, false);
+        glFinish();
+        f.compute = true;
+        f.computeWallMs = msSince(t);
+        f.computeGpuMs = stats.gpuMilliseconds;
+        f.computeFragmentsPerPixel = double(target.countFragments()) / pixels;
+        computeImage = target.readColor();
+    };
     if (columnFirst) {
         runColumn();
         runMesh();
+        runCompute();
     } else {
+        runCompute();
         runMesh();
         runColumn();
     }
@@ -228,6 +254,10 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
     f.seeThroughModelled = m.pixels ? double(m.seeThrough) / double(m.pixels) : 0.0;
     f.mismatchOriginal = o.differingFraction();
     f.interiorOriginal = o.interiorFraction();
+    if (f.compute) {
+        f.computeChanged = compareClassImages(computeImage, columnImage).differingFraction();
+        f.computeMismatchModelled = compareClassImages(computeImage, modelledImage).differingFraction();
+    }
     if (columnOut)
         *columnOut = columnImage;
     if (keepImages && images) {
@@ -293,8 +323,10 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             << std::flush;
 
         Renderers r;
-        const ColumnVariant base{0, options.thesisProjection};
-        r.setColumn(baked, base, options.counters);
+        ColumnVariant base{0, options.thesisProjection};
+        base.compute = options.computePipeline;
+        const bool compareCompute = options.comparePipelines && !options.computePipeline;
+        r.setColumn(baked, base, options.counters, compareCompute);
         sd.spansPerPass = r.column->spansPerPass();
         r.mesh = makeMeshRenderer(input, baked, options.shopHeight);
         sd.meshTriangles = r.mesh->triangleCount();
@@ -385,7 +417,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             for (bool thesis : {false, true}) {
                 ColumnVariant v = base;
                 v.thesisProjection = thesis;
-                r.setColumn(baked, v, options.counters);
+                r.setColumn(baked, v, options.counters, compareCompute);
                 for (double pitch : pitches) {
                     std::vector<BenchFrame> frames;
                     for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
@@ -397,7 +429,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                     data.sweeps.push_back(std::move(row));
                 }
             }
-            r.setColumn(baked, base, options.counters);
+            r.setColumn(baked, base, options.counters, compareCompute);
             log << "citybench: " << sd.name << ": pitch sweep done\n" << std::flush;
         }
         const bool sweepScene = options.sweepScenes.empty() || std::find(options.sweepScenes.begin(), options.sweepScenes.end(),

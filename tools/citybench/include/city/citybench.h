@@ -40,6 +40,8 @@ struct BenchOptions {
     std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget", "flags"};
     bool thesisProjection = false; // walk, fly-over and sweeps other than pitch: the thesis' projection
     bool counters = true;          // cells visited / segment tests per ray from a second, counting render
+    bool computePipeline = false;  // the column renderer on its compute pipeline instead of the geometry shader
+    bool comparePipelines = true;  // walk, fly-over and pitch sweep: also time the compute pipeline (same image)
     // Scenes (by name) that get the cell, resolution, budget and flags sweeps; empty = every scene. The pitch
     // sweep runs on every scene (it is a target).
     std::vector<std::string> sweepScenes;
