@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
 
 namespace city {
 
@@ -26,7 +25,8 @@ constexpr double kOffsetStep = 0.25; // metres per offset bucket (and at least 4
 struct LineRecord {
     uint64_t key;       // hash of (tile x, tile z, angle bucket, offset bucket); a collision only adds pairs to test
     double smin, smax;  // extent along the canonical direction, from the tile anchor
-    uint32_t wall;
+    double top;         // the wall's ymax (kept here: the records are visited in line order, not wall order)
+    uint32_t wall, building;
     bool positive; // the wall runs along the canonical direction
 };
 
@@ -62,32 +62,6 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
     const double tol = opt.tolerance;
     const double offsetStep = std::max(kOffsetStep, 4.0 * tol);
 
-    // Each building's lowest facade top: the highest top of the walls stacked on one footprint edge (same
-    // ends), lowest over its edges. A back face whose top is above that can be seen over the lower facade
-    // from below its top (e.g. a gable end's strips over the eaves): it draws the building's upper part.
-    uint32_t buildings = 0;
-    for (const Wall& w : walls) buildings = std::max(buildings, w.building + 1);
-    std::vector<double> lowestTop(buildings, std::numeric_limits<double>::infinity());
-    std::vector<double> stackTop(walls.size(), 0.0); // the highest top stacked on each wall's footprint edge
-    {
-        std::vector<uint32_t> order(walls.size());
-        for (uint32_t i = 0; i < walls.size(); ++i) order[i] = i;
-        auto edgeKey = [&](const Wall& w) {
-            return std::make_tuple(w.building, std::min(w.p0.x, w.p1.x), std::max(w.p0.x, w.p1.x), std::min(w.p0.y, w.p1.y),
-                                   std::max(w.p0.y, w.p1.y));
-        };
-        std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) { return edgeKey(walls[x]) < edgeKey(walls[y]); });
-        for (size_t x = 0; x < order.size();) {
-            size_t y = x;
-            double top = -std::numeric_limits<double>::infinity();
-            while (y < order.size() && edgeKey(walls[order[y]]) == edgeKey(walls[order[x]])) top = std::max(top, walls[order[y++]].ymax);
-            double& low = lowestTop[walls[order[x]].building];
-            low = std::min(low, top);
-            for (size_t k = x; k < y; ++k) stackTop[order[k]] = top;
-            x = y;
-        }
-    }
-
     std::vector<LineRecord> records;
     records.reserve(walls.size());
     std::vector<glm::dvec2> dirs(walls.size(), glm::dvec2(0));
@@ -109,12 +83,35 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
         const int64_t angle = int64_t(std::floor(std::atan2(c.y, c.x) / kAngleStep));
         const int64_t off = int64_t(std::floor(offset / offsetStep));
         const uint64_t key = mix(mix(mix(mix(uint64_t(tx)) ^ uint64_t(tz)) ^ uint64_t(angle)) ^ uint64_t(off));
-        records.push_back({key, std::min(s0, s1), std::max(s0, s1), i, positive});
+        records.push_back({key, std::min(s0, s1), std::max(s0, s1), w.ymax, i, w.building, positive});
     }
+    // By line, then along it; walls stacked on one footprint edge (same line and extent, one building)
+    // come together.
     std::sort(records.begin(), records.end(), [](const LineRecord& a, const LineRecord& b) {
         if (a.key != b.key) return a.key < b.key;
-        return a.smin != b.smin ? a.smin < b.smin : a.wall < b.wall;
+        if (a.smin != b.smin) return a.smin < b.smin;
+        if (a.smax != b.smax) return a.smax < b.smax;
+        return a.building != b.building ? a.building < b.building : a.wall < b.wall;
     });
+
+    // Each building's lowest facade top: the highest top of the walls stacked on one footprint edge, lowest
+    // over its edges. A back face whose top is above that can be seen over the lower facade from below its
+    // top (e.g. a gable end's strips over the eaves): it draws the building's upper part.
+    uint32_t buildings = 0;
+    for (const Wall& w : walls) buildings = std::max(buildings, w.building + 1);
+    std::vector<double> lowestTop(buildings, std::numeric_limits<double>::infinity());
+    std::vector<double> stackTop(walls.size(), 0.0); // the highest top stacked on each wall's footprint edge
+    for (size_t x = 0; x < records.size();) {
+        size_t y = x;
+        double top = -std::numeric_limits<double>::infinity();
+        const LineRecord& r = records[x];
+        while (y < records.size() && records[y].key == r.key && records[y].smin == r.smin && records[y].smax == r.smax &&
+               records[y].building == r.building)
+            top = std::max(top, records[y++].top);
+        lowestTop[r.building] = std::min(lowestTop[r.building], top);
+        for (size_t k = x; k < y; ++k) stackTop[records[k].wall] = top;
+        x = y;
+    }
 
     std::vector<Hidden> hidden;
     auto tryPair = [&](uint32_t ia, uint32_t ib) { // ia runs along the canonical direction, ib against it
