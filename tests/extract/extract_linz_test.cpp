@@ -195,6 +195,55 @@ TEST(ExtractLinz, CoverageWithReadObj) {
 }
 #endif
 
+// The represented share measured on the input: points spread evenly over every vertical input triangle
+// (a 40 x 40 barycentric grid, weighted by area) count as represented when a wall of the same building
+// holds them: within its extent along the segment and its heights, within 0.25 m of its line. This does
+// not use the extractor's own area bookkeeping.
+double sampledShare(const city::InputScene& scene, const city::ExtractResult& r) {
+    std::vector<std::vector<const city::Wall*>> byBuilding(scene.buildingCount);
+    for (const city::Wall& w : r.walls) byBuilding[w.building].push_back(&w);
+    double total = 0, held = 0;
+    const int n = 40;
+    for (const city::InputFace& f : scene.faces) {
+        for (uint32_t k = 1; k + 1 < f.cornerCount; ++k) {
+            const glm::dvec3 a = scene.corner(f, 0), b = scene.corner(f, k), c = scene.corner(f, k + 1);
+            const glm::dvec3 nrm = glm::cross(b - a, c - a);
+            const double len = glm::length(nrm);
+            if (!(len > 0) || std::abs(nrm.y) >= 0.02 * len) continue;
+            const double weight = 0.5 * len / (n * n);
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n - i; ++j) {
+                    // Centres of the small triangles of the grid (both orientations).
+                    for (int up = 0; up < 2 && (up == 0 || i + j < n - 1); ++up) {
+                        const double u = (i + (up ? 2.0 : 1.0) / 3.0) / n, v = (j + (up ? 2.0 : 1.0) / 3.0) / n;
+                        const glm::dvec3 p = a + (b - a) * u + (c - a) * v;
+                        total += weight;
+                        for (const city::Wall* w : byBuilding[f.building]) {
+                            const glm::dvec2 d = w->p1 - w->p0, q = glm::dvec2(p.x, p.z) - w->p0;
+                            const double l2 = glm::dot(d, d), t = glm::dot(q, d) / l2;
+                            const double across = std::abs(q.x * d.y - q.y * d.x) / std::sqrt(l2);
+                            if (t >= 0 && t <= 1 && across <= 0.25 && p.y >= w->ymin && p.y <= w->ymax) {
+                                held += weight;
+                                break;
+                            }
+                        }
+                    }
+                }
+        }
+    }
+    return held / total;
+}
+
+TEST(ExtractLinz, SampledShareAgreesWithTheReport) {
+    if (!std::filesystem::exists(kLinz)) GTEST_SKIP() << "no " << kLinz;
+    const city::InputScene scene = readLinzForTest(kLinz);
+    const city::ExtractResult r = city::extractWalls(scene);
+    const double sampled = sampledShare(scene, r);
+    std::printf("  represented: reported %.2f%%, sampled %.2f%%\n", 100 * r.coverage.share(), 100 * sampled);
+    EXPECT_GE(sampled, 0.95);
+    EXPECT_NEAR(sampled, r.coverage.share(), 0.01);
+}
+
 TEST(ExtractLinz, ToleranceSweep) {
     if (!std::filesystem::exists(kLinz)) GTEST_SKIP() << "no " << kLinz;
     const city::InputScene scene = readLinzForTest(kLinz);
