@@ -3,7 +3,7 @@
 # size, ~10,000 blocks) at 1280x720, column renderer against original-mesh rasterization, with sweeps.
 # Writes bench-report/ (report.md, CSV, PNG plots); about 10-15 minutes on llvmpipe with 2 cores.
 #   scripts/bench.sh                 # everything
-#   QUICK=1 scripts/bench.sh         # a few frames per scene, no 10,000-block city (a minute or two)
+#   QUICK=1 scripts/bench.sh         # a few frames per scene, no 10,000-block city (about 6 minutes)
 #   scripts/bench.sh --size 640x360  # extra arguments go to citybench (see citybench --help)
 # Environment: BUILD_DIR (default build/), OUT_DIR (default bench-report/), NO_BUILD=1 to skip the build.
 set -euo pipefail
@@ -20,11 +20,12 @@ scenes=("$root/data/boxes.obj" "$root/data/eixample.obj" "$root/data/sample_city
 [ -f "$linz" ] && scenes+=("$linz") || echo "bench: $linz missing, Linz skipped" >&2
 scenes+=(gen:city:400)
 if [ -n "${QUICK:-}" ]; then
-  args=(--walk-frames 4 --fly-frames 2 --sweep-frames 1 --pitches -60,-30,0,30,60 --cell-sizes 2,8 --budgets 0,8)
+  args=(--walk-frames 4 --fly-frames 2 --sweep-frames 1 --pitches -60,-30,0,30,60 --cell-sizes 2,8 --budgets 0,8
+        --wedge-widths 0.5,2 --resolutions 320x180,1280x720,1280x180)
 else
   scenes+=(gen:city:10000)
   # The big city gets fewer frames: each scene's walk + fly-over must fit --scene-seconds.
-  args=(--walk-frames 12 --fly-frames 6 --scene-seconds 60 --sweep-frames 2)
+  args=(--walk-frames 10 --fly-frames 4 --scene-seconds 45 --sweep-frames 2)
 fi
 # Cell size, resolution, budget and optimisation sweeps on a generated 400-block city; the pitch sweep
 # (both projections) on every scene (thinned for the 10,000-block city to fit --scene-seconds).

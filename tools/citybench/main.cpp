@@ -67,8 +67,8 @@ int main(int argc, char** argv) {
         ("fly-frames", "frames of the fly-over", cxxopts::value<int>()->default_value("8"))
         ("scene-seconds", "time budget per scene for walk + fly-over; frames are reduced to fit (0 = none)",
          cxxopts::value<double>()->default_value("0"))
-        ("sweeps", "sweeps to run: cell,resolution,pitch,budget,flags or none (pitch compares both projections)",
-         cxxopts::value<std::string>()->default_value("cell,resolution,pitch,budget,flags"))
+        ("sweeps", "sweeps to run: cell,resolution,pitch,budget,flags,wedge or none (pitch compares both projections)",
+         cxxopts::value<std::string>()->default_value("cell,resolution,pitch,budget,flags,wedge"))
         ("sweep-scenes", "scene names that get the cell, resolution, budget and flags sweeps (default: all)",
          cxxopts::value<std::string>())
         ("sweep-frames", "walk poses per sweep value", cxxopts::value<int>()->default_value("3"))
@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
          cxxopts::value<std::string>()->default_value("-60,-45,-30,-15,0,15,30,45,60"))
         ("resolutions", "sizes of the resolution sweep",
          cxxopts::value<std::string>()->default_value("320x180,640x360,960x540,1280x720,1280x180,320x720"))
+        ("wedge-widths", "wedge widths of the wedge sweep, pixels", cxxopts::value<std::string>()->default_value("0.25,0.5,1,2,4"))
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
         ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
         ("pipeline", "column renderer pipeline: geometry (the thesis) or compute", cxxopts::value<std::string>()->default_value("geometry"))
@@ -126,7 +127,7 @@ int main(int argc, char** argv) {
         o.sceneSeconds = args["scene-seconds"].as<double>();
         o.sweeps = splitList(args["sweeps"].as<std::string>());
         for (const std::string& s : o.sweeps)
-            if (s != "cell" && s != "resolution" && s != "pitch" && s != "budget" && s != "flags" && s != "none")
+            if (s != "cell" && s != "resolution" && s != "pitch" && s != "budget" && s != "flags" && s != "wedge" && s != "none")
                 throw city::Error(city::ExitCode::Usage, "--sweeps: unknown sweep '" + s + "'");
         if (args.count("sweep-scenes"))
             o.sweepScenes = splitList(args["sweep-scenes"].as<std::string>());
@@ -142,6 +143,9 @@ int main(int argc, char** argv) {
         o.resolutions.clear();
         for (const std::string& s : splitList(args["resolutions"].as<std::string>()))
             o.resolutions.push_back(parseSize(s));
+        o.wedgeWidths.clear();
+        for (const std::string& s : splitList(args["wedge-widths"].as<std::string>()))
+            o.wedgeWidths.push_back(number(s, "wedge-widths"));
         o.budgets.clear();
         for (const std::string& s : splitList(args["budgets"].as<std::string>()))
             o.budgets.push_back(int(number(s, "budgets")));

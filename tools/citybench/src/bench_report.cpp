@@ -420,6 +420,24 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
               "the cells and tests shown; the ms column shows what that work costs on this GL.\n";
     }
 
+    // Wedge width.
+    const std::vector<std::string> wedgeScenes = scenesOf(data, "wedge");
+    if (!wedgeScenes.empty()) {
+        md << "\n## Exact projection: wedge width (fly-over poses, pitch -25°)\n\n| scene | wedge px | rays | column ms | "
+              "column / reference | mismatch vs modelled % | interior % |\n|---|---|---|---|---|---|---|\n";
+        for (const std::string& n : wedgeScenes)
+            for (const BenchSweepRow* r : rowsOf(data, "wedge", n)) {
+                std::vector<double> rays;
+                for (const BenchFrame& f : r->frames)
+                    rays.push_back(double(f.rays));
+                md << "| " << n << " | " << r->value << " | " << (haveCounters(r->frames) ? formatNumber(range(rays).median, 0) : "–")
+                   << " | " << med(over(r->frames, kColumnWall), 1) << " | " << med(over(r->frames, kRatioWall), 2) << " | "
+                   << med(over(r->frames, kMismatchModelled), 2) << " | " << med(over(r->frames, kInteriorModelled), 2) << " |\n";
+            }
+        md << "\nReading: the exact projection traces one ray per wedge of screen lines through the vertical vanishing "
+              "point; wider wedges mean fewer rays (less time) and pixels farther from their ray (more error).\n";
+    }
+
     // Cell-size sweep.
     const std::vector<std::string> cellScenes = scenesOf(data, "cell");
     if (!cellScenes.empty()) {
@@ -572,12 +590,12 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         gp << kPlotHeader << "set output 'error_vs_ms.png'\nset title 'Speed against error (sweeps; labels: sweep value)'\n"
            << "set xlabel 'column renderer wall ms (median)'\nset ylabel 'mismatch vs modelled scene, % of pixels'\nplot ";
         int index = 0;
-        for (const std::string& sweep : {std::string("cell"), std::string("resolution"), std::string("budget")})
+        for (const std::string& sweep : {std::string("cell"), std::string("resolution"), std::string("budget"), std::string("wedge")})
             for (const std::string& n : scenesOf(data, sweep)) {
                 dat << "# " << sweep << ' ' << n << "\n";
                 for (const BenchSweepRow* r : rowsOf(data, sweep, n))
                     dat << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kMismatchModelled).median << ' '
-                        << (sweep == "cell" ? r->value + "m" : r->value) << '\n';
+                        << (sweep == "cell" ? r->value + "m" : sweep == "wedge" ? r->value + "px" : r->value) << '\n';
                 dat << "\n\n";
                 gp << (index ? ", " : "") << "'error.dat' index " << index << " using 1:2 with linespoints lw 2 pt 7 title '" << n
                    << " " << sweep << "', '' index " << index << " using 1:2:3 with labels offset 1,0.6 notitle";

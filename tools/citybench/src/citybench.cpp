@@ -132,6 +132,7 @@ struct ColumnVariant {
     bool thesisProjection = false;
     bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
     bool compute = false; // Pipeline::Compute instead of the geometry shader
+    float wedgeWidth = 1.0f; // exact projection: widest wedge in pixels
 };
 
 ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
@@ -139,6 +140,7 @@ ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
     o.spansPerPass = v.spansPerPass;
     o.projection = v.thesisProjection ? Projection::Thesis : Projection::Exact;
     o.pipeline = v.compute ? Pipeline::Compute : Pipeline::Geometry;
+    o.wedgeWidth = v.wedgeWidth;
     o.gpuCounters = counters;
     o.skipLowCells = v.skipLowCells;
     o.skipLowSegments = v.skipLowSegments;
@@ -496,6 +498,21 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             run("all off", off, false);
             r.setColumn(baked, base, options.counters);
             log << "citybench: " << sd.name << ": optimisation-flag sweep done\n" << std::flush;
+        }
+        if (sweepScene && wants("wedge") && !options.thesisProjection) {
+            // The exact projection's wedge width, on fly-over poses (pitched: at pitch 0 rays are columns).
+            const std::vector<CameraPose> flyPoses = subsample(fly, options.sweepFrames);
+            for (double width : options.wedgeWidths) {
+                ColumnVariant v = base;
+                v.wedgeWidth = float(width);
+                r.setColumn(baked, v, options.counters);
+                std::vector<BenchFrame> frames;
+                for (size_t k = 0; k < flyPoses.size(); ++k)
+                    frames.push_back(measure(r, flyPoses[k], options.viewport, k % 2 == 0, false, nullptr));
+                data.sweeps.push_back(summariseSweep("wedge", sd.name, formatNumber(width, 2), width, frames));
+            }
+            r.setColumn(baked, base, options.counters);
+            log << "citybench: " << sd.name << ": wedge-width sweep done\n" << std::flush;
         }
         if (sweepScene && wants("cell")) {
             for (double cell : options.cellSizes) {

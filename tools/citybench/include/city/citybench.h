@@ -37,7 +37,8 @@ struct BenchOptions {
     double sceneSeconds = 0;
     // Sweeps to run: any of "cell", "resolution", "pitch" (both projections), "budget", "flags" (the
     // chapter-6 optimisations off one by one). Empty = none.
-    std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget", "flags"};
+    // "wedge": the exact projection's wedge width on fly-over poses.
+    std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget", "flags", "wedge"};
     bool thesisProjection = false; // walk, fly-over and sweeps other than pitch: the thesis' projection
     bool counters = true;          // cells visited / segment tests per ray from a second, counting render
     bool computePipeline = false;  // the column renderer on its compute pipeline instead of the geometry shader
@@ -50,6 +51,7 @@ struct BenchOptions {
     std::vector<Viewport> resolutions{{320, 180}, {640, 360}, {960, 540}, {1280, 720}, {1280, 180}, {320, 720}};
     std::vector<double> pitches{-60, -45, -30, -15, 0, 15, 30, 45, 60};
     std::vector<int> budgets{0, 32, 16, 8, 4};
+    std::vector<double> wedgeWidths{0.25, 0.5, 1, 2, 4};
     uint64_t maxSweepCells = uint64_t(1) << 25; // cell-size sweep: grids larger than this are skipped
     bool calibrate = true; // time the column renderer's pixel pattern without its traversal (see calibration.h)
     bool plots = true;  // run gnuplot on the generated .gp scripts
