@@ -66,27 +66,68 @@ Imf::FrameBuffer frameBufferFor(Texture& texture) {
 }
 
 // OpenEXR 3.1.5 allocates (and zero-fills) whatever size a header attribute declares before finding
-// the file too short: a 200-byte file can make it allocate gigabytes (found by fuzz/fuzz_baked). So
-// walk the single-part header first (name, type, int32 size, value; an empty name ends it) and
-// refuse any attribute that claims more bytes than the file has.
-void checkAttributeSizes(const std::filesystem::path& path) {
+// the file too short: a 500-byte file could make it allocate gigabytes (found by fuzz/fuzz_baked). And
+// its attribute readers consume what their type implies, not the declared size, so a walk that merely
+// skips declared sizes can fall out of step with it. So walk the single-part header the way OpenEXR
+// does, accepting only the attribute types a citybake texture uses, each exactly as large as declared
+// (chlist entries parsed), every value inside the file: for a header that passes, OpenEXR reads the
+// same attributes at the same offsets and allocates no more than the file holds.
+void checkHeaderLayout(const std::filesystem::path& path) {
+    constexpr size_t kMaxHeader = 64 * 1024; // ours are well under 1 KiB
     std::ifstream in(path, std::ios::binary);
-    in.seekg(0, std::ios::end);
-    const std::streamoff fileSize = in.tellg();
-    in.seekg(8); // magic and version, checked by isOpenExrFile
-    for (int attribute = 0; attribute < 4096; ++attribute) {
-        std::string name, type;
-        if (!std::getline(in, name, '\0') || name.empty() || !std::getline(in, type, '\0'))
-            return; // the end of the header, or a short file OpenEXR reports itself
-        unsigned char size[4];
-        if (!in.read(reinterpret_cast<char*>(size), 4))
-            return;
-        const int64_t bytes = int64_t(int32_t(uint32_t(size[0]) | uint32_t(size[1]) << 8 | uint32_t(size[2]) << 16 |
-                                              uint32_t(size[3]) << 24));
-        if (bytes < 0 || bytes > fileSize - std::streamoff(in.tellg()))
-            reject(path, "header attribute '" + name.substr(0, 64) + "' claims " + std::to_string(bytes) +
-                             " bytes, more than the file holds (truncated or corrupt)");
-        in.seekg(bytes, std::ios::cur);
+    std::string h(kMaxHeader, '\0');
+    in.read(h.data(), std::streamsize(h.size()));
+    h.resize(size_t(in.gcount()));
+    const auto fail = [&](const std::string& what) { reject(path, "malformed OpenEXR header: " + what); };
+    if (h.size() < 8) fail("shorter than 8 bytes");
+    const size_t maxName = (uint8_t(h[5]) & 0x04) ? 255 : 31; // version flag 0x400: long names
+    size_t p = 8;
+    const auto readName = [&](const char* what) {
+        const size_t end = h.find('\0', p);
+        if (end == std::string::npos || end - p > maxName)
+            fail(std::string(what) + " at byte " + std::to_string(p) + " is unterminated or too long");
+        std::string name = h.substr(p, end - p);
+        p = end + 1;
+        return name;
+    };
+    const auto readInt = [&] {
+        if (p + 4 > h.size()) fail("ends inside an attribute size");
+        const uint32_t v = uint32_t(uint8_t(h[p])) | uint32_t(uint8_t(h[p + 1])) << 8 | uint32_t(uint8_t(h[p + 2])) << 16 |
+                           uint32_t(uint8_t(h[p + 3])) << 24;
+        p += 4;
+        return int32_t(v);
+    };
+    for (int count = 0;; ++count) {
+        if (count > 64) fail("more than 64 attributes");
+        const std::string name = readName("an attribute name");
+        if (name.empty()) return; // the end of the header
+        const std::string type = readName("an attribute type");
+        const int32_t size = readInt();
+        const std::string shown = "attribute '" + name + "' (" + type + ", " + std::to_string(size) + " bytes)";
+        if (size < 0 || size_t(size) > h.size() - p) fail(shown + " is larger than the file");
+        const size_t end = p + size_t(size);
+        static const std::pair<const char*, int32_t> kFixed[] = {
+            {"compression", 1}, {"lineOrder", 1}, {"int", 4}, {"float", 4}, {"v2f", 8}, {"v2i", 8}, {"box2i", 16}};
+        bool known = false;
+        for (const auto& [fixedType, fixedSize] : kFixed)
+            if (type == fixedType) {
+                if (size != fixedSize) fail(shown + ": a " + type + " takes " + std::to_string(fixedSize) + " bytes");
+                known = true;
+            }
+        if (type == "chlist") { // entries: name, then pixel type, pLinear + 3 reserved, x and y sampling
+            known = true;
+            for (int channels = 0;; ++channels) {
+                if (channels > 16) fail(shown + ": more than 16 channels");
+                if (readName("a channel name").empty()) break;
+                p += 16;
+                if (p > end) fail(shown + ": channel list longer than declared");
+            }
+            if (p != end) fail(shown + ": channel list shorter than declared");
+        } else if (type == "string") {
+            known = true;
+        }
+        if (!known) fail(shown + ": not an attribute type of a citybake texture");
+        p = end;
     }
 }
 
@@ -203,7 +244,7 @@ Texture readExrTexture(const std::filesystem::path& path, const TextureFileInfo&
         if (tiled || deep || multiPart)
             reject(path, std::string("is a ") + (multiPart ? "multi-part" : deep ? "deep" : "tiled") +
                              " OpenEXR file; only flat single-part scanline files are read");
-        checkAttributeSizes(path);
+        checkHeaderLayout(path);
         Imf::Header::setMaxImageSize(int(kMaxTextureSide), int(kMaxTextureSide));
         Imf::Header::setMaxTileSize(int(kMaxTextureSide), int(kMaxTextureSide));
 
