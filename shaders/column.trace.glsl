@@ -137,7 +137,8 @@ bool canRise(float y, float tEnter, float tExit)
 // Ray against segment `id`; a hit counts only inside [tEnter, tExit] (hard case 2).
 // key orders equal distances deterministically (hard cases 4 and 5): back faces first (leaving one
 // building through a party wall before entering its neighbour: its roof, then the taller neighbour's
-// wall above it), then lower walls (stacked parts of one facade fill bottom-up), then the segment id.
+// wall above it) unless met at their very end (a convex corner), then lower walls (stacked parts of one
+// facade fill bottom-up), then the segment id.
 bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint key)
 {
     vec2 heights = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).rg);
@@ -164,15 +165,27 @@ bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint 
         return false;
     }
     uint heightOrder = uint(clamp(heights.x - uGroundHeight, 0.0, 255.0)); // whole metres are enough
-    key = (denom > 0.0 ? 1u : 0u) << 31 | heightOrder << 23 | (id & 0x7FFFFFu); // id: ties only
+    // Order class: 0 back face, 1 front face, 2 back face met at its very end. A ray through a convex
+    // corner enters by one wall and leaves by the other at the same distance: that is a front face, not
+    // a roof seen from below (back first would fill the whole column with ceiling).
+    bool atEnd = u < uSlack || u > 1.0 - uSlack;
+    uint order = denom > 0.0 ? 1u : (atEnd ? 2u : 0u);
+    key = order << 30 | heightOrder << 22 | (id & 0x3FFFFFu); // id: ties only
     return true;
 }
 
 // Distances within a few ulps are ties: back-to-back walls are stored with swapped ends, and their hit
 // distances differ by rounding only.
+// A back face met within the hit slack of its end and a front face a few millimetres apart are a ray
+// grazing a convex corner from outside (both hits lie within the slack of the corner): the front face
+// comes first, else the phantom exit would fill the column with ceiling.
 bool before(float ta, uint ka, float tb, uint kb)
 {
     float tie = 1e-5 + 1e-6 * abs(ta);
+    uint ca = ka >> 30, cb = kb >> 30;
+    if ((ca == 2u && cb == 1u) || (ca == 1u && cb == 2u)) {
+        tie = max(tie, 4.0 * kHitSlack);
+    }
     return abs(ta - tb) <= tie ? ka < kb : ta < tb;
 }
 
@@ -185,7 +198,7 @@ void generateLines(uint id, float t, uint key)
     float ymax = uintBitsToFloat(heights.g);
     uint flags = texelFetch(uSegments, segmentTexel(id, 2), 0).g;
     int rowMax = ndcToRow(projectNdcY(hit, ymax));
-    if ((key >> 31) != 0u) { // front facing
+    if ((key >> 30) == 1u) { // front facing
         // The shop class comes from the baker's flag only (no height threshold here, thesis ch. 6).
         uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
         // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall

@@ -215,6 +215,29 @@ TEST_F(ColumnRendererTest, SharedPartyWallsLeaveNoCracks)
     }
 }
 
+TEST_F(ColumnRendererTest, RaysGrazingAConvexCornerSeeTheWallNotTheRoof)
+{
+    // Hard case 4. From (1, 1.7, 16) at 321x181, columns 103 and 217 pass within the hit slack of the
+    // corners (12, 12) and (12, 20) of two boxes: the ray meets one wall's end as a back face a hair
+    // before the other wall's end as a front face. Back faces first at ties (right for party walls)
+    // filled those columns with ceiling from the ground up; they must show ground, then wall.
+    std::vector<Box> boxes;
+    for (int c = 0; c < 6; ++c) {
+        for (int r = 0; r < 6; ++r) {
+            boxes.push_back({20.0f * float(c), 20.0f * float(r), 20.0f * float(c) + 12, 20.0f * float(r) + 12,
+                             4.0f + float((c * 7 + r * 3) % 10) * 4});
+        }
+    }
+    const BakedCity city = test::makeCity(test::boxWalls(boxes), 5.25f);
+    ColumnRenderer renderer(city);
+    const Frame frame = render(renderer, pose(1, 1.7, 16, 0), 321, 181);
+    expectOneFragmentPerPixel(frame, "corner");
+    for (int column = 0; column < 321; ++column) {
+        EXPECT_EQ(frame.color.rgb(column, 180), kGround) << "column " << column << ": the street at the bottom row";
+        EXPECT_NE(frame.color.rgb(column, 90), kCeiling) << "column " << column << ": no roof seen from below at eye height";
+    }
+}
+
 TEST_F(ColumnRendererTest, BackToBackPartyWallsShowTheLowerRoof)
 {
     // Hard case 5: two lots share a boundary at x = 14, each with its own wall there (back to back, ends

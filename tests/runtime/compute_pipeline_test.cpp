@@ -126,5 +126,28 @@ TEST(ComputePipelineTest, WedgesMatchTheGeometryShader)
     compare(blocks(), Projection::Exact, {pose(-6, 1.7, 13, 20, 45), pose(-30, 70, -30, 45, -59.9)}, 97, 131, "blocks, odd size");
 }
 
+TEST(ComputePipelineTest, TexturedViewCoversEveryPixel)
+{
+    OffscreenContext context;
+    const BakedCity city = blocks();
+    ColumnRendererOptions options;
+    options.pipeline = Pipeline::Compute;
+    ColumnRenderer cs(city, options);
+    for (const CameraPose& p : {pose(-6, 1.7, 13, 20, 0), pose(-30, 70, -30, 45, -40)}) {
+        RenderTarget target(160, 90);
+        target.bind();
+        cs.render(p, {160, 90}, Shading::Textured, false);
+        EXPECT_EQ(target.countFragments(), 160u * 90u);
+        const ImageRGBA8 image = target.readColor();
+        size_t black = 0;
+        for (int y = 0; y < 90; ++y) {
+            for (int x = 0; x < 160; ++x) {
+                black += image.rgb(x, y) == 0 ? 1 : 0;
+            }
+        }
+        EXPECT_EQ(black, 0u);
+    }
+}
+
 } // namespace
 } // namespace city
