@@ -511,6 +511,30 @@ TEST(ExtractMerge, SliverAbsorbed) {
     expectAccounted(r2);
 }
 
+TEST(ExtractMerge, TextureBoundaryIsAWallBoundary) {
+    // A shop storey (texture 0, 0..3 m) under a facade (texture 1, 3..8 m), triangulated, triangles not
+    // in pairs (so they go through grouping): two walls, as for the quads in StackedQuadsStaySeparate.
+    const dvec3 E(10, 8, 0), F(0, 8, 0);
+    SceneBuilder s;
+    s.face({A, B, C});
+    s.face({D, C, E});
+    s.face({A, C, D});
+    s.face({D, E, F});
+    for (uint32_t f : {0u, 2u}) s.scene.faces[f].texture = 0;
+    for (uint32_t f : {1u, 3u}) s.scene.faces[f].texture = 1;
+    const city::ExtractResult r = s.extract();
+    ASSERT_EQ(r.walls.size(), 2u);
+    EXPECT_EQ(r.walls[0].ymax, 3.0);
+    EXPECT_EQ(r.walls[0].sourceTexture, 0);
+    EXPECT_EQ(r.walls[1].ymin, 3.0);
+    EXPECT_EQ(r.walls[1].ymax, 8.0);
+    // Without textures it is one 8 m wall.
+    for (city::InputFace& f : s.scene.faces) f.texture = -1;
+    const city::ExtractResult one = s.extract();
+    ASSERT_EQ(one.walls.size(), 1u);
+    EXPECT_EQ(one.walls[0].ymax, 8.0);
+}
+
 TEST(ExtractMerge, DifferentBuildingsDoNotMerge) {
     SceneBuilder s;
     s.face({A, B, C}, 0);

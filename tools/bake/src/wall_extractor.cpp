@@ -254,6 +254,28 @@ struct EdgeEntry {
     uint32_t candidate;
 };
 
+// Stable LSD radix sort by key (16 bits a pass, only as many passes as the largest key needs): the edge
+// lists of triangulated cities hold millions of entries, and entries come in candidate order, which the
+// stable sort keeps within equal keys.
+void radixSortEdges(std::vector<EdgeEntry>& v) {
+    uint64_t maxKey = 0;
+    for (const EdgeEntry& e : v) maxKey = std::max(maxKey, e.key);
+    std::vector<EdgeEntry> tmp(v.size());
+    std::vector<size_t> count(size_t(1) << 16);
+    for (int shift = 0; shift < 64 && (maxKey >> shift) != 0; shift += 16) {
+        std::fill(count.begin(), count.end(), size_t(0));
+        for (const EdgeEntry& e : v) ++count[(e.key >> shift) & 0xFFFF];
+        size_t sum = 0;
+        for (size_t& c : count) {
+            const size_t n = c;
+            c = sum;
+            sum += n;
+        }
+        for (const EdgeEntry& e : v) tmp[count[(e.key >> shift) & 0xFFFF]++] = e;
+        v.swap(tmp);
+    }
+}
+
 struct PendingWall {
     Wall wall;
     uint32_t firstFace;
@@ -414,7 +436,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         case FaceClass::Sliver:
         case FaceClass::Candidate:
             if (cls == FaceClass::Candidate && g.vertex.size() == 3 && i + 1 < scene.faces.size() &&
-                scene.faces[i + 1].building == face.building &&
+                scene.faces[i + 1].building == face.building && scene.faces[i + 1].texture == face.texture &&
                 std::abs(g.normal.y) <= opt.verticalTolerance * glm::length(g.normal)) {
                 // Fast path: the next face completes a rectangle (the usual triangulated quad).
                 const InputFace& next = scene.faces[i + 1];
@@ -531,8 +553,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
                 edges.push_back({uint64_t(a) << 32 | b, c});
             }
         }
-        std::sort(edges.begin(), edges.end(),
-                  [](const EdgeEntry& x, const EdgeEntry& y) { return x.key != y.key ? x.key < y.key : x.candidate < y.candidate; });
+        radixSortEdges(edges); // by key, candidates in order within a key
         std::vector<uint32_t> adjStart(candidates.size() + 1, 0), adj;
         for (int pass = 0; pass < 2; ++pass) {
             std::vector<uint32_t> fill;
@@ -605,6 +626,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
                 continue;
             }
             const uint32_t building = scene.faces[sc.face].building;
+            const int32_t texture = scene.faces[sc.face].texture;
             members.assign(1, seed);
             queue.assign(1, seed);
             for (size_t q = 0; q < queue.size(); ++q) {
@@ -613,7 +635,8 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
                     const uint32_t nb = adj[a];
                     if (assigned[nb]) continue;
                     const Candidate& cd = candidates[nb];
-                    if (scene.faces[cd.face].building != building) continue;
+                    // One building, one material: a texture change (shop storey / facade) is a wall boundary.
+                    if (scene.faces[cd.face].building != building || scene.faces[cd.face].texture != texture) continue;
                     if (!cd.sliver) {
                         const glm::dvec2 nh(cd.normal.x, cd.normal.z);
                         const double l = glm::length(nh);

@@ -105,7 +105,8 @@ struct ExtractResult {
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& options = {});
 //
 // With wall covering (the defaults since issue 5), everything above holds except the rectangle test for
-// groups: faces that lean at most angleTolerance are grouped (edge-connected, same building, normals within
+// groups: faces that lean at most angleTolerance are grouped (edge-connected, same building and texture
+// (a shop storey stays apart from the facade above it), normals within
 // angleTolerance, all corners within planeTolerance / 2 of the group's running vertical plane), and each
 // group is covered by vertical rectangles (see tools/bake/src/wall_cover.h): a rectangle within the
 // tolerance gives one wall, a gable or a stepped outline several, none sticking out of the outline by more
