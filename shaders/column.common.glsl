@@ -13,3 +13,27 @@ ivec2 segmentTexel(uint id, int k)
 {
     return ivec2(CITY_SEGMENT_TEXELS * int(id % uint(uRowSegments)) + k, int(id / uint(uRowSegments)));
 }
+
+// The ground: the baked height field (format v2) with CITY_TERRAIN, else the plane y = uGroundHeight.
+#ifdef CITY_TERRAIN
+uniform int uTerrainJump; // the longest empty-space jump (cells) that still samples every terrain cell
+layout(binding = 8) uniform usampler2D uTerrain; // R32UI float bits (gpu_layout.h "terrain")
+uniform vec2 uTerrainOrigin;
+uniform float uTerrainCell;
+uniform ivec2 uTerrainSamples;
+
+float terrainSample(ivec2 ij) { return uintBitsToFloat(texelFetch(uTerrain, clamp(ij, ivec2(0), uTerrainSamples - 1), 0).r); }
+
+// Bilinear between samples, clamped outside (gpu_layout.h).
+float terrainAt(vec2 xz)
+{
+    vec2 g = clamp((xz - uTerrainOrigin) / uTerrainCell, vec2(0.0), vec2(uTerrainSamples - 1));
+    ivec2 i = ivec2(floor(g));
+    vec2 f = g - vec2(i);
+    float a = mix(terrainSample(i), terrainSample(i + ivec2(1, 0)), f.x);
+    float b = mix(terrainSample(i + ivec2(0, 1)), terrainSample(i + ivec2(1, 1)), f.x);
+    return mix(a, b, f.y);
+}
+#else
+float terrainAt(vec2 xz) { return uGroundHeight; }
+#endif

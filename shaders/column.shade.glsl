@@ -81,7 +81,15 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         float planeY = uGroundHeight;
 #ifdef CITY_TERRAIN
-        planeY = gHit.x; // the terrain height where the ground span ends
+        if (cls == uint(CITY_CLASS_GROUND)) {
+            // Start from the terrain height where the span ends and settle on the height field seen
+            // through this pixel (a few fixed-point steps: the terrain is smooth and coarse).
+            planeY = gHit.x;
+            vec3 r = viewRay(fragCoord);
+            for (int i = 0; i < 3; ++i) {
+                planeY = terrainAt(planePoint(planeY, r).xz);
+            }
+        }
 #endif
         if (cls == uint(CITY_CLASS_CEILING)) {
             planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);

@@ -120,6 +120,20 @@ TEST(TerrainTest, SlopingStreetShowsGroundUnderTheBuildings)
     }
 }
 
+TEST(TerrainTest, ComputePipelineDrawsTheSameTerrain)
+{
+    OffscreenContext context;
+    const BakedCity city = slopingStreet();
+    ColumnRendererOptions compute;
+    compute.pipeline = Pipeline::Compute;
+    ColumnRenderer gs(city), cs(city, compute);
+    for (const CameraPose& p : {pose(0, 1.7, 0, 21.8, 0), pose(90, slope(90) + 1.7, 0, 180, -15), pose(-10, 30, 0, 10, -40)}) {
+        const Frame a = render(gs, p, 160, 90), b = render(cs, p, 160, 90);
+        EXPECT_EQ(a.color.pixels, b.color.pixels);
+        EXPECT_EQ(b.fragments, 160u * 90u);
+    }
+}
+
 TEST(TerrainTest, FlatHeightFieldDrawsTheGroundPlane)
 {
     OffscreenContext context;
