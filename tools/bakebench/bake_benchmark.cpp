@@ -1,6 +1,7 @@
 #include "city/bake_benchmark.h"
 #include "city/bake.h"
 #include "city/baked_io.h"
+#include "city/batch_bake.h"
 #include "city/error.h"
 #include "city/input_readers.h"
 #include "city/scene_generator.h"
@@ -13,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -171,6 +174,80 @@ std::string report(const std::vector<Row>& rows, std::string& csv) {
     return md.str();
 }
 
+// The whole-city stand-in (issue 5): citygen city --blocks N --gables 0.7 --kinks 0.7 --floors
+// --terrain-slope 0.02 --triangulate --no-uv at UTM-like coordinates, baked end to end as citybake does it
+// (OBJ pre-pass, OpenMesh's cross-check beside the bake, both file formats, every core).
+std::string scaleCity(const BakeBenchmarkOptions& options, unsigned repeats, std::ostream& log) {
+    SceneSpec spec;
+    spec.kind = SceneKind::City;
+    spec.blocks = options.scaleBlocks;
+    spec.gableShare = 0.7;
+    spec.kinkShare = 0.7;
+    spec.floors = true;
+    spec.terrainSlope = 0.02;
+    spec.offsetX = 447000;
+    spec.offsetZ = 5350000;
+    const fs::path obj = options.work / "scale_city.obj";
+    SceneWriteOptions write;
+    write.obj = obj;
+    write.triangulate = true;
+    write.uvs = false;
+    log << "citybake-bench: generating the whole-city stand-in (" << spec.blocks << " blocks) as " << obj << std::endl;
+    generateAndWrite(spec, write);
+    const uint32_t buildings = countBuildings(spec);
+    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<double> totals, peaks;
+    std::vector<nlohmann::json> reports;
+    for (unsigned k = 0; k < repeats; ++k) {
+        log << "citybake-bench: whole-city stand-in, run " << k + 1 << " of " << repeats << std::endl;
+        double peak = 0, total = 0;
+        const fs::path reportFile = options.work / "scale_report.json";
+        const std::vector<Run> child = isolated(
+            [&] {
+                BatchOptions batch;
+                batch.inputs = {obj};
+                batch.output = options.work / "scale_baked";
+                batch.reportFile = reportFile;
+                batch.jobs = threads;
+                batch.quiet = true;
+                std::ostringstream out, err;
+                const auto t = std::chrono::steady_clock::now();
+                if (runBatch(batch, out, err) != 0)
+                    throw Error(ExitCode::Runtime, "citybake failed: " + err.str());
+                Run r;
+                r.read = since(t); // the end-to-end time travels in this field
+                return std::vector<Run>{r};
+            },
+            peak);
+        std::ifstream in(reportFile);
+        nlohmann::json all = nlohmann::json::parse(in);
+        reports.push_back(all.at(0));
+        peaks.push_back(peak);
+        total = child.at(0).read; // the child's end-to-end time came back in its only Run's read field
+        totals.push_back(total);
+    }
+    std::ostringstream md;
+    md << std::fixed << std::setprecision(2);
+    const nlohmann::json& r = reports.front();
+    const nlohmann::json& sec = r["seconds"];
+    md << "\n## Whole-city stand-in, OBJ to baked folder (both formats, " << threads << " threads)\n\n"
+       << "`citygen city --blocks " << spec.blocks
+       << " --gables 0.7 --kinks 0.7 --floors --terrain-slope 0.02 --triangulate --no-uv --offset 447000,5350000`: "
+       << buildings << " buildings, " << r["input_faces"].get<uint64_t>() << " triangles, "
+       << fs::file_size(obj) / 1000000 << " MB of OBJ. Stage seconds of the first run; total and peak memory: "
+       << "median (fastest) of " << repeats << ".\n\n"
+       << "| segments | grid | read | extract | rasterize | terrain | pack | write | OpenMesh wait | total s | peak MiB |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|\n"
+       << "| " << r["walls_kept"].get<uint64_t>() << " | " << r["grid"]["cells_x"].get<uint64_t>() << "x"
+       << r["grid"]["cells_z"].get<uint64_t>() << " | " << sec["read"].get<double>() << " | " << sec["extract"].get<double>()
+       << " | " << sec["rasterize"].get<double>() << " | " << sec.value("terrain", 0.0) << " | " << sec["pack"].get<double>()
+       << " | " << sec["write"].get<double>() << " | "
+       << (r.contains("openmesh_check") ? r["openmesh_check"]["seconds_waited"].get<double>() : 0.0) << " | "
+       << median(totals) << " (" << *std::min_element(totals.begin(), totals.end()) << ") | " << std::setprecision(0)
+       << median(peaks) << " (" << *std::min_element(peaks.begin(), peaks.end()) << ") |\n";
+    return md.str();
+}
+
 } // namespace
 
 std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& log) {
@@ -227,7 +304,9 @@ std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& 
     rows.push_back(row);
 
     std::string csv;
-    const std::string md = report(rows, csv);
+    std::string md = report(rows, csv);
+    if (options.scaleBlocks > 0)
+        md += scaleCity(options, repeats, log);
     if (!options.out.empty()) {
         fs::create_directories(options.out);
         std::ofstream(options.out / "report.md") << md;

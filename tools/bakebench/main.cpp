@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     cli.add_options()
         ("linz", "the Linz tile OBJ (skipped when missing)", cxxopts::value<std::string>()->default_value(o.linz.string()))
         ("segments", "wall segments in the generated city (at least)", cxxopts::value<uint64_t>()->default_value("1000000"))
+        ("scale-blocks", "blocks of the whole-city stand-in (2300: ~85,000 buildings, 2.5M triangles; 0 skips it)", cxxopts::value<uint32_t>()->default_value("2300"))
         ("repeats", "runs per scene; the report gives the fastest and the median", cxxopts::value<unsigned>()->default_value("3"))
         ("work", "scratch folder for baked output", cxxopts::value<std::string>()->default_value(o.work.string()))
         ("out", "write report.md and bake.csv into this folder", cxxopts::value<std::string>())
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
         o.linz = args["linz"].as<std::string>();
         o.segments = args["segments"].as<uint64_t>();
         o.repeats = args["repeats"].as<unsigned>();
+        o.scaleBlocks = args["scale-blocks"].as<uint32_t>();
         o.work = args["work"].as<std::string>();
         if (args.count("out"))
             o.out = args["out"].as<std::string>();

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <thread>
 
 namespace city {
 
@@ -232,9 +234,36 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     std::copy(hi, hi + 3, m.sceneMax);
     m.tallestWall = hi[1];
     m.inputName = scene.sourceName;
-    city.grid = packGrid(lists, grid, segments);
-    city.lists = packLists(lists);
-    city.segments = packSegments(segments);
+    {
+        // The three textures are independent: pack them side by side (the largest, the grid, here).
+        const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+        std::exception_ptr failure;
+        std::thread other;
+        if (threads >= 2)
+            other = std::thread([&] {
+                try {
+                    city.segments = packSegments(segments);
+                    city.lists = packLists(lists);
+                } catch (...) {
+                    failure = std::current_exception();
+                }
+            });
+        try {
+            city.grid = packGrid(lists, grid, segments);
+        } catch (...) {
+            if (other.joinable())
+                other.join();
+            throw;
+        }
+        if (other.joinable())
+            other.join();
+        else {
+            city.segments = packSegments(segments);
+            city.lists = packLists(lists);
+        }
+        if (failure)
+            std::rethrow_exception(failure);
+    }
 
     uint64_t nonEmpty = 0;
     for (size_t c = 0; c + 1 < lists.first.size(); ++c) {

@@ -140,7 +140,7 @@ std::vector<double> fitLevel(const NodeGrid& g, const std::vector<TerrainSample>
     maxError = std::numeric_limits<double>::infinity();
     std::vector<double> best = v;
     double previous = maxError;
-    for (int pass = 0; pass < 16; ++pass) {
+    for (int pass = 0; pass < 10; ++pass) {
         double worst = 0;
         for (size_t s = 0; s < samples.size(); ++s) {
             values[s] = samples[s].y - interpolate(g, v, samples[s].x, samples[s].z);
@@ -190,6 +190,16 @@ std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::ve
         for (uint32_t k = 0; k < face.cornerCount; ++k)
             base[slot(face.building)] = std::min(base[slot(face.building)], scene.corner(face, k).y);
     }
+    // A flat scene (every base within the tolerance of the lowest): one sample says it all.
+    double lowest = std::numeric_limits<double>::infinity(), highest = -lowest;
+    for (double b : base)
+        if (std::isfinite(b)) {
+            lowest = std::min(lowest, b);
+            highest = std::max(highest, b);
+        }
+    if (!(highest - lowest > options.tolerance))
+        return std::isfinite(lowest) ? std::vector<TerrainSample>{{0, 0, lowest - origin[1], lowest - origin[1]}}
+                                     : std::vector<TerrainSample>{};
     std::vector<TerrainSample> samples;
     // Only walls standing on their building's base say where the building meets the ground; walls higher
     // up (upper storeys, the rectangles covering a gable) would only repeat the same base elsewhere.
@@ -222,12 +232,27 @@ static std::vector<TerrainSample> mergePerBucket(const std::vector<TerrainSample
     if (columns * rows >= 4294967296.0)
         bucket *= std::sqrt(columns * rows / 4294967296.0) * 1.01;
     const uint64_t width = uint64_t(std::ceil(double(grid.cellsX) * grid.cellSize / bucket) + 1);
+    const uint64_t height = uint64_t(std::ceil(double(grid.cellsZ) * grid.cellSize / bucket) + 1);
     for (size_t s = 0; s < samples.size(); ++s) {
         const double i = std::clamp(std::floor((samples[s].x - grid.originX) / bucket), 0.0, double(width - 1));
-        const double j = std::max(std::floor((samples[s].z - grid.originZ) / bucket), 0.0);
-        keys[s] = (uint64_t(j) * width + uint64_t(i)) << 32 | uint64_t(s);
+        const double j = std::clamp(std::floor((samples[s].z - grid.originZ) / bucket), 0.0, double(height - 1));
+        keys[s] = std::min<uint64_t>(uint64_t(j) * width + uint64_t(i), 0xFFFFFFFFu) << 32 | uint64_t(s);
     }
-    std::sort(keys.begin(), keys.end());
+    // Stable LSD radix sort on the bucket (the high 32 bits) in two 16-bit passes: the sample indices, in
+    // order to begin with, stay in order within a bucket, as std::sort of the whole keys would leave them.
+    {
+        std::vector<uint64_t> scratch(keys.size());
+        for (int shift : {32, 48}) {
+            std::vector<size_t> start(65537, 0);
+            for (uint64_t k : keys)
+                ++start[((k >> shift) & 0xFFFF) + 1];
+            for (size_t d = 1; d < start.size(); ++d)
+                start[d] += start[d - 1];
+            for (uint64_t k : keys)
+                scratch[start[(k >> shift) & 0xFFFF]++] = k;
+            keys.swap(scratch);
+        }
+    }
     std::vector<TerrainSample> out;
     constexpr double kStacked = 0.25; // metres between a wall top and a base standing on it
     std::vector<const TerrainSample*> cell;

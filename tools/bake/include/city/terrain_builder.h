@@ -32,7 +32,7 @@ struct TerrainSample {
 // One sample per endpoint of a kept wall standing on its building's base (within 0.25 m) and per corner of
 // a ground-facing face; each carries its building's base height: the lowest wall bottom or ground-facing
 // corner of that building (stacked walls, building parts standing on roofs and upper storeys therefore
-// never lift the ground). A file without `o`/`g`
+// never lift the ground). A flat scene (all bases within the tolerance) gives one sample at the lowest base. A file without `o`/`g`
 // groups is one building and gets a flat ground at its lowest base.
 std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::vector<Wall>& walls,
                                           const std::array<double, 3>& origin, const TerrainOptions& options);

@@ -11,6 +11,7 @@ namespace city {
 struct BakeBenchmarkOptions {
     std::filesystem::path linz = "../shared/data/linz/linz_a_00_10.obj";
     uint64_t segments = 1000000;
+    uint32_t scaleBlocks = 2300; // the whole-city stand-in (>= 60,000 buildings, ~2.5M triangles); 0 skips it
     unsigned repeats = 3;
     std::filesystem::path work = "/tmp/citybake-bench";
     std::filesystem::path out; // empty: report on stdout only
