@@ -511,6 +511,26 @@ TEST(ExtractMerge, SliverAbsorbed) {
     expectAccounted(r2);
 }
 
+TEST(ExtractMerge, TJunctionAndOverlapStillOneRectangle) {
+    // A C D whole, and A B C both whole and split at M, the midpoint of A-C, into A B M and M B C: the
+    // split halves meet the first triangle only at a T-junction along A-C (A-M and M-C are not A-C), and
+    // overlap the whole A B C, which shares A-C, A-B and B-C with them. The face is the union of all: the
+    // 10 x 3 rectangle, one wall (an outline made of edges used once would be wrong here).
+    const dvec3 M(5, 1.5, 0);
+    SceneBuilder s;
+    s.face({A, C, D});
+    s.face({A, B, M});
+    s.face({M, B, C});
+    s.face({A, B, C}); // overlaps both halves; shares A-C with the first and A-B, B-C with the others
+    const city::ExtractResult r = s.extract();
+    ASSERT_EQ(r.walls.size(), 1u);
+    expectSegment(r.walls[0], {0, 0}, {10, 0});
+    EXPECT_EQ(r.walls[0].ymin, 0.0);
+    EXPECT_EQ(r.walls[0].ymax, 3.0);
+    EXPECT_EQ(r.walls[0].sourceFaceCount, 4u);
+    expectAccounted(r);
+}
+
 TEST(ExtractMerge, TextureBoundaryIsAWallBoundary) {
     // A shop storey (texture 0, 0..3 m) under a facade (texture 1, 3..8 m), triangulated, triangles not
     // in pairs (so they go through grouping): two walls, as for the quads in StackedQuadsStaySeparate.
@@ -628,6 +648,53 @@ TEST(ExtractDuplicate, DoubledTrianglePairsAndQuadVersusPair) {
     EXPECT_EQ(r.walls[0].sourceFaceCount, 2u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 5u);
     expectAccounted(r);
+}
+
+// ---- random faces: no hang, finite walls, accounting, the outside bound -----------------------------
+
+TEST(ExtractCover, RandomVerticalPolygonsStayWithinBounds) {
+    // Fans of random vertical polygons (random outline heights over random footprint points on one plane,
+    // some with steps, spikes, near-vertical edges and repeated points), each its own building, at
+    // several tolerances. Deterministic (fixed LCG).
+    uint64_t state = 12345;
+    auto rnd = [&]() {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return double(state >> 11) / double(1ull << 53);
+    };
+    SceneBuilder s;
+    for (uint32_t b = 0; b < 300; ++b) {
+        const double angle = rnd() * 6.283, ox = rnd() * 1000, oz = rnd() * 1000;
+        const dvec2 d(std::cos(angle), std::sin(angle));
+        const int n = 2 + int(rnd() * 8);
+        std::vector<double> us(size_t(n) + 1), tops(size_t(n) + 1);
+        double u = 0;
+        for (int k = 0; k <= n; ++k) {
+            us[size_t(k)] = u;
+            tops[size_t(k)] = 1 + rnd() * 10;
+            u += rnd() < 0.1 ? 1e-4 : rnd() * 5; // sometimes a near-vertical step
+        }
+        const double base = rnd() < 0.3 ? rnd() : 0.0; // a sloped bottom sometimes
+        auto at = [&](double uu, double y) { return dvec3(ox + d.x * uu, y, oz + d.y * uu); };
+        const uint32_t b0 = s.vertex(at(0, 0)), b1 = s.vertex(at(us.back(), base));
+        std::vector<uint32_t> top;
+        for (int k = 0; k <= n; ++k) top.push_back(s.vertex(at(us[size_t(k)], tops[size_t(k)] + base * us[size_t(k)] / us.back())));
+        // Triangulate as a fan from the bottom corners (a valid triangulation of this y-monotone polygon).
+        s.face({b0, b1, top.back()}, b);
+        for (int k = n; k > 0; --k) s.face({b0, top[size_t(k)], top[size_t(k - 1)]}, b);
+    }
+    for (double tol : {0.05, 0.25, 1.0}) {
+        city::ExtractOptions o;
+        o.wallTolerance = tol;
+        const city::ExtractResult r = s.extract(o);
+        expectAccounted(r);
+        EXPECT_LE(r.coverage.maxOutside, tol + 1e-9) << tol;
+        EXPECT_LE(r.coverage.coveredArea, r.coverage.inputWallArea * (1 + 1e-9)) << tol;
+        EXPECT_GT(r.coverage.share(), 0.5) << tol;
+        for (const city::Wall& w : r.walls) {
+            EXPECT_TRUE(std::isfinite(w.p0.x) && std::isfinite(w.p1.y) && std::isfinite(w.ymin) && std::isfinite(w.ymax));
+            EXPECT_GT(w.ymax, w.ymin);
+        }
+    }
 }
 
 // ---- inside-out buildings, slivers, duplicates in both windings ------------------------------------
