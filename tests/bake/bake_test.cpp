@@ -384,6 +384,41 @@ TEST(BatchBake, LinzTileBakesAndRebakesByteIdentically) {
     EXPECT_GE(compared, 5u); // manifest and at least the four textures
 }
 
+// One input on two threads: OpenMesh's cross-check reads the file beside the bake; one thread: in line.
+// Same files either way, and the cross-check's findings reach the summary and the report.
+TEST(BatchBake, OpenMeshCheckBesideTheBakeGivesTheSameFolderAndReportsIt) {
+    const fs::path linz = fs::path(CITY_SHARED_DIR) / "data/linz/linz_a_00_10.obj";
+    const fs::path dir = freshDir("openmesh");
+    std::string summaries[2];
+    for (unsigned jobs : {1u, 2u}) {
+        BatchOptions o;
+        o.inputs = {linz};
+        o.output = dir / ("jobs" + std::to_string(jobs));
+        o.reportFile = dir / ("report" + std::to_string(jobs) + ".json");
+        o.jobs = jobs;
+        o.quiet = true;
+        std::ostringstream out, err;
+        ASSERT_EQ(runBatch(o, out, err), 0) << err.str();
+        summaries[jobs - 1] = out.str();
+        EXPECT_NE(out.str().find("OpenMesh cross-check: "), std::string::npos) << out.str();
+        EXPECT_EQ(out.str().find("beside the bake") != std::string::npos, jobs == 2) << out.str();
+        const std::string report = slurp(*o.reportFile);
+        EXPECT_NE(report.find("\"openmesh_check\""), std::string::npos) << report;
+        EXPECT_NE(report.find("\"faces\": 1179"), std::string::npos) << report; // OpenMesh read every triangle
+    }
+    for (const auto& entry : fs::directory_iterator(dir / "jobs1"))
+        EXPECT_EQ(slurp(entry.path()), slurp(dir / "jobs2" / entry.path().filename())) << entry.path();
+    BatchOptions off;
+    off.inputs = {linz};
+    off.output = dir / "off";
+    off.jobs = 2;
+    off.quiet = true;
+    off.openMeshCheck = false;
+    std::ostringstream out, err;
+    ASSERT_EQ(runBatch(off, out, err), 0) << err.str();
+    EXPECT_EQ(out.str().find("OpenMesh cross-check"), std::string::npos);
+}
+
 TEST(BatchBake, MalformedInputExitsNonZeroAndLeavesNothingBehind) {
     const fs::path dir = freshDir("malformed");
     {

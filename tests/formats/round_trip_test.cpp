@@ -105,8 +105,8 @@ TEST(FormatsDeterminism, SameCitySameBytes) {
     const fs::path b = freshFolder("-b") / "b";
     const fs::path c = freshFolder("-c") / "c";
     writeBakedCity(city, a, TextureFileFormat::Both);
-    writeBakedCity(city, b, TextureFileFormat::Both);
-    writeBakedCity(readBakedCity(a), c, TextureFileFormat::Both); // rewrite what was read
+    writeBakedCity(city, b, TextureFileFormat::Both, 1);         // one thread
+    writeBakedCity(readBakedCity(a), c, TextureFileFormat::Both, 8); // rewrite what was read, on 8 threads
     size_t files = 0;
     for (const auto& entry : fs::directory_iterator(a)) {
         const std::string name = entry.path().filename().string();

@@ -466,6 +466,37 @@ TEST(ObjOpenMesh, ComplexEdgesAndRepeatedCornersAreKeptAndReported) {
     EXPECT_FALSE(report.openMeshLog.empty());
 }
 
+// ObjOpenMeshCheck (OpenMesh on its own thread, compared afterwards) reports exactly what readObj's in-line
+// check does: on complex edges and repeated corners, on per-corner UVs, and on the Linz tile.
+TEST(ObjOpenMesh, CheckOnItsOwnThreadReportsTheSame) {
+    TempDir dir;
+    const fs::path complex = dir.write("complex.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\n"
+                                                      "f 1 2 3 4\nf 1 2 3 4\nf 2 1 5 6\nf 1 2 2 3\n");
+    const fs::path uvs = dir.write("uvs.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\n");
+    for (const fs::path& file : {complex, uvs, kLinz}) {
+        ObjReadReport inLine, beside;
+        const InputScene a = readObj(file, inLine);
+        ObjOpenMeshCheck check(file); // starts reading now
+        ObjReadOptions noCheck;
+        noCheck.openMeshCheck = false;
+        const InputScene b = readObj(file, beside, noCheck);
+        EXPECT_FALSE(beside.openMeshChecked);
+        check.finish(b, beside);
+        EXPECT_TRUE(beside.openMeshChecked) << file;
+        EXPECT_EQ(beside.openMeshVertices, inLine.openMeshVertices) << file;
+        EXPECT_EQ(beside.openMeshFaces, inLine.openMeshFaces) << file;
+        EXPECT_EQ(beside.openMeshDroppedFaces, inLine.openMeshDroppedFaces) << file;
+        EXPECT_EQ(beside.openMeshAlteredFaces, inLine.openMeshAlteredFaces) << file;
+        EXPECT_EQ(beside.openMeshNonManifoldFaces, inLine.openMeshNonManifoldFaces) << file;
+        EXPECT_EQ(beside.openMeshDuplicatedVertices, inLine.openMeshDuplicatedVertices) << file;
+        EXPECT_EQ(beside.openMeshLog, inLine.openMeshLog) << file;
+        EXPECT_EQ(a.faces.size(), b.faces.size());
+    }
+    ObjReadReport report;
+    { ObjOpenMeshCheck abandoned(complex); } // destroyed unfinished: waits for its thread, no leak or crash
+    EXPECT_FALSE(report.openMeshChecked);
+}
+
 TEST(ObjOpenMesh, GroupsMaterialsAndUVs) {
     TempDir dir;
     const fs::path p = dir.write("groups.obj",
