@@ -152,6 +152,18 @@ TEST_F(ExactPitchTest, OneFragmentPerPixelAtAnyPitch)
     }
 }
 
+TEST_F(ExactPitchTest, OneFragmentPerPixelAt1280x720)
+{
+    // The benchmark's size: about 1500-3000 wedges, fixed rows down to 16 near +-60 degrees.
+    const std::vector<Box> boxes = blocks();
+    const BakedCity city = test::makeCity(test::boxWalls(boxes), 2.0f);
+    ColumnRenderer exact(city);
+    for (double pitch : {-45.0, 20.0, 60.0}) {
+        const Frame frame = render(exact, pose(-8, pitch < 0 ? 50.0 : 1.7, 13, 30, pitch), {1280, 720});
+        expectExactlyOneFragmentPerPixel(frame, "1280x720, pitch " + std::to_string(pitch));
+    }
+}
+
 TEST_F(ExactPitchTest, MatchesTheReferenceWhereTheThesisProjectionDrifts)
 {
     const std::vector<Box> boxes = blocks();
