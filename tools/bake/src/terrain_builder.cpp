@@ -177,8 +177,18 @@ std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::ve
         const InputFace& face = scene.faces[f];
         if (face.cornerCount < 3)
             continue;
-        glm::dvec3 normal(0.0); // Newell's method, relative to the first corner (UTM-sized coordinates)
+        // Newell's method, relative to the first corner (UTM-sized coordinates); its y first, since only
+        // faces facing down (walls and roofs are most of a city) need the rest.
         const glm::dvec3 p0 = scene.corner(face, 0);
+        double ny = 0;
+        for (uint32_t k = 0; k < face.cornerCount; ++k) {
+            const glm::dvec3& a = scene.corner(face, k);
+            const glm::dvec3& b = scene.corner(face, (k + 1) % face.cornerCount);
+            ny += (a.z - b.z) * ((a.x - p0.x) + (b.x - p0.x));
+        }
+        if (!(ny < 0))
+            continue;
+        glm::dvec3 normal(0.0);
         for (uint32_t k = 0; k < face.cornerCount; ++k) {
             const glm::dvec3 a = scene.corner(face, k) - p0, b = scene.corner(face, (k + 1) % face.cornerCount) - p0;
             normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
