@@ -383,6 +383,21 @@ TEST(ExtractCover, GableWithinToleranceBothWays) {
     EXPECT_LE(r4.coverage.maxOutside, 0.05 + 1e-12);
 }
 
+TEST(ExtractCover, AbsurdlyTallFaceIsBounded) {
+    // A triangle 10 m wide rising to 900 km (a fuzzed file): at 0.25 m it would need 720,000 strips.
+    SceneBuilder s;
+    s.face({A, B, dvec3(10, 900000, 0)});
+    const auto t0 = std::chrono::steady_clock::now();
+    const city::ExtractResult r = s.extract();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LE(r.walls.size(), 257u);
+    EXPECT_GE(r.walls.size(), 200u);
+    EXPECT_EQ(r.coverage.coarsenedFaces, 1u);
+    EXPECT_LE(r.coverage.maxOutside, 0.25 + 1e-9); // never further outside
+    EXPECT_LT(seconds, 0.5);
+    expectAccounted(r);
+}
+
 TEST(ExtractCover, KinkedFootprintPolygon) {
     // One wall polygon over a footprint bending 5 cm at x = 20 (as in real exports).
     const dvec3 b0(0, 0, 0), b1(10, 0, 0), b2(20, 0, 0.05), b3(30, 0, 0);
@@ -584,10 +599,15 @@ TEST(ExtractMerge, KinkedWallWithinGroupTolerance) {
     const city::ExtractResult strict = s.extract(o);
     // The first triangle's corners span 1 cm across its vertical plane: more than the 1 mm slab. The second
     // (A, C', D) is exactly vertical; alone, its bottom edge rises 0.3 m per metre, so strips holding
-    // 1 mm + 4 mm of it are 1/60 m wide: 600 walls (give or take rounding at the end).
+    // 1 mm + 4 mm of it would be 1/60 m wide: 600 walls (give or take rounding at the end), more than the
+    // 256 a face may have: its band widens to 3 m / 256, giving 256 walls (255 and rounding).
     EXPECT_EQ(count(strict, DiscardReason::NonPlanar), 1u);
-    EXPECT_NEAR(double(strict.walls.size()), 600.0, 1.0);
+    EXPECT_NEAR(double(strict.walls.size()), 256.0, 1.0);
+    EXPECT_EQ(strict.coverage.coarsenedFaces, 1u);
+    EXPECT_LE(strict.coverage.maxOutside, 0.001 + 1e-12);
     expectAccounted(strict);
+    o.maxCoverRectangles = 0; // no limit
+    EXPECT_NEAR(double(s.extract(o).walls.size()), 600.0, 1.0);
 }
 
 // ---- duplicates ---------------------------------------------------------------------------------

@@ -218,6 +218,9 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
       << 100.0 * c.share() << "%); " << c.coverRectangles << " rectangles cover " << c.coveredFaces
       << " non-rectangular faces, outside the true outline at most " << c.maxOutside << " m (" << c.outsideArea
       << " m2)";
+    if (c.coarsenedFaces)
+        t << "; " << c.coarsenedFaces << " faces too tall for " << ExtractOptions{}.maxCoverRectangles
+          << " rectangles covered coarser";
     if (r.flippedBuildings)
         t << "; " << r.flippedBuildings << " inside-out buildings flipped";
     const HiddenWallStats& h = r.hidden;
@@ -287,7 +290,8 @@ std::string reportJson(const BakeReport& r) {
                               {"outside_area", c.outsideArea},
                               {"max_outside", c.maxOutside},
                               {"covered_faces", c.coveredFaces},
-                              {"cover_rectangles", c.coverRectangles}};
+                              {"cover_rectangles", c.coverRectangles},
+                              {"coarsened_faces", c.coarsenedFaces}};
     };
     j["walls"] = coverageJson(r.coverage);
     j["flipped_buildings"] = r.flippedBuildings;

@@ -80,8 +80,8 @@ double distanceToChord(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
 
 } // namespace
 
-void coverFace(std::vector<CoverEdge>& edges, double tol, double under, double minWidth, double minHeight, bool fromHighU,
-               CoverScratch& sc, std::vector<CoverStrip>& out) {
+bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double minWidth, double minHeight, bool fromHighU,
+               size_t maxStrips, CoverScratch& sc, std::vector<CoverStrip>& out) {
     // Normalise: u0 < u1; drop vertical edges (they bound no slab). Mirror u for fromHighU.
     size_t kept = 0;
     for (CoverEdge e : edges) {
@@ -91,7 +91,7 @@ void coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
         edges[kept++] = e;
     }
     edges.resize(kept);
-    if (edges.empty()) return;
+    if (edges.empty()) return false;
     const EdgeEval ev{edges};
 
     // Slabs between consecutive distinct corner u values.
@@ -147,9 +147,23 @@ void coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
     }
 
     const size_t firstOut = out.size();
-    const double span = tol + under, thin = 0.02 * tol;
     const double inf = std::numeric_limits<double>::infinity();
     const size_t ns = sc.slabs.size();
+    // The outline's total rise and fall (top and bottom, steps included) bounds the strips the height band
+    // needs: about variation / span. A face too tall for maxStrips at this band (a fuzzed 900 km wall) gets a
+    // wider band, leaving more of it uncovered; rectangles still reach at most `tol` outside.
+    double variation = 0;
+    for (size_t k = 0; k < ns; ++k) {
+        const CoverScratch::Slab& sl = sc.slabs[k];
+        if (sl.bot < 0) continue;
+        variation += std::abs(ev.y(sl.top, sl.b) - ev.y(sl.top, sl.a)) + std::abs(ev.y(sl.bot, sl.b) - ev.y(sl.bot, sl.a));
+        if (k + 1 < ns && sc.slabs[k + 1].bot >= 0) {
+            const CoverScratch::Slab& nx = sc.slabs[k + 1];
+            variation += std::abs(ev.y(nx.top, nx.a) - ev.y(sl.top, sl.b)) + std::abs(ev.y(nx.bot, nx.a) - ev.y(sl.bot, sl.b));
+        }
+    }
+    const bool coarsened = maxStrips > 0 && variation / (tol + under) > double(maxStrips);
+    const double span = coarsened ? variation / double(maxStrips) : tol + under, thin = 0.02 * tol;
     size_t i = 0;
     double s = ns ? sc.slabs[0].a : 0;
     bool havePrev = false; // the previous strip ended at s: its end point is this one's start
@@ -292,6 +306,7 @@ void coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
         }
         std::reverse(out.begin() + std::ptrdiff_t(firstOut), out.end());
     }
+    return coarsened;
 }
 
 } // namespace city::detail

@@ -57,7 +57,10 @@ struct CoverScratch {
 // narrower than minWidth or lower than minHeight are dropped. With `fromHighU` the strips are laid out
 // starting at the high-u end (so that the two faces of a back-to-back wall, whose u axes run opposite
 // ways, get the same strips). Strips are appended to `out` in increasing u. `edges` is modified.
-void coverFace(std::vector<CoverEdge>& edges, double tolerance, double under, double minWidth, double minHeight, bool fromHighU,
-               CoverScratch& scratch, std::vector<CoverStrip>& out);
+// maxStrips (0: no limit) bounds the strips the height band needs (the outline's total rise and fall over
+// the band): a taller face gets a wider band (more uncovered, never more outside); returns true then.
+// Steps and footprint bends may still add a strip each (bounded by the face's corners).
+bool coverFace(std::vector<CoverEdge>& edges, double tolerance, double under, double minWidth, double minHeight, bool fromHighU,
+               size_t maxStrips, CoverScratch& scratch, std::vector<CoverStrip>& out);
 
 } // namespace city::detail

@@ -681,8 +681,10 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
             // Lay strips out from the same world end for both faces of a back-to-back wall.
             const bool fromHighU = std::abs(d.x) >= std::abs(d.y) ? d.x < 0 : d.y < 0;
             strips.clear();
-            detail::coverFace(coverEdges, opt.wallTolerance, opt.uncoveredTolerance >= 0 ? opt.uncoveredTolerance : 4.0 * opt.wallTolerance,
-                              1e-6, opt.minCoverHeight, fromHighU, scratch, strips);
+            if (detail::coverFace(coverEdges, opt.wallTolerance,
+                                  opt.uncoveredTolerance >= 0 ? opt.uncoveredTolerance : 4.0 * opt.wallTolerance, 1e-6,
+                                  opt.minCoverHeight, fromHighU, opt.maxCoverRectangles, scratch, strips))
+                ++cov.coarsenedFaces;
             if (strips.empty()) {
                 for (uint32_t m : members) discard(candidates[m].sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
                 continue;

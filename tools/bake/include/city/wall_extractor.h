@@ -34,6 +34,8 @@ struct ExtractOptions {
                                     // bottom); negative = 4 * wallTolerance. Larger: fewer rectangles, less
                                     // area; = wallTolerance: the outline is matched within it both ways
     double minCoverHeight = 1e-3;  // metres: cover rectangles lower than this are dropped
+    uint32_t maxCoverRectangles = 256; // per face, for the height band (0: no limit): a taller face (900 km in
+                                       // a fuzzed file) is covered more coarsely, never further outside
     bool fixInsideOut = true;      // flip every face of a closed building whose signed volume is negative
     double closedTolerance = 0.05; // closed: |sum of face vector areas| <= this * total area, and it faces up,
                                    // down and sideways (a lone wall or a tube has no volume to judge by)
@@ -68,6 +70,7 @@ struct WallCoverage {
     double maxOutside = 0;       // metres: the farthest any rectangle reaches outside its face's outline
     uint64_t coveredFaces = 0;   // non-rectangular wall faces (groups) covered by rectangles
     uint64_t coverRectangles = 0; // walls made for those faces
+    uint64_t coarsenedFaces = 0;  // faces too tall for maxCoverRectangles at the tolerances, covered coarser
     double share() const { return inputWallArea > 0 ? coveredArea / inputWallArea : 0.0; }
 };
 
