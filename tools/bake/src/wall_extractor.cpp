@@ -565,8 +565,11 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
             for (size_t i = 0; i < edges.size();) {
                 size_t j = i + 1;
                 while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+                // An edge shared by many faces (junk, or a fuzzed file) links them in a chain, not all pairs:
+                // the adjacency stays linear in the input.
+                const bool chain = j - i > 8;
                 for (size_t x = i; x < j; ++x)
-                    for (size_t y = x + 1; y < j; ++y) {
+                    for (size_t y = x + 1; y < (chain ? std::min(j, x + 2) : j); ++y) {
                         const uint32_t a = edges[x].candidate, b = edges[y].candidate;
                         if (a == b) continue;
                         if (pass == 0) {
