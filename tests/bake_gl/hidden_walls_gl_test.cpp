@@ -1,11 +1,16 @@
 // Hidden-wall removal leaves the image unchanged: the same scene baked with and without removal, rendered
-// by the column renderer in the class view from street level and from above, pixel by pixel.
+// by the column renderer in the class view from street level and from above, pixel by pixel. The only
+// pixels allowed to change are ones where the image without the hidden walls agrees with the depth-buffered
+// reference rendering of the true scene (the column renderer's corner rule can show a one-pixel sliver of
+// a party wall's end where it meets the facade; removing the wall removes the artefact, never adds one).
 #include "city/bake.h"
 #include "city/column_renderer.h"
 #include "city/gl_context.h"
+#include "city/reference_renderer.h"
 #include "city/render_target.h"
 
 #include <gtest/gtest.h>
+#include <glm/geometric.hpp>
 
 #include <string>
 #include <vector>
@@ -79,6 +84,39 @@ class HiddenWallsGl : public ::testing::Test {
 protected:
     OffscreenContext context;
 
+    // The reference: every wall of the full bake, and the boxes' roofs from the input's up-facing faces.
+    ImageRGBA8 reference(const BakedCity& city, const InputScene& scene, const CameraPose& pose, int width, int height) {
+        ReferenceScene ref = referenceSceneFromBaked(city);
+        for (const InputFace& f : scene.faces) {
+            std::vector<glm::vec3> poly;
+            for (uint32_t k = 0; k < f.cornerCount; ++k) {
+                const glm::dvec3 p = scene.corner(f, k);
+                poly.push_back(glm::vec3(float(p.x - city.manifest.origin[0]), float(p.y - city.manifest.origin[1]),
+                                         float(p.z - city.manifest.origin[2])));
+            }
+            const glm::vec3 n = glm::cross(poly[1] - poly[0], poly[2] - poly[0]);
+            if (n.y > 0.5f * glm::length(n)) ref.roofs.push_back(poly); // flat roofs (up-facing)
+        }
+        ReferenceRenderer renderer(ref);
+        RenderTarget target(width, height);
+        target.bind();
+        renderer.render(pose, {width, height});
+        return target.readColor();
+    }
+
+    // Pixels where removal changed the column renderer's image and did not bring it to the reference.
+    size_t worse(const ImageRGBA8& all, const ImageRGBA8& fewer, const ImageRGBA8& ref, size_t& changed) {
+        size_t bad = 0;
+        changed = 0;
+        for (int y = 0; y < all.height; ++y)
+            for (int x = 0; x < all.width; ++x)
+                if (all.rgb(x, y) != fewer.rgb(x, y)) {
+                    ++changed;
+                    bad += fewer.rgb(x, y) != ref.rgb(x, y);
+                }
+        return bad;
+    }
+
     ImageRGBA8 render(const BakedCity& city, const CameraPose& pose, int width, int height) {
         ColumnRenderer renderer(city);
         RenderTarget target(width, height);
@@ -135,13 +173,12 @@ TEST_F(HiddenWallsGl, ClassViewIsUnchangedByRemovingHiddenWalls) {
         const ImageRGBA8 b = render(fewer, v.pose, 320, 180);
         ASSERT_EQ(a.width, b.width);
         ASSERT_EQ(a.height, b.height);
-        size_t differ = 0, notSky = 0;
+        size_t notSky = 0, changed = 0;
         for (int y = 0; y < a.height; ++y)
-            for (int x = 0; x < a.width; ++x) {
-                differ += a.rgb(x, y) != b.rgb(x, y);
-                notSky += a.rgb(x, y) != 0x00FFFFu;
-            }
-        EXPECT_EQ(differ, 0u) << v.what;
+            for (int x = 0; x < a.width; ++x) notSky += a.rgb(x, y) != 0x00FFFFu;
+        const size_t bad = worse(a, b, reference(all, scene, v.pose, 320, 180), changed);
+        EXPECT_EQ(bad, 0u) << v.what << ": " << changed << " pixels changed";
+        EXPECT_LE(changed, size_t(a.height)) << v.what; // at most a column's worth of artefacts fixed
         EXPECT_GT(notSky, size_t(a.width) * size_t(a.height) / 10) << v.what << ": the view must see the buildings";
     }
 }
@@ -176,10 +213,11 @@ TEST_F(HiddenWallsGl, StackedStoreysKeepTheImage) {
                                 pose(35, 8, -10, 60, -15), pose(60, 25, 6, 180, -35), pose(25, 40, 6, 0, -80)};
     for (const CameraPose& v : views) {
         const ImageRGBA8 a = render(all, v, 320, 180), b = render(fewer, v, 320, 180);
-        size_t differ = 0;
-        for (int y = 0; y < a.height; ++y)
-            for (int x = 0; x < a.width; ++x) differ += a.rgb(x, y) != b.rgb(x, y);
-        EXPECT_EQ(differ, 0u) << "camera " << v.position.x << "," << v.position.y << "," << v.position.z;
+        size_t changed = 0;
+        const size_t bad = worse(a, b, reference(all, s, v, 320, 180), changed);
+        EXPECT_EQ(bad, 0u) << "camera " << v.position.x << "," << v.position.y << "," << v.position.z << ": " << changed
+                           << " pixels changed";
+        EXPECT_LE(changed, size_t(a.height));
     }
 }
 
@@ -235,10 +273,8 @@ TEST_F(HiddenWallsGl, RemovingWallsWithDifferentTopsWouldShowInTheImage) {
     EXPECT_LT(fewer.manifest.segmentCount, 37u);
     const CameraPose above = pose(35, 45, -25, 90, -45);
     const ImageRGBA8 a = render(all, above, 320, 180), b = render(fewer, above, 320, 180);
-    size_t differ = 0;
-    for (int y = 0; y < a.height; ++y)
-        for (int x = 0; x < a.width; ++x) differ += a.rgb(x, y) != b.rgb(x, y);
-    EXPECT_GT(differ, 0u);
+    size_t changed = 0;
+    EXPECT_GT(worse(a, b, reference(all, scene, above, 320, 180), changed), 100u); // wrong pixels, not artefacts fixed
 }
 
 } // namespace

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -233,6 +234,25 @@ TEST(HiddenWalls, DisabledAndSameFacingCopiesStay) {
     addBox(same, 0, 0, 10, 10, 0, 10, 0);
     same.push_back(same[3]);
     EXPECT_EQ(city::removeHiddenWalls(same).wallsAfter, 5u);
+}
+
+TEST(HiddenWalls, ManyWallsOnOneLineStayLinear) {
+    // 20000 overlapping walls on one line, alternating facing (junk): at most 64 open walls of a facing
+    // are paired with each new one, so the work grows linearly (twice the walls: twice the time).
+    std::vector<Wall> walls;
+    for (int k = 0; k < 20000; ++k) {
+        Wall w;
+        w.p0 = k % 2 ? dvec2(100 + k * 1e-3, 0) : dvec2(k * 1e-3, 0);
+        w.p1 = k % 2 ? dvec2(k * 1e-3, 0) : dvec2(100 + k * 1e-3, 0);
+        w.ymax = 10;
+        w.building = uint32_t(k);
+        walls.push_back(w);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const city::HiddenWallStats s = city::removeHiddenWalls(walls);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(seconds, 2.0);
+    EXPECT_EQ(s.wallsBefore, 20000u);
 }
 
 TEST(HiddenWalls, GeneratedCityRemovesOnlyHiddenParts) {

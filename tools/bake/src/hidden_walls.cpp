@@ -141,7 +141,9 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
         const double c0 = glm::dot(e0 - b.p0, tb), c1 = glm::dot(e1 - b.p0, tb);
         if (hideB) hidden.push_back({ib, std::max(0.0, std::min(c0, c1)), std::min(lb, std::max(c0, c1))});
     };
-    // Each run of one key, swept along the line: a wall meets the opposite-facing walls still open.
+    // Each run of one key, swept along the line: a wall meets the opposite-facing walls still open. More
+    // than 64 walls of one facing open at once on one line is junk (or a fuzzed file): later ones are not
+    // opened (they stay unless an open one hides them), so the work stays linear.
     std::vector<const LineRecord*> open[2];
     for (size_t x = 0; x < records.size();) {
         size_t y = x + 1;
@@ -154,7 +156,7 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
                 other.erase(std::remove_if(other.begin(), other.end(), [&](const LineRecord* o) { return o->smax <= r.smin; }),
                             other.end());
                 for (const LineRecord* o : other) r.positive ? tryPair(r.wall, o->wall) : tryPair(o->wall, r.wall);
-                open[r.positive ? 1 : 0].push_back(&r);
+                if (open[r.positive ? 1 : 0].size() < 64) open[r.positive ? 1 : 0].push_back(&r);
             }
         }
         x = y;
