@@ -83,9 +83,10 @@ ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, 
 }
 
 // Reads back what was just written, as a player would, but by checksum only: the city was validated in
-// memory before writing, so each file need only prove it holds exactly those texels (every header field,
-// the EXR attributes and the CRC32 of the decoded texels) and the manifest must parse to the same record.
-void verifyFolderContents(const fs::path& folder, const ManifestFile& written, unsigned threads) {
+// memory before writing, so each file need only prove it holds exactly those texels (every header field;
+// a binary payload equal to the texels byte for byte; the EXR attributes and the CRC32 of its decoded
+// texels) and the manifest must parse to the same record.
+void verifyFolderContents(const BakedCity& city, const fs::path& folder, const ManifestFile& written, unsigned threads) {
     const fs::path manifestPath = folder / kManifestFileName;
     const ManifestFile file = parseManifest(readSmallFile(manifestPath, kMaxManifestBytes), manifestPath);
     if (file.bakeId != written.bakeId || manifestToJson(file) != manifestToJson(written))
@@ -108,7 +109,7 @@ void verifyFolderContents(const fs::path& folder, const ManifestFile& written, u
         if (t.format == TextureFileFormat::Exr)
             (void)readExrTexture(path, info);
         else
-            verifyBinaryTexture(path, info);
+            verifyBinaryTexture(path, info, textureOf(city, t.kind));
     });
 }
 
@@ -152,7 +153,7 @@ void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFo
     // folder the player refuses. The semantic validation ran on the city above; here every file must
     // decode to the texels whose CRCs the manifest records.
     try {
-        verifyFolderContents(staging.path(), written, threads);
+        verifyFolderContents(city, staging.path(), written, threads);
     } catch (const Error& e) {
         if (e.code() == ExitCode::Output)
             throw;

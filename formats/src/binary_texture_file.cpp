@@ -5,7 +5,6 @@
 
 #include <bit>
 #include <cstring>
-#include <zlib.h>
 #include <vector>
 
 namespace city::detail {
@@ -150,20 +149,22 @@ uint32_t checkHeader(const InputFile& file, const std::filesystem::path& path, c
 
 } // namespace
 
-void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected) {
+void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected, const Texture& texels) {
     const InputFile file(path);
     const uint64_t headerSize = checkHeader(file, path, expected);
     const uint64_t payload = file.size() - headerSize;
+    if (uint64_t(texels.texels.size()) * 4 != payload)
+        reject(path, "payload of " + n(payload) + " bytes, the texture has " + n(uint64_t(texels.texels.size()) * 4));
     std::vector<unsigned char> chunk(size_t(std::min<uint64_t>(payload, uint64_t(1) << 20)));
-    uLong crc = crc32(0L, Z_NULL, 0);
+    std::vector<unsigned char> mine(chunk.size());
     for (uint64_t done = 0; done < payload;) {
-        const size_t n = size_t(std::min<uint64_t>(chunk.size(), payload - done));
-        file.readAt(headerSize + done, chunk.data(), n);
-        crc = crc32(crc, chunk.data(), uInt(n));
-        done += n;
+        const size_t count = size_t(std::min<uint64_t>(chunk.size(), payload - done));
+        file.readAt(headerSize + done, chunk.data(), count);
+        texelsToLittleEndian(texels.texels.data() + done / 4, count / 4, mine.data());
+        if (std::memcmp(chunk.data(), mine.data(), count) != 0)
+            reject(path, "payload differs from the texels written (at byte " + n(headerSize + done) + ")");
+        done += count;
     }
-    if (uint32_t(crc) != expected.crc32)
-        reject(path, "payload is corrupt (CRC32 " + hex32(uint32_t(crc)) + ", expected " + hex32(expected.crc32) + ")");
 }
 
 Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected) {

@@ -19,7 +19,8 @@ void writeBinaryTexture(const std::filesystem::path& path, const Texture& textur
 // missing, Error(Input, "<path>: <what> (<values>)") on any mismatch.
 Texture readBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected);
 
-// readBinaryTexture's checks without keeping the texels (the payload is streamed through the CRC).
-void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected);
+// The writer's read-back: readBinaryTexture's header checks (shape, kind, bake id, CRC field), then the
+// payload, streamed, must equal `texels` byte for byte (cheaper than a CRC, and exact). Throws like the reader.
+void verifyBinaryTexture(const std::filesystem::path& path, const TextureFileInfo& expected, const Texture& texels);
 
 } // namespace city::detail
