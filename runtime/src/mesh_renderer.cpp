@@ -159,7 +159,10 @@ MeshRenderer::~MeshRenderer() {
     }
 }
 
-bool MeshRenderer::addPolygon(std::span<const glm::dvec3> corners) {
+bool MeshRenderer::addPolygon(std::span<const glm::dvec3> corners) { return add(corners, false); }
+bool MeshRenderer::addGroundPolygon(std::span<const glm::dvec3> corners) { return add(corners, true); }
+
+bool MeshRenderer::add(std::span<const glm::dvec3> corners, bool ground) {
     Impl& s = *impl_;
     if (s.uploaded)
         throw Error(ExitCode::Runtime, "mesh renderer: addPolygon after the first render");
@@ -192,8 +195,8 @@ bool MeshRenderer::addPolygon(std::span<const glm::dvec3> corners) {
     double ymin = p[0].y;
     for (const glm::dvec3& c : p)
         ymin = std::min(ymin, c.y);
-    uint32_t cls = CITY_CLASS_CEILING;
-    if (std::abs(normal.y) / length <= s.options.verticalTolerance)
+    uint32_t cls = ground ? uint32_t(CITY_CLASS_GROUND) : uint32_t(CITY_CLASS_CEILING);
+    if (!ground && std::abs(normal.y) / length <= s.options.verticalTolerance)
         cls = ymin - double(s.options.groundHeight) < s.options.shopHeight ? CITY_CLASS_SHOP : CITY_CLASS_WALL;
 
     // Project onto the plane of the two axes other than the normal's dominant one, counter-clockwise.
@@ -255,7 +258,7 @@ bool MeshRenderer::addPolygon(std::span<const glm::dvec3> corners) {
         if (!complete)
             ++s.bad;
     }
-    if (cls != CITY_CLASS_CEILING)
+    if (cls == CITY_CLASS_WALL || cls == CITY_CLASS_SHOP)
         s.wallVertices += s.vertices.size() - before;
     return true;
 }

@@ -45,6 +45,8 @@ public:
     // polygon with fewer than 3 distinct corners or no area; a polygon ear clipping cannot finish is
     // counted in badPolygons() and drawn as far as it got. Needs no GL context.
     bool addPolygon(std::span<const glm::dvec3> corners);
+    // The same for a polygon of the ground (a terrain height field's quads): drawn in the ground class.
+    bool addGroundPolygon(std::span<const glm::dvec3> corners);
 
     // Draws one class-view frame into the bound framebuffer (colour attachment 0 cleared to sky, depth
     // cleared), restoring the GL state it changes. Fragment output 1 receives 1.0 per fragment (the
@@ -57,6 +59,7 @@ public:
     uint64_t badPolygons() const;     // polygons ear clipping drew only partially
 
 private:
+    bool add(std::span<const glm::dvec3> corners, bool ground);
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -201,7 +201,8 @@ std::string runGnuplot(const fs::path& out, const std::string& script) {
     return status == 0 ? "" : (output.empty() ? "gnuplot failed (is it installed? scripts/install-deps.sh)" : output);
 }
 
-constexpr const char* kPlotHeader = "set terminal pngcairo size 960,600 font ',11'\nset grid\nset key outside right top\n";
+constexpr const char* kPlotHeader =
+    "set terminal pngcairo size 960,600 font ',11' noenhanced\nset grid\nset key outside right top\n";
 
 } // namespace
 
@@ -235,7 +236,9 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
           "depth-buffered rasterization of the modelled scene (the kept walls as baked, down to the ground plane, + the input's flat roofs, "
           "`ReferenceRenderer`): the algorithm's error, mostly 1-pixel boundary differences. **vs original** compares "
           "against the original-mesh rasterization: modelling error (sloped roofs, dropped faces) included. Fragments "
-          "per pixel are exact (RenderTarget's counter attachment).\n\n";
+          "per pixel are exact (RenderTarget's counter attachment). Terrain: the reference stands on the baked terrain "
+          "(its height field as ground triangles); the modelled scene's `ReferenceRenderer` knows only a flat ground "
+          "plane, so on a scene with terrain (Linz) the mismatch vs modelled includes the terrain.\n\n";
     md << "Cells visited and segment tests per ray come from the shader's own counters (ColumnRendererOptions::gpuCounters) "
           "in a second, untimed render of each frame; a ray is a screen column (thesis projection) or a screen line through "
           "the vertical vanishing point (exact projection). `–`: counters unavailable.\n\n";
@@ -717,8 +720,8 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     }
     if (!resolutionScenes.empty()) {
         std::ostringstream dat, gp;
-        gp << kPlotHeader << "set output 'ms_vs_resolution.png'\nset title 'Wall ms against pixels (filled: column, "
-              "open: reference; labels: size)'\nset xlabel 'pixels, millions'\nset ylabel 'ms'\nset logscale y\nplot ";
+        gp << kPlotHeader << "set output 'ms_vs_resolution.png'\nset title 'Wall ms against pixels (filled circles: column GS, "
+              "triangles: column compute, open: reference; labels: size)'\nset xlabel 'pixels, millions'\nset ylabel 'ms'\nset logscale y\nplot ";
         int index = 0;
         for (const std::string& n : resolutionScenes) {
             dat << "# " << n << "\n";
@@ -726,11 +729,12 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
                 if (!r->frames.empty())
                     dat << double(r->frames[0].width) * double(r->frames[0].height) * 1e-6 << ' '
                         << over(r->frames, kColumnWall).median << ' ' << over(r->frames, kReferenceWall).median << ' '
-                        << r->value << '\n';
+                        << r->value << ' ' << (haveCompute(r->frames) ? over(r->frames, kComputeWall).median : 0.0) << '\n';
             dat << "\n\n";
             gp << (index ? ", " : "") << "'resolution.dat' index " << index << " using 1:2 with points pt 7 ps 1.5 lc " << index + 1
                << " title '" << n << "', '' index " << index << " using 1:3 with points pt 6 ps 1.5 lc " << index + 1
-               << " notitle, '' index " << index << " using 1:2:4 with labels offset 0,1 font ',8' notitle";
+               << " notitle, '' index " << index << " using 1:2:4 with labels offset 0,1 font ',8' notitle, '' index " << index
+               << " using 1:($5 > 0 ? $5 : 1/0) with points pt 9 ps 1.5 lc " << index + 1 << " notitle";
             ++index;
         }
         gp << "\n";

@@ -91,11 +91,15 @@ StreetLine findStreet(const BakedCity& city) {
 
 std::vector<CameraPose> streetWalk(const BakedCity& city, int frames, double eyeHeight) {
     const StreetLine street = findStreet(city);
-    const double y = double(city.manifest.groundHeight) + eyeHeight;
     std::vector<CameraPose> poses;
     for (int k = 0; k < frames; ++k) {
         const double t = frames > 1 ? double(k) / double(frames - 1) : 0.5;
         const double along = street.from + t * (street.to - street.from);
+        // Eye height above the terrain under the eye (flat at the ground height without a terrain).
+        const double x = street.alongX ? along : street.across, z = street.alongX ? street.across : along;
+        const double y = std::max(double(city.manifest.groundHeight),
+                                  double(terrainHeightAt(city.manifest.terrain, city.terrain, x, z))) +
+                         eyeHeight;
         CameraPose pose;
         pose.position = street.alongX ? world(city, along, y, street.across) : world(city, street.across, y, along);
         pose.yawDegrees = (street.alongX ? 0.0 : 90.0) + 25.0 * std::sin(3.0 * std::numbers::pi * t);

@@ -123,6 +123,23 @@ std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const Ba
             corners.push_back(scene.corner(f, k));
         mesh->addPolygon(corners);
     }
+    // The baked terrain (a height field fitted under the buildings), when there is one, as ground quads:
+    // the reference stands on the same ground as the column renderer.
+    const TerrainSpec& t = baked.manifest.terrain;
+    if (t.samplesX > 1 || t.samplesZ > 1) {
+        const auto& origin = baked.manifest.origin;
+        auto at = [&](uint32_t i, uint32_t j) {
+            const double x = double(t.originX) + double(i) * double(t.cellSize), z = double(t.originZ) + double(j) * double(t.cellSize);
+            return glm::dvec3(origin[0] + x, origin[1] + double(bitsFloat(baked.terrain.at(i, j, 0))), origin[2] + z);
+        };
+        for (uint32_t j = 0; j + 1 < t.samplesZ; ++j)
+            for (uint32_t i = 0; i + 1 < t.samplesX; ++i) {
+                const glm::dvec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+                const glm::dvec3 tri1[3] = {a, b, c}, tri2[3] = {a, c, d};
+                mesh->addGroundPolygon(tri1);
+                mesh->addGroundPolygon(tri2);
+            }
+    }
     return mesh;
 }
 
@@ -406,7 +423,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied, with
         // the exact projection and the thesis' one.
         std::vector<double> pitches = options.pitches;
-        if (options.sceneSeconds > 0 && perFrame * double(4 * pitches.size()) > options.sceneSeconds && pitches.size() > 3) {
+        if (options.sceneSeconds > 0 && perFrame * double(4 * pitches.size()) > 2.5 * options.sceneSeconds && pitches.size() > 3) {
             // A heavy scene: every other pitch (the ends kept), so that the sweep stays near the budget.
             std::vector<double> thinned;
             for (size_t k = 0; k < pitches.size(); ++k)

@@ -19,7 +19,8 @@ struct StreetLine {
 // The longest straight run of empty grid cells (a street or avenue), centred across its width.
 StreetLine findStreet(const BakedCity& city);
 
-// A street-level walk: `frames` poses evenly along findStreet's line at eyeHeight above the ground,
+// A street-level walk: `frames` poses evenly along findStreet's line at eyeHeight above the ground (the
+// baked terrain under the eye),
 // looking along the street with a gentle +-25 degree yaw sway (pitch 0).
 std::vector<CameraPose> streetWalk(const BakedCity& city, int frames, double eyeHeight = 1.7);
 
