@@ -233,7 +233,7 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
        << "`ms` is wall-clock time between two glFinish calls; GPU ms are GL timer queries (on llvmpipe both measure the "
           "same CPU work, timer queries less reliably). Each cell reads median [min–max] over the frames. "
        << "**Mismatch vs modelled** is the share of pixels whose class differs between the column renderer and a "
-          "depth-buffered rasterization of the modelled scene (the kept walls as baked, down to the ground plane, + the input's flat roofs, "
+          "depth-buffered rasterization of the modelled scene (the kept walls as baked + the input's flat roofs, "
           "`ReferenceRenderer`): the algorithm's error, mostly 1-pixel boundary differences. **vs original** compares "
           "against the original-mesh rasterization: modelling error (sloped roofs, dropped faces) included. Fragments "
           "per pixel are exact (RenderTarget's counter attachment). Terrain: the reference stands on the baked terrain "

@@ -351,12 +351,10 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         sd.meshTriangles = r.mesh->triangleCount();
         sd.meshWallTriangles = r.mesh->wallTriangles();
         sd.meshBadPolygons = r.mesh->badPolygons();
-        // The modelled scene: the walls as baked, standing on the flat ground plane (the column renderer
-        // continues a raised facade down to the ground, as the render tests' RaisedWalls::DownToGround),
-        // plus the input's flat roofs.
+        // The modelled scene: the walls exactly as baked (a raised wall floats where the input puts it: the
+        // column renderer draws ground below it; extending it down would make stacked walls, e.g. a facade
+        // above a shop, overlap and z-fight) plus the input's flat roofs, on a flat ground plane.
         ReferenceScene modelled = referenceSceneFromBaked(baked);
-        for (Segment& wall : modelled.walls)
-            wall.ymin = std::min(wall.ymin, baked.manifest.groundHeight);
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
         sd.modelledTriangles = r.modelled->triangleCount();
