@@ -28,9 +28,12 @@ if(CITY_FUZZ)
 endif()
 
 # Warnings apply to project targets only, never to third-party headers (included as SYSTEM).
+# Under the sanitizers GCC's -Wmaybe-uninitialized reports false positives inside the standard library
+# (documented with -fsanitize=address); release builds keep it.
 function(city_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wpedantic -Wconversion -Wno-sign-conversion
-                         $<$<BOOL:${CITY_WERROR}>:-Werror>)
+                         $<$<BOOL:${CITY_WERROR}>:-Werror>
+                         $<$<AND:$<BOOL:${CITY_SANITIZE}>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>)
 endfunction()
 
 find_package(Threads REQUIRED)

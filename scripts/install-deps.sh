@@ -7,6 +7,7 @@ packages=(
   libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev
   gnuplot-nox
+  clang libclang-rt-14-dev # the libFuzzer build (scripts/test.sh fuzz, scripts/fuzz.sh); gcc's sanitizers come with g++
 )
 missing=()
 for p in "${packages[@]}"; do
