@@ -57,6 +57,7 @@ const float kHitSlack = 1e-3;  // metres: segment ends and cell bounds, so no cr
 const int kMaxHits = 16;       // hits sorted in registers; more fall back to repeated selection
 
 int gLast = 0;      // lastPoint: first pixel row of the column not yet covered
+uint gLastClass = uint(CITY_CLASS_GROUND); // class of the last span that covered rows
 int gWedge = -1;    // exact projection: the wedge traced, else -1
 int gRowLo = 0, gRowHi = 1 << 30; // rows drawn (a wedge's rows on screen)
 int gHorizonRow;
@@ -95,6 +96,7 @@ void span(int top, uint cls, uint segment, vec2 hit)
     }
     outputQuad(gLast, top, (cls << 24) | segment, hit);
     gLast = top;
+    gLastClass = cls;
 }
 
 bool columnDone() { return gLast >= uViewport.y || outputFull(); }
@@ -193,10 +195,19 @@ void generateLines(uint id, float t, uint key)
 #else
         float foot = ymin;
 #endif
+        // The ground in front of the wall comes first: a raised wall stands on the ground under it, its
+        // facade continued down to that ground only, never to the bottom of the screen.
+        span(ndcToRow(projectNdcY(hit, ground)), uint(CITY_CLASS_GROUND), 0u, vec2(ground, 0.0));
         span(ndcToRow(projectNdcY(hit, foot)), gapClass, gapClass == uint(CITY_CLASS_GROUND) ? 0u : id,
              gapClass == uint(CITY_CLASS_GROUND) ? vec2(ground, 0.0) : hit);
         span(rowMax, wallClass, id, hit);
     } else {
+        // A back face met while the column still shows ground (a building left open by walls the bake
+        // dropped): the ground runs on up to the foot of that wall before its ceiling.
+        if (gLastClass == uint(CITY_CLASS_GROUND)) {
+            float ground = terrainAt(hit);
+            span(ndcToRow(projectNdcY(hit, ground)), uint(CITY_CLASS_GROUND), 0u, vec2(ground, 0.0));
+        }
         span(rowMax, uint(CITY_CLASS_CEILING), id, hit);
     }
 }

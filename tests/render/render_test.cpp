@@ -91,6 +91,14 @@ Scenario makeScenario(InputScene input, BakeOptions options = {}, RaisedWalls ra
     return s;
 }
 
+// Bake options whose terrain is one flat plane at the lowest wall bottom: what the reference draws. (The
+// terrain the bake fits to hillside scenes is checked by the runtime tests; the reference has no terrain.)
+BakeOptions flatGround() {
+    BakeOptions options;
+    options.terrain.tolerance = std::numeric_limits<double>::infinity();
+    return options;
+}
+
 struct RenderPair {
     ImageRGBA8 column, reference;
     uint64_t fragments = 0;
@@ -292,7 +300,7 @@ TEST_F(GlTest, FarWallListedInNearCellsIsDrawnInDistanceOrder) {
 // it must stop at the ground plane, with the ground in front of the building below it, as if the
 // building stood on a plinth. Seen from the street, from above and from the side.
 TEST_F(GlTest, RaisedBuildingStandsOnThePlane) {
-    const Scenario s = makeScenario(boxScene({{0, 0, 10, 10, 0, 3}, {40, -10, 60, 10, 6, 20}}), {},
+    const Scenario s = makeScenario(boxScene({{0, 0, 10, 10, 0, 3}, {40, -10, 60, 10, 6, 20}}), flatGround(),
                                     RaisedWalls::DownToGround);
     expectMatches(renderBoth(s, {{-20, kEyeHeight, 0}, 0, 0}));
     expectMatches(renderBoth(s, {{-20, 30, 30}, -30, 0}));
@@ -341,7 +349,9 @@ TEST_F(GlTest, DataScenesMatchReference) {
         ++found;
         SCOPED_TRACE(name);
         const Scenario s = makeScenario(readInput(file));
-        EXPECT_EQ(s.reference.walls.size(), s.baked.manifest.segmentCount);
+        // The reference draws every extracted wall; the bake drops back-to-back walls nobody sees.
+        EXPECT_EQ(s.reference.walls.size(), s.report.hidden.wallsBefore);
+        EXPECT_LE(s.baked.manifest.segmentCount, s.report.hidden.wallsBefore + s.report.hidden.piecesKept);
         const Manifest& m = s.baked.manifest;
         const glm::dvec3 lo(m.origin[0] + m.sceneMin[0], m.origin[1] + m.sceneMin[1], m.origin[2] + m.sceneMin[2]);
         const glm::dvec3 hi(m.origin[0] + m.sceneMax[0], m.origin[1] + m.sceneMax[1], m.origin[2] + m.sceneMax[2]);
@@ -365,10 +375,10 @@ TEST_F(GlTest, DataScenesMatchReference) {
 //   sloped roof faces are drawn by neither. The column renderer draws a "ceiling" span up to the top
 //   of every back-facing wall it meets after entering a building, which is a flat lid at each back
 //   wall's top: it agrees with the reference only over flat-roofed closed buildings.
-// - Ground: the column renderer's ground is flat at the lowest wall bottom of the tile. Linz's terrain
-//   slopes, so walls stand at different heights; the column renderer continues a raised facade down
-//   to the ground plane, so the reference does too here (RaisedWalls::DownToGround): the terrain
-//   itself is not modelled by either.
+// - Ground: baked here with a flat terrain at the lowest wall bottom of the tile (flatGround), because the
+//   reference has no terrain. Linz's ground slopes, so walls stand at different heights; the column
+//   renderer continues a raised facade down to the ground plane, so the reference does too here
+//   (RaisedWalls::DownToGround). The fitted terrain is checked by the runtime and bake tests.
 // - Walls missing from the bake (non-rectangular) leave buildings open: where the ray meets a back
 //   wall first, the column renderer draws a ceiling span from the ground up (the thesis' rule), the
 //   reference the back wall's inner side.
@@ -381,7 +391,7 @@ TEST_F(GlTest, DataScenesMatchReference) {
 
 const Scenario& linz() {
     static const Scenario s = makeScenario(readObj(std::filesystem::path(CITY_SHARED_DIR) / "data/linz/linz_a_00_10.obj"),
-                                           {}, RaisedWalls::DownToGround);
+                                           flatGround(), RaisedWalls::DownToGround);
     return s;
 }
 
