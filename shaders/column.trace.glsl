@@ -203,8 +203,9 @@ void generateLines(uint id, float t, uint key)
         span(rowMax, wallClass, id, hit);
     } else {
         // A back face met while the column still shows ground (a building left open by walls the bake
-        // dropped): the ground runs on up to the foot of that wall before its ceiling.
-        if (gLastClass == uint(CITY_CLASS_GROUND)) {
+        // dropped) by an eye below its top: the ground runs on up to the foot of that wall before its
+        // ceiling. An eye above the top looks down onto the roof (the thesis' ceiling from lastPoint).
+        if (gLastClass == uint(CITY_CLASS_GROUND) && uEye.y < ymax) {
             float ground = terrainAt(hit);
             span(ndcToRow(projectNdcY(hit, ground)), uint(CITY_CLASS_GROUND), 0u, vec2(ground, 0.0));
         }
