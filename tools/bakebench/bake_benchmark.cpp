@@ -29,7 +29,7 @@ namespace {
 
 struct Run {
     double read = 0, extract = 0, rasterize = 0, terrain = 0, pack = 0, writeBin = 0, writeBoth = 0;
-    uint64_t faces = 0, segments = 0, listEntries = 0, bytes = 0;
+    uint64_t faces = 0, walls = 0, segments = 0, listEntries = 0, bytes = 0; // walls extracted, segments baked
     uint32_t cellsX = 0, cellsZ = 0, maxPerCell = 0;
     double cellSize = 0;
     double bakeSeconds() const { return extract + rasterize + terrain + pack + writeBin; }
@@ -56,7 +56,8 @@ Run bakeAndWrite(const InputScene& scene, double readSeconds, const fs::path& wo
     writeBakedCity(city, work / "both", TextureFileFormat::Both);
     r.writeBoth = since(t);
     r.faces = report.inputFaces;
-    r.segments = report.wallsKept;
+    r.walls = report.wallsKept;
+    r.segments = city.manifest.segmentCount; // after hidden-wall removal
     r.listEntries = report.listEntries;
     r.bytes = report.gridBytes + report.listBytes + report.segmentBytes;
     r.cellsX = report.cellsX;
@@ -83,7 +84,7 @@ std::vector<Run> isolated(Work&& work, double& peakMiB) {
         try {
             for (const Run& r : work())
                 s << r.read << ' ' << r.extract << ' ' << r.rasterize << ' ' << r.terrain << ' ' << r.pack << ' ' << r.writeBin << ' '
-                  << r.writeBoth << ' ' << r.faces << ' ' << r.segments << ' ' << r.listEntries << ' ' << r.bytes << ' '
+                  << r.writeBoth << ' ' << r.faces << ' ' << r.walls << ' ' << r.segments << ' ' << r.listEntries << ' ' << r.bytes << ' '
                   << r.cellsX << ' ' << r.cellsZ << ' ' << r.maxPerCell << ' ' << r.cellSize << '\n';
         } catch (const std::exception& e) {
             s.str("");
@@ -110,7 +111,7 @@ std::vector<Run> isolated(Work&& work, double& peakMiB) {
     std::vector<Run> runs;
     std::istringstream in(text);
     Run r;
-    while (in >> r.read >> r.extract >> r.rasterize >> r.terrain >> r.pack >> r.writeBin >> r.writeBoth >> r.faces >> r.segments >>
+    while (in >> r.read >> r.extract >> r.rasterize >> r.terrain >> r.pack >> r.writeBin >> r.writeBoth >> r.faces >> r.walls >> r.segments >>
            r.listEntries >> r.bytes >> r.cellsX >> r.cellsZ >> r.maxPerCell >> r.cellSize)
         runs.push_back(r);
     return runs;
@@ -141,9 +142,9 @@ std::string report(const std::vector<Row>& rows, std::string& csv) {
        << "Median of the runs (fastest in brackets), seconds. `bake` = extract + rasterize + terrain + pack + write (binary): "
           "the issue's target excludes parsing. Peak memory is the whole child process (scene generation or parsing "
           "included). Machine: " << sysconf(_SC_NPROCESSORS_ONLN) << " cores.\n\n";
-    md << "| scene | faces | segments | grid | max/cell | read | extract | rasterize | terrain | pack | write bin | write exr+bin | "
-          "bake | segments/s | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    c << "scene,faces,segments,cells_x,cells_z,cell_size,read_s,extract_s,rasterize_s,terrain_s,pack_s,write_bin_s,write_both_s,"
+    md << "| scene | faces | walls | segments | grid | max/cell | read | extract | rasterize | terrain | pack | write bin | write exr+bin | "
+          "bake | segments/s | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    c << "scene,faces,walls,segments,cells_x,cells_z,cell_size,read_s,extract_s,rasterize_s,terrain_s,pack_s,write_bin_s,write_both_s,"
          "bake_s,segments_per_s,peak_mib\n";
     for (const Row& row : rows) {
         const Run& f = row.runs.front();
@@ -158,12 +159,12 @@ std::string report(const std::vector<Row>& rows, std::string& csv) {
             bake.push_back(r.bakeSeconds());
         const double bakeMedian = median(bake);
         const double rate = double(f.segments) / bakeMedian;
-        md << "| " << row.scene << " | " << f.faces << " | " << f.segments << " | " << f.cellsX << "x" << f.cellsZ << " @ "
+        md << "| " << row.scene << " | " << f.faces << " | " << f.walls << " | " << f.segments << " | " << f.cellsX << "x" << f.cellsZ << " @ "
            << std::setprecision(2) << f.cellSize << " m | " << f.maxPerCell << " | " << cell(&Run::read) << " | "
            << cell(&Run::extract) << " | " << cell(&Run::rasterize) << " | " << cell(&Run::terrain) << " | " << cell(&Run::pack) << " | "
            << cell(&Run::writeBin) << " | " << cell(&Run::writeBoth) << " | " << std::setprecision(3) << bakeMedian
            << " | " << std::setprecision(0) << rate << " | " << std::setprecision(0) << row.peakMiB << " |\n";
-        c << row.scene << ',' << f.faces << ',' << f.segments << ',' << f.cellsX << ',' << f.cellsZ << ',' << f.cellSize
+        c << row.scene << ',' << f.faces << ',' << f.walls << ',' << f.segments << ',' << f.cellsX << ',' << f.cellsZ << ',' << f.cellSize
           << ',' << pick(row.runs, &Run::read, false) << ',' << pick(row.runs, &Run::extract, false) << ','
           << pick(row.runs, &Run::rasterize, false) << ',' << pick(row.runs, &Run::terrain, false) << ','
           << pick(row.runs, &Run::pack, false) << ','
@@ -278,8 +279,10 @@ std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& 
     SceneSpec spec;
     spec.kind = SceneKind::City;
     spec.blocks = 16;
-    const uint64_t sampleWalls = countWallFaces(generateScene(spec));
-    spec.blocks = uint32_t(double(options.segments) / double(sampleWalls) * 16.0 * 1.02) + 1;
+    // Sized by baked segments (after hidden-wall removal), so the city really bakes >= --segments of them.
+    BakeReport sampleReport;
+    const uint64_t sampleSegments = bakeScene(generateScene(spec), BakeOptions{}, sampleReport).manifest.segmentCount;
+    spec.blocks = uint32_t(double(options.segments) / double(sampleSegments) * 16.0 * 1.02) + 1;
     const fs::path obj = options.work / "city.obj";
     log << "citybake-bench: generating a city of " << spec.blocks << " blocks (~" << options.segments
         << " wall segments) as " << obj << std::endl;
