@@ -144,12 +144,21 @@ std::set<std::string> listTree(const fs::path& root) {
     return names;
 }
 
-// A baked folder of data/NAME.bcn made once per process with the real citybake.
+// A baked folder of data/NAME.bcn made once per process with the real citybake, in a folder of this
+// process's own (ctest runs rows in parallel processes), removed at exit.
 const fs::path& referenceBake(const std::string& name) {
+    static const struct Folder {
+        fs::path path = kScratch / ("references-" + std::to_string(::getpid()));
+        ~Folder() {
+            std::error_code ignored;
+            fs::remove_all(path, ignored);
+        }
+    } references;
     static std::map<std::string, fs::path> made;
     auto it = made.find(name);
     if (it != made.end()) return it->second;
-    const fs::path folder = kScratch / ("reference-" + name);
+    const fs::path folder = references.path / name;
+    fs::create_directories(references.path);
     fs::remove_all(folder);
     const Result r = run(CITYBAKE, {(kSource / "data" / (name + ".bcn")).string(), "-o", folder.string(), "--format",
                                     "both", "--quiet"},
