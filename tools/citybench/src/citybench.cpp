@@ -170,6 +170,8 @@ struct Renderers {
     std::unique_ptr<ColumnRenderer> column;   // timed, counters compiled out
     std::unique_ptr<ColumnRenderer> counting; // the same options with GPU counters, rendered untimed (may be null)
     std::unique_ptr<ColumnRenderer> compute;  // the same options on the compute pipeline, timed too (may be null)
+    bool cold = true; // renderers rebuilt: the next measure() first renders once untimed (llvmpipe compiles
+                      // shader variants at their first draw, which must not be timed)
     std::unique_ptr<MeshRenderer> mesh;
     std::unique_ptr<ReferenceRenderer> modelled;
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
@@ -186,6 +188,7 @@ struct Renderers {
             c.compute = true;
             compute = std::make_unique<ColumnRenderer>(city, columnOptions(c, false));
         }
+        cold = true;
     }
 
     RenderTarget& target(const Viewport& v) {
@@ -203,6 +206,17 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
     f.width = viewport.width;
     f.height = viewport.height;
     RenderTarget& target = r.target(viewport);
+    if (r.cold) {
+        r.cold = false;
+        for (ColumnRenderer* c : {r.column.get(), r.counting.get(), r.compute.get()})
+            if (c) {
+                target.bind();
+                c->render(pose, viewport, Shading::Classes, false);
+            }
+        target.bind();
+        r.mesh->render(pose, viewport);
+        glFinish();
+    }
     const double pixels = double(viewport.width) * double(viewport.height);
     ImageRGBA8 columnImage, meshImage, modelledImage;
     auto runColumn = [&] {
