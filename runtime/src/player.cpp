@@ -17,8 +17,9 @@
 
 namespace city {
 
-CameraPose defaultPose(const Manifest& m)
+CameraPose defaultPose(const BakedCity& city)
 {
+    const Manifest& m = city.manifest;
     // Outside the south-west corner of the walls' bounds, looking at their centre: two facades in
     // perspective, the street and the sky, and never inside a wall.
     const double centreX = 0.5 * (double(m.sceneMin[0]) + double(m.sceneMax[0]));
@@ -28,7 +29,9 @@ CameraPose defaultPose(const Manifest& m)
     const double localX = double(m.sceneMin[0]) - back;
     const double localZ = double(m.sceneMin[2]) - back;
     CameraPose pose;
-    pose.position = {m.origin[0] + localX, m.origin[1] + double(m.groundHeight) + 1.7, m.origin[2] + localZ};
+    // Eye 1.7 m above the terrain there (on a hillside the lowest ground may lie far below it).
+    const double ground = double(terrainHeightAt(m.terrain, city.terrain, localX, localZ));
+    pose.position = {m.origin[0] + localX, m.origin[1] + ground + 1.7, m.origin[2] + localZ};
     pose.yawDegrees = glm::degrees(std::atan2(centreZ - localZ, centreX - localX));
     pose.pitchDegrees = 0;
     return pose;
@@ -103,7 +106,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
     if (!settings.path.empty()) {
         poses = readCameraPath(settings.path);
     } else {
-        CameraPose pose = defaultPose(city.manifest);
+        CameraPose pose = defaultPose(city);
         if (settings.camera) {
             pose.position = *settings.camera;
         }

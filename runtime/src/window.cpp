@@ -99,7 +99,7 @@ void runWindow(const PlayerSettings& settings)
     installGlDebugOutput();
 
     Controls controls;
-    controls.home = defaultPose(city.manifest);
+    controls.home = defaultPose(city);
     if (settings.camera) {
         controls.home.position = *settings.camera;
     }

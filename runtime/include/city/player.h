@@ -33,7 +33,7 @@ struct PlayerSettings {
 
 // On the ground (eye height 1.7 m above groundHeight) outside the south-west (min x, min z) corner of the
 // walls' bounds, 15% of their extent back (10..60 m), looking at their centre. World coordinates.
-CameraPose defaultPose(const Manifest& manifest);
+CameraPose defaultPose(const BakedCity& city);
 
 // A camera path: one pose a line, "x y z yaw pitch" (world coordinates, degrees), separated by blanks;
 // '#' starts a comment; blank lines are ignored. Throws city::Error(ExitCode::NoInput) when the file is
