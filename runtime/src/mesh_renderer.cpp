@@ -1,5 +1,6 @@
 #include "city/mesh_renderer.h"
 #include "city/error.h"
+#include "city/gl_program.h"
 #include "city/gpu_layout.h"
 
 #include <epoxy/gl.h>
@@ -42,40 +43,6 @@ void main() {
     fragmentCount = 1.0;
 }
 )";
-
-GLuint compileShader(GLenum type, const char* source) {
-    const GLuint shader = glCreateShader(type);
-    glShaderSource(shader, 1, &source, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        glDeleteShader(shader);
-        throw Error(ExitCode::Runtime, std::string("mesh renderer: shader does not compile: ") + log);
-    }
-    return shader;
-}
-
-GLuint linkProgram() {
-    const GLuint v = compileShader(GL_VERTEX_SHADER, kVertexShader), f = compileShader(GL_FRAGMENT_SHADER, kFragmentShader);
-    const GLuint program = glCreateProgram();
-    glAttachShader(program, v);
-    glAttachShader(program, f);
-    glLinkProgram(program);
-    glDeleteShader(v);
-    glDeleteShader(f);
-    GLint ok = 0;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
-        glDeleteProgram(program);
-        throw Error(ExitCode::Runtime, std::string("mesh renderer: program does not link: ") + log);
-    }
-    return program;
-}
 
 double cross2(const glm::dvec2& a, const glm::dvec2& b, const glm::dvec2& c) {
     return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
@@ -275,7 +242,8 @@ MeshFrameStats MeshRenderer::render(const CameraPose& pose, const Viewport& view
     if (!s.uploaded) {
         s.sceneVertices = GLsizei(s.vertices.size());
         s.vertices.resize(s.vertices.size() + size_t(kGroundVertices), Vertex{0, 0, 0, uint32_t(CITY_CLASS_GROUND)});
-        s.program = linkProgram();
+        s.program = linkProgram({{GL_VERTEX_SHADER, "mesh renderer vertex shader", kVertexShader},
+                                 {GL_FRAGMENT_SHADER, "mesh renderer fragment shader", kFragmentShader}});
         s.locViewProjection = glGetUniformLocation(s.program, "viewProjection");
         glCreateBuffers(1, &s.buffer);
         glNamedBufferStorage(s.buffer, GLsizeiptr(s.vertices.size() * sizeof(Vertex)), s.vertices.data(), GL_DYNAMIC_STORAGE_BIT);

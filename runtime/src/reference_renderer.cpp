@@ -1,5 +1,6 @@
 #include "city/reference_renderer.h"
 #include "city/error.h"
+#include "city/gl_program.h"
 #include "city/image_compare.h"
 
 #include <epoxy/gl.h>
@@ -133,40 +134,6 @@ struct Vertex {
     uint32_t cls;
 };
 
-GLuint compile(GLenum type, const char* source) {
-    const GLuint shader = glCreateShader(type);
-    glShaderSource(shader, 1, &source, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        glDeleteShader(shader);
-        throw Error(ExitCode::Runtime, std::string("reference renderer: shader does not compile: ") + log);
-    }
-    return shader;
-}
-
-GLuint link(const char* vs, const char* fs) {
-    const GLuint v = compile(GL_VERTEX_SHADER, vs), f = compile(GL_FRAGMENT_SHADER, fs);
-    const GLuint program = glCreateProgram();
-    glAttachShader(program, v);
-    glAttachShader(program, f);
-    glLinkProgram(program);
-    glDeleteShader(v);
-    glDeleteShader(f);
-    GLint ok = 0;
-    glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetProgramInfoLog(program, sizeof log, nullptr, log);
-        glDeleteProgram(program);
-        throw Error(ExitCode::Runtime, std::string("reference renderer: program does not link: ") + log);
-    }
-    return program;
-}
-
 // View-projection for the DESIGN camera convention, computed here from the pose rather than taken from
 // makeLocalCamera, so that the oracle does not share the camera code under test. Column-major.
 // Depth is reversed (near -> 1, far -> 0) for use with glClipControl(GL_LOWER_LEFT, GL_ZERO_TO_ONE).
@@ -262,7 +229,8 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
     // The ground is rewritten around the eye every frame, after the scene.
     v.resize(v.size() + kGroundVertices, Vertex{0, 0, 0, CITY_CLASS_GROUND});
 
-    impl_->program = link(kVertexShader, kFragmentShader);
+    impl_->program = linkProgram({{GL_VERTEX_SHADER, "reference renderer vertex shader", kVertexShader},
+                                  {GL_FRAGMENT_SHADER, "reference renderer fragment shader", kFragmentShader}});
     impl_->locViewProjection = glGetUniformLocation(impl_->program, "viewProjection");
     float colors[15];
     for (size_t k = 0; k < 5; ++k)

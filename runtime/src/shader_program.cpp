@@ -1,11 +1,13 @@
 #include "shader_program.h"
 
 #include "city/error.h"
+#include "city/gl_program.h"
 #include "embedded_shaders.h"
 
 #include <epoxy/gl.h>
 
 namespace city {
+
 namespace {
 
 std::string trimmed(std::string log)
@@ -16,9 +18,18 @@ std::string trimmed(std::string log)
     return log;
 }
 
+const EmbeddedShader& embeddedShader(const std::string& file)
+{
+    const EmbeddedShader* embedded = findEmbeddedShader(file);
+    if (embedded == nullptr) {
+        throw Error(ExitCode::Runtime, "shader '" + file + "' is not embedded in this build");
+    }
+    return *embedded;
+}
+
 } // namespace
 
-unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines)
+unsigned linkProgram(const std::vector<ShaderSource>& stages)
 {
     const GLuint program = glCreateProgram();
     std::vector<GLuint> shaders;
@@ -28,26 +39,8 @@ unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string&
         }
     };
     std::string names;
-    for (const ShaderStage& stage : stages) {
-        const EmbeddedShader* embedded = findEmbeddedShader(stage.file);
-        if (embedded == nullptr) {
-            cleanUp();
-            glDeleteProgram(program);
-            throw Error(ExitCode::Runtime, "shader '" + stage.file + "' is not embedded in this build");
-        }
-        std::string source = "#version 450 core\n" + defines;
-        for (const std::string& file : stage.prefix) {
-            const EmbeddedShader* shared = findEmbeddedShader(file);
-            if (shared == nullptr) {
-                cleanUp();
-                glDeleteProgram(program);
-                throw Error(ExitCode::Runtime, "shader '" + file + "' is not embedded in this build");
-            }
-            source += shared->source;
-            source += "\n";
-        }
-        source += embedded->source;
-        const char* text = source.c_str();
+    for (const ShaderSource& stage : stages) {
+        const char* text = stage.text.c_str();
         const GLuint shader = glCreateShader(stage.type);
         shaders.push_back(shader);
         glShaderSource(shader, 1, &text, nullptr);
@@ -61,10 +54,10 @@ unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string&
             glGetShaderInfoLog(shader, length, nullptr, log.data());
             cleanUp();
             glDeleteProgram(program);
-            throw Error(ExitCode::Runtime, "shader " + stage.file + " failed to compile: " + trimmed(log));
+            throw Error(ExitCode::Runtime, "shader " + stage.name + " failed to compile: " + trimmed(log));
         }
         glAttachShader(program, shader);
-        names += (names.empty() ? "" : ", ") + stage.file;
+        names += (names.empty() ? "" : ", ") + stage.name;
     }
     glLinkProgram(program);
     cleanUp();
@@ -79,6 +72,21 @@ unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string&
         throw Error(ExitCode::Runtime, "shader program (" + names + ") failed to link: " + trimmed(log));
     }
     return program;
+}
+
+unsigned buildProgram(const std::vector<ShaderStage>& stages, const std::string& defines)
+{
+    std::vector<ShaderSource> sources;
+    for (const ShaderStage& stage : stages) {
+        std::string text = "#version 450 core\n" + defines;
+        for (const std::string& file : stage.prefix) {
+            text += embeddedShader(file).source;
+            text += "\n";
+        }
+        text += embeddedShader(stage.file).source;
+        sources.push_back({stage.type, stage.file, std::move(text)});
+    }
+    return linkProgram(sources);
 }
 
 } // namespace city

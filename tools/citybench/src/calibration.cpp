@@ -1,5 +1,5 @@
 #include "calibration.h"
-#include "city/error.h"
+#include "city/gl_program.h"
 #include "city/render_target.h"
 
 #include <epoxy/gl.h>
@@ -12,41 +12,12 @@ namespace city {
 
 namespace {
 
-GLuint compile(GLenum type, const std::string& source) {
-    const GLuint shader = glCreateShader(type);
-    const char* text = source.c_str();
-    glShaderSource(shader, 1, &text, nullptr);
-    glCompileShader(shader);
-    GLint ok = 0;
-    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-        glDeleteShader(shader);
-        throw Error(ExitCode::Runtime, std::string("citybench calibration: shader does not compile: ") + log);
-    }
-    return shader;
-}
-
 GLuint program(const std::string& vs, const std::string& gs, const std::string& fs) {
-    const GLuint p = glCreateProgram();
-    std::vector<GLuint> shaders{compile(GL_VERTEX_SHADER, vs), compile(GL_FRAGMENT_SHADER, fs)};
+    std::vector<ShaderSource> stages{{GL_VERTEX_SHADER, "calibration vertex shader", vs},
+                                     {GL_FRAGMENT_SHADER, "calibration fragment shader", fs}};
     if (!gs.empty())
-        shaders.push_back(compile(GL_GEOMETRY_SHADER, gs));
-    for (GLuint s : shaders)
-        glAttachShader(p, s);
-    glLinkProgram(p);
-    for (GLuint s : shaders)
-        glDeleteShader(s);
-    GLint ok = 0;
-    glGetProgramiv(p, GL_LINK_STATUS, &ok);
-    if (!ok) {
-        char log[4096];
-        glGetProgramInfoLog(p, sizeof log, nullptr, log);
-        glDeleteProgram(p);
-        throw Error(ExitCode::Runtime, std::string("citybench calibration: program does not link: ") + log);
-    }
-    return p;
+        stages.push_back({GL_GEOMETRY_SHADER, "calibration geometry shader", gs});
+    return linkProgram(stages);
 }
 
 // Pixel coordinates in, clip space out.
