@@ -7,6 +7,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "../common/box_scene.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -14,30 +16,10 @@
 #include <sstream>
 
 using namespace city;
+using city::test::addBox;
 namespace fs = std::filesystem;
 
 namespace {
-
-// Adds a closed box (4 walls as quads wound counter-clockwise seen from outside, a roof and a floor).
-void addBox(InputScene& scene, double x0, double z0, double x1, double z1, double y0, double y1) {
-    const uint32_t base = uint32_t(scene.vertices.size());
-    const glm::dvec3 v[8] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1},
-                             {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}};
-    scene.vertices.insert(scene.vertices.end(), v, v + 8);
-    // Outward normals: -Z, +X, +Z, -X walls, then roof (+Y) and floor (-Y).
-    const uint32_t faces[6][4] = {{0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}, {4, 7, 6, 5}, {0, 1, 2, 3}};
-    for (const auto& f : faces) {
-        InputFace face;
-        face.firstCorner = uint32_t(scene.cornerVertex.size());
-        face.cornerCount = 4;
-        face.building = scene.buildingCount;
-        face.sourceLine = uint32_t(scene.faces.size() + 1);
-        for (uint32_t k : f)
-            scene.cornerVertex.push_back(base + k);
-        scene.faces.push_back(face);
-    }
-    ++scene.buildingCount;
-}
 
 InputScene twoBoxes(double ox = 0, double oz = 0) {
     InputScene s;

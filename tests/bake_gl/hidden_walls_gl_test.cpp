@@ -9,6 +9,8 @@
 #include "city/reference_renderer.h"
 #include "city/render_target.h"
 
+#include "../common/box_scene.h"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -18,24 +20,7 @@
 namespace city {
 namespace {
 
-// A closed box (4 walls as quads wound counter-clockwise seen from outside, roof, floor) as part of
-// building `building` (a new one when negative).
-void addBox(InputScene& scene, double x0, double z0, double x1, double z1, double y0, double y1, int building = -1) {
-    const uint32_t base = uint32_t(scene.vertices.size());
-    const glm::dvec3 v[8] = {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1},
-                             {x0, y1, z0}, {x1, y1, z0}, {x1, y1, z1}, {x0, y1, z1}};
-    scene.vertices.insert(scene.vertices.end(), v, v + 8);
-    const uint32_t faces[6][4] = {{0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}, {4, 7, 6, 5}, {0, 1, 2, 3}};
-    for (const auto& f : faces) {
-        InputFace face;
-        face.firstCorner = uint32_t(scene.cornerVertex.size());
-        face.cornerCount = 4;
-        face.building = building < 0 ? scene.buildingCount : uint32_t(building);
-        for (uint32_t k : f) scene.cornerVertex.push_back(base + k);
-        scene.faces.push_back(face);
-    }
-    if (building < 0) ++scene.buildingCount;
-}
+using test::addBox;
 
 // A street of row houses with party walls: equal tops (removed), a taller and a lower neighbour (kept), a
 // neighbour shifted along the party line (cut to its exposed pieces), one against two neighbours, and a
