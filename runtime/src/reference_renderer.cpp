@@ -21,6 +21,20 @@ ReferenceScene referenceSceneFromBaked(const BakedCity& city) {
     scene.walls.reserve(size_t(city.manifest.segmentCount));
     for (uint64_t id = 0; id < city.manifest.segmentCount; ++id)
         scene.walls.push_back(readSegment(city.segments, uint32_t(id)));
+    // The terrain, unless it is the plane at groundHeight (or not a usable texture: the column renderer
+    // then draws that plane too).
+    const TerrainSpec& spec = city.manifest.terrain;
+    const Texture& t = city.terrain;
+    const bool usable = spec.samplesX >= 1 && spec.samplesZ >= 1 && spec.cellSize > 0 && t.channels == 1 &&
+                        t.width == spec.samplesX && t.height == spec.samplesZ &&
+                        t.texels.size() == size_t(t.width) * size_t(t.height);
+    if (usable && std::any_of(t.texels.begin(), t.texels.end(),
+                              [&](uint32_t bits) { return bitsFloat(bits) != city.manifest.groundHeight; })) {
+        scene.terrain = spec;
+        scene.terrainHeights.reserve(t.texels.size());
+        for (uint32_t bits : t.texels)
+            scene.terrainHeights.push_back(bitsFloat(bits)); // row-major: texel (i, j) at j * width + i
+    }
     return scene;
 }
 
@@ -194,6 +208,79 @@ std::vector<Vertex> groundRings(const glm::dvec3& eye, float y, float farPlane) 
     return v;
 }
 
+// The terrain's ground as a static mesh. Its breakpoints along each axis are the sample lines, each
+// terrain cell subdivided n times (n from the cell's twist, so that the two triangles of a sub-quad lie
+// within kTerrainTolerance of the bilinear surface), and outside the sampled rectangle lines at 1, 10,
+// 100, ... cell sizes from its edge out to 2 * farPlane beyond it: like the plane's rings, no triangle near
+// the eye is huge. Every rectangle of that tensor grid becomes two triangles whose corner heights are the
+// format's own terrainHeightAt. Outside the rectangle the clamped function is planar on every such
+// rectangle (constant across the edge, linear along it between samples), so the skirt is exact; and
+// with one subdivision per column and per row of cells there are no T-junctions to crack.
+constexpr double kTerrainTolerance = 5e-3; // metres: 0.1 pixel at 10 m in a 181-row view
+constexpr uint32_t kMaxTerrainSubdivision = 16; // so within tolerance for twists up to 5 m a cell
+
+std::vector<Vertex> terrainMesh(const TerrainSpec& spec, const std::vector<float>& heights, float farPlane) {
+    if (spec.samplesX < 1 || spec.samplesZ < 1 || !(spec.cellSize > 0) ||
+        heights.size() != size_t(spec.samplesX) * size_t(spec.samplesZ))
+        throw Error(ExitCode::Runtime, "ReferenceScene: terrainHeights holds " + std::to_string(heights.size()) +
+                                           " heights for a " + std::to_string(spec.samplesX) + "x" +
+                                           std::to_string(spec.samplesZ) + " terrain of cell size " +
+                                           std::to_string(spec.cellSize));
+    Texture texture{spec.samplesX, spec.samplesZ, 1, {}};
+    texture.texels.reserve(heights.size());
+    for (float h : heights)
+        texture.texels.push_back(floatBits(h));
+    const auto sample = [&](uint32_t i, uint32_t j) { return double(heights[size_t(j) * spec.samplesX + i]); };
+
+    // Subdivisions per column (x) and row (z) of cells: a bilinear patch with twist a = h00 - h10 - h01 +
+    // h11 is farthest from its two triangles by |a| / 4, so n x m sub-quads are within |a| / (4 n m).
+    std::vector<uint32_t> nx(spec.samplesX > 1 ? spec.samplesX - 1 : 0, 1), nz(spec.samplesZ > 1 ? spec.samplesZ - 1 : 0, 1);
+    for (uint32_t j = 0; j < nz.size(); ++j)
+        for (uint32_t i = 0; i < nx.size(); ++i) {
+            const double twist = std::abs(sample(i, j) - sample(i + 1, j) - sample(i, j + 1) + sample(i + 1, j + 1));
+            const double n = std::ceil(std::sqrt(twist / (4.0 * kTerrainTolerance)));
+            const uint32_t k = uint32_t(std::clamp(n, 1.0, double(kMaxTerrainSubdivision)));
+            nx[i] = std::max(nx[i], k);
+            nz[j] = std::max(nz[j], k);
+        }
+
+    const double cell = double(spec.cellSize), reach = 2.0 * double(farPlane);
+    const auto lines = [&](double origin, const std::vector<uint32_t>& n, uint32_t samples) {
+        const double first = origin, last = origin + double(samples - 1) * cell;
+        std::vector<double> skirt; // distances from the edge
+        for (double d = cell; d < reach; d *= 10.0)
+            skirt.push_back(d);
+        skirt.push_back(reach);
+        std::vector<double> v;
+        for (size_t k = skirt.size(); k-- > 0;)
+            v.push_back(first - skirt[k]);
+        for (uint32_t k = 0; k + 1 < samples; ++k)
+            for (uint32_t s = 0; s < n[k]; ++s)
+                v.push_back(origin + (double(k) + double(s) / double(n[k])) * cell);
+        v.push_back(last);
+        for (double d : skirt)
+            v.push_back(last + d);
+        return v;
+    };
+    const std::vector<double> xs = lines(double(spec.originX), nx, spec.samplesX);
+    const std::vector<double> zs = lines(double(spec.originZ), nz, spec.samplesZ);
+
+    std::vector<float> y(xs.size() * zs.size());
+    for (size_t b = 0; b < zs.size(); ++b)
+        for (size_t a = 0; a < xs.size(); ++a)
+            y[b * xs.size() + a] = terrainHeightAt(spec, texture, xs[a], zs[b]);
+    std::vector<Vertex> v;
+    v.reserve((xs.size() - 1) * (zs.size() - 1) * 6);
+    const uint32_t g = CITY_CLASS_GROUND;
+    const auto at = [&](size_t a, size_t b) { return Vertex{float(xs[a]), y[b * xs.size() + a], float(zs[b]), g}; };
+    for (size_t b = 0; b + 1 < zs.size(); ++b)
+        for (size_t a = 0; a + 1 < xs.size(); ++a) {
+            const Vertex p = at(a, b), q = at(a + 1, b), r = at(a + 1, b + 1), s = at(a, b + 1);
+            v.insert(v.end(), {p, q, r, p, r, s});
+        }
+    return v;
+}
+
 } // namespace
 
 struct ReferenceRenderer::Impl {
@@ -201,6 +288,9 @@ struct ReferenceRenderer::Impl {
     ReferenceOptions options;
     GLuint program = 0, vao = 0, buffer = 0;
     GLsizei sceneVertices = 0;
+    GLsizei groundVertices = 0;
+    bool groundRings = true; // the plane, rewritten around the eye every frame; else the static terrain mesh
+    float ringHeight = 0;
     uint32_t badRoofs = 0;
     GLint locViewProjection = -1;
 };
@@ -226,8 +316,20 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
             v.push_back({p.x, p.y, p.z, CITY_CLASS_CEILING});
     }
     impl_->sceneVertices = GLsizei(v.size());
-    // The ground is rewritten around the eye every frame, after the scene.
-    v.resize(v.size() + kGroundVertices, Vertex{0, 0, 0, CITY_CLASS_GROUND});
+    // A one-sample terrain is the plane at its height, drawn as the plane.
+    const bool oneSample = scene.terrainHeights.size() == 1 && scene.terrain.samplesX == 1 && scene.terrain.samplesZ == 1;
+    impl_->ringHeight = oneSample ? scene.terrainHeights[0] : scene.groundHeight;
+    if (!scene.terrainHeights.empty() && !oneSample) {
+        const std::vector<Vertex> ground = terrainMesh(scene.terrain, scene.terrainHeights, options.farPlane);
+        impl_->groundRings = false;
+        impl_->groundVertices = GLsizei(ground.size());
+        v.insert(v.end(), ground.begin(), ground.end());
+    }
+    if (impl_->groundRings) {
+        // The plane is rewritten around the eye every frame, after the scene.
+        impl_->groundVertices = kGroundVertices;
+        v.resize(v.size() + kGroundVertices, Vertex{0, 0, 0, CITY_CLASS_GROUND});
+    }
 
     impl_->program = linkProgram({{GL_VERTEX_SHADER, "reference renderer vertex shader", kVertexShader},
                                   {GL_FRAGMENT_SHADER, "reference renderer fragment shader", kFragmentShader}});
@@ -256,14 +358,14 @@ ReferenceRenderer::~ReferenceRenderer() {
     glDeleteProgram(impl_->program);
 }
 
-uint64_t ReferenceRenderer::triangleCount() const { return uint64_t(impl_->sceneVertices + kGroundVertices) / 3; }
+uint64_t ReferenceRenderer::triangleCount() const { return (uint64_t(impl_->sceneVertices) + uint64_t(impl_->groundVertices)) / 3; }
 uint32_t ReferenceRenderer::badRoofPolygons() const { return impl_->badRoofs; }
 
 void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport) {
     const ReferenceScene& scene = impl_->scene;
-    {
+    if (impl_->groundRings) {
         const glm::dvec3 eye = pose.position - glm::dvec3(scene.origin[0], scene.origin[1], scene.origin[2]);
-        const std::vector<Vertex> ground = groundRings(eye, scene.groundHeight, impl_->options.farPlane);
+        const std::vector<Vertex> ground = groundRings(eye, impl_->ringHeight, impl_->options.farPlane);
         glNamedBufferSubData(impl_->buffer, GLintptr(size_t(impl_->sceneVertices) * sizeof(Vertex)),
                              GLsizeiptr(ground.size() * sizeof(Vertex)), ground.data());
     }
@@ -289,7 +391,7 @@ void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport)
     glUseProgram(impl_->program);
     glProgramUniformMatrix4fv(impl_->program, impl_->locViewProjection, 1, GL_FALSE, vp.data());
     glBindVertexArray(impl_->vao);
-    glDrawArrays(GL_TRIANGLES, 0, impl_->sceneVertices + kGroundVertices);
+    glDrawArrays(GL_TRIANGLES, 0, impl_->sceneVertices + impl_->groundVertices);
     glBindVertexArray(0);
     glUseProgram(0);
 

@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
 namespace city::test {
 namespace {
@@ -216,6 +218,154 @@ TEST_F(ReferenceRender, UtmOffsetGivesTheSameImage) {
     const ImageRGBA8 a = renderReference(home, {{-10, 20, -10}, 40, 0}, 160, 90);
     const ImageRGBA8 b = renderReference(away, {{-10 + utm[0], 20, -10 + utm[2]}, 40, 0}, 160, 90);
     EXPECT_EQ(a.pixels, b.pixels);
+}
+
+// --- Terrain (format v2): the ground is the bilinear, clamped height field, drawn as triangles. ---
+
+// Rows, top to bottom, 0-based, of the first pixel centre below NDC height `ndcY` in an h-row image.
+int firstRowBelow(double ndcY, int h) { return int(std::ceil((1.0 - ndcY) * 0.5 * h - 0.5)); }
+
+// The first ground row from the top in column x (h when the column shows no ground).
+int firstGroundRow(const ImageRGBA8& image, int x) {
+    for (int y = 0; y < image.height; ++y)
+        if (image.rgb(x, y) == kGround)
+            return y;
+    return image.height;
+}
+
+// A slope rising along +X: samples every 10 m from x = 0 (height 0) to x = 100 (height 20), z in
+// [-100, 100]; clamped outside, so x < 0 is flat at 0 and x > 100 a plateau at 20.
+ReferenceScene slopeAlongX() {
+    ReferenceScene scene;
+    scene.terrain = TerrainSpec{0, -100, 10, 11, 21};
+    for (uint32_t j = 0; j < 21; ++j)
+        for (uint32_t i = 0; i < 11; ++i)
+            scene.terrainHeights.push_back(2.0f * float(i));
+    return scene;
+}
+
+TEST_F(ReferenceRender, SlopeRisingAboveTheEyeHidesTheSkyUpToItsCrest) {
+    const ReferenceScene scene = slopeAlongX();
+    // Eye 10 m up at x = -40, looking along +X: the crest (x = 100, y = 20) is 140 m ahead and 10 m above
+    // the eye. At pitch 0 a point's NDC y is (y - eye y) / depth / tan(30 deg) whatever its column, so
+    // the ground ends in one straight row: ndc 0.1237, image row 78.87. Rows 0..78 are sky, 79 on ground.
+    const int w = 320, h = 180;
+    const double focal = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0);
+    const double crest = 10.0 / 140.0 * focal;
+    const int crestRow = firstRowBelow(crest, h);
+    ASSERT_EQ(crestRow, 79);
+    const ImageRGBA8 image = renderReference(scene, {{-40, 10, 0}, 0, 0}, w, h);
+    for (int x : {0, 5, 80, 160, 240, 319})
+        EXPECT_EQ(firstGroundRow(image, x), crestRow) << "column " << x;
+    for (int x = 0; x < w; x += 7)
+        for (int y = crestRow; y < h; y += 3)
+            ASSERT_EQ(image.rgb(x, y), kGround) << x << "," << y;
+    // The flat plane at 0 puts sky on rows 79..89, where the slope is.
+    ReferenceScene flat;
+    const ImageRGBA8 plane = renderReference(flat, {{-40, 10, 0}, 0, 0}, w, h);
+    EXPECT_EQ(firstGroundRow(plane, 160), 90); // the plane's horizon
+    for (int y = crestRow; y < 90; ++y)
+        EXPECT_EQ(image.rgb(160, y), kGround) << "row " << y << " (sky above a flat plane)";
+}
+
+TEST_F(ReferenceRender, PlateauBeyondTheSamplesRunsOnToTheHorizon) {
+    const ReferenceScene scene = slopeAlongX();
+    const int w = 320, h = 180;
+    // From 25 m up over the slope's middle, looking uphill: the plateau at 20 (clamped beyond x = 100)
+    // runs on to the far plane, so the ground reaches the vanishing line, between rows 89 and 90, in
+    // every column. Were the terrain's edge not continued, the ground would end at its last sample
+    // (x = 100: 5 m below the eye, 50 m ahead: NDC -0.173, row 105).
+    const ImageRGBA8 uphill = renderReference(scene, {{50, 25, 0}, 0, 0}, w, h);
+    for (int x : {0, 80, 160, 240, 319})
+        EXPECT_EQ(firstGroundRow(uphill, x), 90) << "column " << x;
+    // Sideways, along +Z at x = 50 (height 10): the terrain is clamped in z beyond z = 100, continuing
+    // the slope; the ground still reaches the horizon. At the screen's left edge (direction (1, 0, 1)/sqrt2
+    // ... +X is to the left when looking along +Z) the ground rises towards the plateau, on the right it
+    // falls towards the flat part at 0: both end at the horizon too.
+    const ImageRGBA8 sideways = renderReference(scene, {{50, 25, 0}, 90, 0}, w, h);
+    for (int x : {0, 160, 319})
+        EXPECT_EQ(firstGroundRow(sideways, x), 90) << "column " << x;
+    // Looking straight down from 10 m above the plateau at x = 150 (height 20): all ground.
+    const ImageRGBA8 down = renderReference(scene, {{150, 30, 0}, 0, -89}, w, h);
+    for (int y = 0; y < h; y += 10)
+        for (int x = 0; x < w; x += 10)
+            ASSERT_EQ(down.rgb(x, y), kGround) << x << "," << y;
+}
+
+// A wall standing on the slope: its foot is where the terrain is, so the terrain hides the part of a
+// wall below it (depth test against the ground triangles) and the wall hides the terrain behind it.
+TEST_F(ReferenceRender, WallFootOnTheSlopeIsAtTheTerrainHeight) {
+    ReferenceScene scene = slopeAlongX();
+    // A wall across the view at x = 50 (terrain height 10), from y = 5 (buried 5 m) to y = 30.
+    scene.walls.push_back({50, -20, 50, 20, 5, 30});
+    const int w = 320, h = 180;
+    const double focal = 1.0 / std::tan(30.0 * std::numbers::pi / 180.0);
+    // Eye at x = 0, y = 16: the foot line (y = 10 at 50 m) at NDC -0.2078, row 108.7 (the first pixel
+    // centre below it: row 109); the top (y = 30) at NDC 0.4850, row 46.4 (first wall row 46).
+    const ImageRGBA8 image = renderReference(scene, {{0, 16, 0}, 0, 0}, w, h);
+    const int footRow = firstRowBelow(-6.0 / 50.0 * focal, h), topRow = firstRowBelow(14.0 / 50.0 * focal, h);
+    ASSERT_EQ(footRow, 109);
+    ASSERT_EQ(topRow, 46);
+    EXPECT_EQ(image.rgb(160, topRow - 1), kSky);
+    EXPECT_EQ(image.rgb(160, topRow), kWall);
+    EXPECT_EQ(image.rgb(160, footRow - 1), kWall);
+    EXPECT_EQ(image.rgb(160, footRow), kGround); // the buried 5 m are hidden by the terrain in front
+}
+
+// A flat terrain is the plane: one sample draws exactly what groundHeight draws, and a constant 4x4
+// height field (its triangles and edge skirts instead of the rings around the eye) the same picture.
+TEST_F(ReferenceRender, FlatTerrainDrawsThePlane) {
+    ReferenceScene plane;
+    plane.groundHeight = 3;
+    plane.walls.push_back({10, -5, 10, 5, 3, 13});
+    plane.walls.push_back({30, 8, 40, 8, 0, 20}); // a wall reaching below the ground
+    plane.roofs.push_back({{20, 9, -15}, {20, 9, -8}, {28, 9, -8}, {28, 9, -15}});
+    ReferenceScene one = plane;
+    one.groundHeight = -50; // ignored: the terrain is the ground
+    one.terrain = TerrainSpec{7, -2, 5, 1, 1};
+    one.terrainHeights = {3};
+    ReferenceScene grid = one;
+    grid.terrain = TerrainSpec{-20, -20, 15, 4, 4};
+    grid.terrainHeights.assign(16, 3.0f);
+    for (const CameraPose& pose : {CameraPose{{0, 4.7, 0}, 10, 0}, CameraPose{{-30, 40, -30}, 30, -30},
+                                   CameraPose{{60, 1.7, 20}, 200, 5}}) {
+        const ImageRGBA8 a = renderReference(plane, pose, 320, 180);
+        const ImageRGBA8 b = renderReference(one, pose, 320, 180);
+        const ImageRGBA8 c = renderReference(grid, pose, 320, 180);
+        EXPECT_EQ(a.pixels, b.pixels);
+        const ImageComparison d = compareClassImages(c, a);
+        EXPECT_EQ(d.interior, 0u) << describe(d);
+        EXPECT_LE(d.differing, 4u) << describe(d);
+        std::printf("[ terrain  ] constant 4x4 terrain vs plane: %s\n", describe(d).c_str());
+    }
+    ReferenceRenderer flat(plane), mesh(grid);
+    EXPECT_GT(mesh.triangleCount(), flat.triangleCount());
+}
+
+TEST_F(ReferenceRender, MismatchedTerrainIsRefused) {
+    ReferenceScene scene;
+    scene.terrain = TerrainSpec{0, 0, 10, 3, 3};
+    scene.terrainHeights = {1, 2, 3};
+    EXPECT_THROW(ReferenceRenderer{scene}, Error);
+}
+
+TEST(ReferenceSceneFromBaked, TakesTheTerrainUnlessItIsTheGroundPlane) {
+    BakedCity city;
+    city.manifest.groundHeight = 2;
+    city.terrain = Texture{1, 1, 1, {floatBits(2)}};
+    EXPECT_TRUE(referenceSceneFromBaked(city).terrainHeights.empty());
+    EXPECT_EQ(referenceSceneFromBaked(city).groundHeight, 2.0f);
+    city.manifest.terrain = TerrainSpec{-5, 5, 20, 3, 2};
+    city.terrain = Texture{3, 2, 1, {floatBits(2), floatBits(2), floatBits(2), floatBits(2), floatBits(2), floatBits(2)}};
+    EXPECT_TRUE(referenceSceneFromBaked(city).terrainHeights.empty());
+    city.terrain.texels[4] = floatBits(7.5f); // sample (1, 1)
+    const ReferenceScene scene = referenceSceneFromBaked(city);
+    ASSERT_EQ(scene.terrainHeights.size(), 6u);
+    EXPECT_EQ(scene.terrainHeights[4], 7.5f);
+    EXPECT_EQ(scene.terrainHeights[0], 2.0f);
+    EXPECT_EQ(scene.terrain.samplesX, 3u);
+    EXPECT_EQ(scene.terrain.cellSize, 20.0f);
+    EXPECT_EQ(scene.terrain.originZ, 5.0f);
 }
 
 } // namespace

@@ -1,5 +1,5 @@
 // The independent oracle (DESIGN "Measuring"): a conventional depth-buffered rasterization of walls,
-// flat roofs and the ground plane in the class colours, with the same camera convention and frustum as
+// flat roofs and the ground (a plane, or the baked terrain as triangles) in the class colours, with the same camera convention and frustum as
 // the column renderer. It shares no shader or traversal code with ColumnRenderer: plain triangles, a
 // vertex and a fragment shader, a depth test.
 #pragma once
@@ -20,12 +20,21 @@ namespace city {
 struct ReferenceScene {
     std::array<double, 3> origin{0, 0, 0}; // world coordinates of local (0,0,0), as in the manifest
     float groundHeight = 0;                // local y of the ground plane, drawn green out to the far plane
+    // Optional terrain (gpu_layout.h "terrain"): terrainHeights holds terrain.samplesX * samplesZ local
+    // heights, sample (i, j) at index j * samplesX + i. When it is not empty the ground is this height
+    // field instead of the plane: bilinear between samples (drawn as triangles within 5 mm of it), clamped
+    // outside the sampled rectangle, out to 2 * farPlane beyond the rectangle's edges. One sample draws
+    // exactly the plane at that height. Empty: the plane y = groundHeight.
+    TerrainSpec terrain;
+    std::vector<float> terrainHeights;
     std::vector<Segment> walls;            // vertical quads from (x0,ymin,z0) to (x1,ymax,z1); CITY_FLAG_SHOP: shop
     std::vector<std::vector<glm::vec3>> roofs; // simple polygons (any winding), drawn in the roof class
 };
 
-// The walls of a baked city, exactly as stored in its segment texture, with its origin and ground.
-// A baked city holds no roofs: add them from the input (see the render tests) where they matter.
+// The walls of a baked city, exactly as stored in its segment texture, with its origin and ground: its
+// terrain when some sample differs from groundHeight (what makes the column renderer draw the terrain),
+// else the plane at groundHeight. A baked city holds no roofs: add them from the input (see the render
+// tests) where they matter.
 ReferenceScene referenceSceneFromBaked(const BakedCity& city);
 
 // Triangulates a simple polygon (convex or not, either winding, no holes) by ear clipping in its
@@ -38,7 +47,8 @@ struct ReferenceOptions {
     // viewport). Depth is reversed float Z, so a tiny near plane costs nothing: walls a few millimetres
     // from the eye are drawn, as the column renderer draws them, instead of being clipped away.
     float nearPlane = 1e-3f;
-    // The ground ends here; beyond is sky. Much farther than the camera's kFarPlane: the column
+    // The ground ends here (a terrain's edges run on to 2 * farPlane beyond its sampled rectangle, which
+    // this clips); beyond is sky. Much farther than the camera's kFarPlane: the column
     // renderer's horizon is the vanishing line of horizontal directions (an endless ground), not the
     // thesis' "0-height point at the far plane", which lies atan(h / far) lower: 1.3 rows at 181 rows
     // from 150 m up. At 1e7 m it is within a thousandth of a row of the vanishing line below 1 km.
