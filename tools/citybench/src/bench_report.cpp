@@ -236,9 +236,10 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
           "depth-buffered rasterization of the modelled scene (the kept walls as baked + the input's flat roofs, "
           "`ReferenceRenderer`): the algorithm's error, mostly 1-pixel boundary differences. **vs original** compares "
           "against the original-mesh rasterization: modelling error (sloped roofs, dropped faces) included. Fragments "
-          "per pixel are exact (RenderTarget's counter attachment). Terrain: the reference stands on the baked terrain "
-          "(its height field as ground triangles); the modelled scene's `ReferenceRenderer` knows only a flat ground "
-          "plane, so on a scene with terrain (Linz) the mismatch vs modelled includes the terrain.\n\n";
+          "per pixel are exact (RenderTarget's counter attachment). Terrain: both references stand on the baked terrain, "
+          "the original-mesh one on its height field's quads, the modelled scene's `ReferenceRenderer` on the height "
+          "field as the format defines it (bilinear, drawn within 5 mm; clamped beyond the samples, out to the far "
+          "plane), so on a scene with terrain (Linz) the mismatch vs modelled compares the same ground.\n\n";
     md << "Cells visited and segment tests per ray come from the shader's own counters (ColumnRendererOptions::gpuCounters) "
           "in a second, untimed render of each frame; a ray is a screen column (thesis projection) or a screen line through "
           "the vertical vanishing point (exact projection). `–`: counters unavailable.\n\n";
