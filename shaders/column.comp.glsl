@@ -4,7 +4,8 @@
 // every pixel of the span, with a per-pixel write count. No output limit, so no passes. The copy pass
 // (column.blit.frag.glsl) shades every pixel from them with the fragment stage's code, in parallel:
 // shading inside the ray's loop over its pixels was 4 times slower on llvmpipe (the SIMD lanes of a
-// workgroup wait for the longest span). A wedge owns the pixels whose centres lie in
+// workgroup wait for the longest span). Passes: a walk that spends its loop budget pauses and the next
+// dispatch resumes it (column.trace.glsl). A wedge owns the pixels whose centres lie in
 // [left boundary, right boundary) on the pixel's row, the rule rasterization applies to the geometry
 // shader's quads (a centre on a shared edge belongs to the triangle on its right: top-left rule), so both
 // pipelines give the same pixels to the same ray.
@@ -38,7 +39,9 @@ void outputQuad(int bottom, int top, uint info, vec2 hit)
 #ifdef CITY_COUNTERS
     ++gCountSpans;
 #endif
+    CITY_ITERATE;
     for (int row = bottom; row < top; ++row) {
+        CITY_ITERATE;
         int x0 = gColumn, x1 = gColumn + 1; // pixels [x0, x1)
         if (gWedge >= 0) {
             // The boundaries at the pixel centres' height: midway between their vertices at row, row + 1.
@@ -47,13 +50,18 @@ void outputQuad(int bottom, int top, uint info, vec2 hit)
             x0 = int(clamp(ceil(left - 0.5), 0.0, float(uViewport.x)));
             x1 = int(clamp(ceil(right - 0.5), 0.0, float(uViewport.x)));
         }
+        CITY_ITERATE;
         for (int x = x0; x < x1; ++x) {
+            CITY_ITERATE;
             storePixel(x, row, info, hit);
         }
     }
 }
 
 bool outputFull() { return false; }
+int outputCount() { return 0; }
+void outputResume(int count, int windowBegin) {}
+int outputNextBegin(bool full) { return 0; }
 
 void main()
 {
@@ -65,13 +73,15 @@ void main()
         traceWedge(ray);
     } else {
         gColumn = ray;
-        traceRay(columnRay(ray));
+        traceRay(ray, columnRay(ray));
     }
 #ifdef CITY_COUNTERS
     atomicAdd(uCellsVisited, gCountCells);
     atomicAdd(uSegmentTests, gCountTests);
     atomicAdd(uHitsAccepted, gCountHits);
     atomicAdd(uSpansEmitted, gCountSpans);
-    atomicAdd(uRays, 1u);
+    if (uPass == 0) {
+        atomicAdd(uRays, 1u);
+    }
 #endif
 }

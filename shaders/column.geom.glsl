@@ -20,9 +20,11 @@
 // per pixel from them (perspective-correct by construction).
 //
 // Output is bounded (CITY_GS_MAX_VERTICES, from GL_MAX_GEOMETRY_TOTAL_OUTPUT_COMPONENTS): the strip's
-// vertex pairs are numbered from 0 (the bottom of the first quad); pass k emits pairs [k*K, (k+1)*K]
-// (K = uSpansPerPass quads) and records in uNeeded the most quads any column reached; the renderer
-// draws another pass while some column needs more.
+// vertex pairs are numbered from 0 (the bottom of the first quad); a pass emits the pairs of its window
+// [begin, begin + K] (K = uSpansPerPass quads; the first pass begins at 0). A ray whose window fills
+// saves its state at the start of the cell where that happened and the next pass resumes it there, the
+// next window beginning at the last pair emitted (column.trace.glsl "Passes"); the renderer draws
+// passes while some ray is pending.
 
 layout(points) in;
 layout(triangle_strip, max_vertices = CITY_GS_MAX_VERTICES) out;
@@ -31,12 +33,10 @@ flat in int vColumn[];
 flat out uint gInfo; // class << 24 | segment id
 flat out vec2 gHit;  // XZ of the ray hit for wall, shop and ceiling spans
 
-layout(std430, binding = 0) buffer Needed { uint uNeeded; };
-
-uniform int uPass;
 uniform int uSpansPerPass;
 
 int gPairs = 0;      // strip pairs generated so far (emitted or not)
+bool gNeedBottom = false; // resumed one pair after the window's first: the next quad emits its bottom pair
 int gWindowBegin, gWindowEnd; // pair indices this pass emits: [begin, end]
 float gX0, gX1;      // NDC x of the column's left and right pixel edges
 int gSplit = 1 << 30; // quads are split at multiples of this row count
@@ -83,33 +83,52 @@ void outputQuad(int bottom, int top, uint info, vec2 hit)
     if (top <= bottom) {
         return;
     }
-    if (gPairs == 0) {
+    if (gPairs == 0 || gNeedBottom) {
+        gNeedBottom = false;
         stripPair(bottom, info, hit);
     }
     int phase = ((bottom - uFixedAnchor) % gSplit + gSplit) % gSplit;
+    CITY_ITERATE;
     for (int row = bottom + gSplit - phase; row < top && !outputFull(); row += gSplit) {
+        CITY_ITERATE;
         stripPair(row, info, hit);
     }
     stripPair(top, info, hit);
 }
 
-// One quad past the window is counted (not emitted), so uNeeded shows whether another pass is needed.
+// One pair past the window is generated (not emitted): the window is full and the ray goes on next pass.
 bool outputFull() { return gPairs > gWindowEnd + 1; }
+
+int outputCount() { return gNeedBottom ? gPairs + 1 : gPairs; }
+
+// Pairs before windowBegin are generated again but not emitted. A ray resumed at the start of a cell
+// whose previous pair (count - 1) opens the window generates that pair again as its next quad's bottom.
+void outputResume(int count, int windowBegin)
+{
+    gWindowBegin = windowBegin;
+    gWindowEnd = windowBegin + uSpansPerPass;
+    gPairs = count;
+    gNeedBottom = windowBegin < count;
+    if (gNeedBottom) {
+        gPairs = windowBegin;
+    }
+}
+
+// Full: the last pair emitted (gWindowEnd) starts the next window's strip. Paused for the loop budget:
+// the last pair generated (emitted, unless the window was not reached yet) does.
+int outputNextBegin(bool full) { return full ? gWindowEnd : max(outputCount() - 1, gWindowBegin); }
 
 void main()
 {
     int column = vColumn[0];
-    gWindowBegin = uPass * uSpansPerPass;
-    gWindowEnd = gWindowBegin + uSpansPerPass;
     if (uWedgeMode != 0) {
         gSplit = uFixedRows;
         traceWedge(column);
     } else {
         gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
         gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;
-        traceRay(columnRay(column));
+        traceRay(column, columnRay(column));
     }
-    atomicMax(uNeeded, uint(max(gPairs - 1, 0)));
 #ifdef CITY_COUNTERS
     atomicAdd(uCellsVisited, gCountCells);
     atomicAdd(uSegmentTests, gCountTests);

@@ -11,7 +11,21 @@
 //   4. finish with ground up to the horizon and sky up to the top.
 // The including stage provides the output of spans:
 //   void outputQuad(int bottom, int top, uint info, vec2 hit): rows [bottom, top) of the ray's column;
-//   bool outputFull(): no more quads are wanted from this invocation (the GS pass window is used up).
+//   bool outputFull(): no more quads are wanted from this invocation (the GS pass window is used up);
+//   int outputCount(): output generated so far along the ray (GS: strip pairs, emitted or not);
+//   void outputResume(int count, int windowBegin): continue a ray's output in a later pass;
+//   int outputNextBegin(bool full): where the next pass's output window starts.
+//
+// Passes. A ray's walk may stop at a cell boundary and resume there in the next pass (draw or
+// dispatch) from the state it saved (uRayState): when the GS window is full (the pass resumes at the
+// start of the cell where that happened, its output before the window skipped), or when the invocation
+// has spent uIterationBudget loop iterations. The second is for Mesa llvmpipe, which ends every loop of
+// an invocation for good after 65535 loop iterations in all (LP_MAX_TGSI_LOOP_ITERATIONS, shared by all
+// loops, counted per SIMD vector): a long walk lost its far end silently. gIterations counts this
+// invocation's own iterations (CITY_ITERATE in every loop body and before every loop: a loop left at
+// once costs an iteration there too). A vector's count exceeds its lanes' by far more than the lane
+// count would suggest (measured: 2000 per lane is safe, 3000 not, on a 10,000-block fly-over), so the
+// renderer's budget for llvmpipe is set from measurement, not from 65535 / 8.
 //
 // Options (compile-time, so a disabled one costs nothing), set by ColumnRendererOptions:
 //   CITY_SKIP_CELLS      a cell whose tallest wall cannot rise above lastPoint is not opened (thesis ch. 6)
@@ -56,6 +70,34 @@ const float kInf = 1e30;
 const float kHitSlack = 1e-3;  // metres: segment ends and cell bounds, so no crack opens at corners
 const int kMaxHits = 16;       // hits sorted in registers; more fall back to repeated selection
 
+uniform int uPass;            // 0: every ray starts; later passes resume the rays that saved a state
+uniform int uIterationBudget; // loop iterations before the walk stops at a cell boundary (0: no limit)
+
+// A paused ray (std430: 8 words). phase: what the ray does when resumed.
+const int kPhaseWalk = 1;   // walk on from `cell`, entered at tEnter
+const int kPhaseFinish = 2; // the walk is over: ground to the horizon, then sky
+const int kPhaseDone = 3;
+struct RayState {
+    ivec2 cell;
+    float tEnter;
+    int last;       // gLast
+    uint lastClass; // gLastClass
+    int count;      // outputCount() at the resume point
+    int windowBegin;
+    int phase;
+};
+layout(std430, binding = 4) buffer RayStates { RayState uRayState[]; };
+layout(std430, binding = 0) buffer Passes
+{
+    uint uPending;  // rays that saved a state this pass: another pass is needed
+    uint uMaxCount; // the most output (GS: strip quads) any ray generated
+};
+
+int gIterations = 0;
+#define CITY_ITERATE ++gIterations
+int gRay = 0;         // this invocation's ray: index into uRayState
+bool gPaused = false; // the walk saved its state and stops for this pass
+
 int gLast = 0;      // lastPoint: first pixel row of the column not yet covered
 uint gLastClass = uint(CITY_CLASS_GROUND); // class of the last span that covered rows
 int gWedge = -1;    // exact projection: the wedge traced, else -1
@@ -65,6 +107,9 @@ vec2 gEye = vec2(0.0), gDir = vec2(1.0, 0.0);
 
 void outputQuad(int bottom, int top, uint info, vec2 hit);
 bool outputFull();
+int outputCount();
+void outputResume(int count, int windowBegin);
+int outputNextBegin(bool full);
 
 float rowToNdc(int row) { return 2.0 * float(row) / float(uViewport.y) - 1.0; }
 
@@ -232,7 +277,9 @@ void processCell(uvec2 g, float tEnter, float tExit)
     uint hitId[kMaxHits];
     int n = 0;
     bool overflow = false;
+    CITY_ITERATE;
     for (uint i = 0u; i < count; ++i) {
+        CITY_ITERATE;
         uint id = listEntry(offset + i);
         float t;
         uint key;
@@ -244,7 +291,9 @@ void processCell(uvec2 g, float tEnter, float tExit)
             break;
         }
         int j = n++;
+        CITY_ITERATE;
         while (j > 0 && before(t, key, hitT[j - 1], hitKey[j - 1])) { // insertion sort, near to far
+            CITY_ITERATE;
             hitT[j] = hitT[j - 1];
             hitKey[j] = hitKey[j - 1];
             hitId[j] = hitId[j - 1];
@@ -255,7 +304,9 @@ void processCell(uvec2 g, float tEnter, float tExit)
         hitId[j] = id;
     }
     if (!overflow) {
+        CITY_ITERATE;
         for (int j = 0; j < n && !columnDone(); ++j) {
+            CITY_ITERATE;
             generateLines(hitId[j], hitT[j], hitKey[j]);
         }
         return;
@@ -263,11 +314,15 @@ void processCell(uvec2 g, float tEnter, float tExit)
     // More hits than registers: select the next nearest hit repeatedly (order is the same).
     float lastT = -kInf;
     uint lastKey = 0u;
+    CITY_ITERATE;
     for (uint round = 0u; round <= count && !columnDone(); ++round) {
+        CITY_ITERATE;
         float bestT = kInf;
         uint bestKey = 0xFFFFFFFFu, bestId = 0u;
         bool found = false;
+        CITY_ITERATE;
         for (uint i = 0u; i < count; ++i) {
+            CITY_ITERATE;
             uint id = listEntry(offset + i);
             float t;
             uint key;
@@ -331,10 +386,14 @@ void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
         float p = gEye[b] + gDir[b] * tLeave;
         int lo = min(cell[b], far[b]), hi = max(cell[b], far[b]);
         int k = clamp(int(floor((p - uGridOrigin[b]) / uCellSize)), lo, hi);
+        CITY_ITERATE;
         for (int i = 0; i < 4 * d + 4 && k != far[b] && stepsFirst(b, k, cell, stepDir, tLeave); ++i) {
+            CITY_ITERATE;
             k += stepDir[b];
         }
+        CITY_ITERATE;
         for (int i = 0; i < 4 * d + 4 && k != cell[b] && !stepsFirst(b, k - stepDir[b], cell, stepDir, tLeave); ++i) {
+            CITY_ITERATE;
             k -= stepDir[b];
         }
         next[b] = k;
@@ -344,7 +403,17 @@ void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
 }
 #endif
 
-void traverse()
+void saveRay(int phase, ivec2 cell, float tEnter, int last, uint lastClass, int count, int windowBegin)
+{
+    uRayState[gRay] = RayState(cell, tEnter, last, lastClass, count, windowBegin, phase);
+    if (phase != kPhaseDone) {
+        atomicAdd(uPending, 1u);
+    }
+}
+
+// Walks the grid from the eye, or from the resumed cell (entered at tEnter), until the column is full,
+// the ray leaves the grid, or it pauses (gPaused: the state is saved, see "Passes" above).
+void traverse(bool resume, ivec2 resumeCell, float resumeT)
 {
     vec2 lo = uGridOrigin;
     vec2 hi = uGridOrigin + vec2(uCells) * uCellSize;
@@ -375,8 +444,23 @@ void traverse()
         }
     }
     float tEnter = t0;
+    if (resume) {
+        cell = resumeCell;
+        tEnter = resumeT;
+    }
     int maxSteps = uCells.x + uCells.y + 4;
+    CITY_ITERATE;
     for (int k = 0; k < maxSteps; ++k) {
+        CITY_ITERATE;
+        if (uIterationBudget > 0 && gIterations > uIterationBudget) {
+            saveRay(kPhaseWalk, cell, tEnter, gLast, gLastClass, outputCount(), outputNextBegin(false));
+            gPaused = true;
+            return;
+        }
+        // Where this cell starts: the resume point if the GS window fills inside it.
+        int startLast = gLast, startCount = outputCount();
+        uint startClass = gLastClass;
+        float startT = tEnter;
 #ifdef CITY_EARLY_EXIT
         // Ray above the tallest wall and unable to rise in the column any more: stop (thesis ch. 6).
         if (max(rowAt(tEnter, uTallestWall), gHorizonRow) <= gLast) {
@@ -409,6 +493,11 @@ void traverse()
         float groundAt = terrainAt(gEye + gDir * tExit);
         span(rowAt(tExit, groundAt), uint(CITY_CLASS_GROUND), 0u, vec2(groundAt, 0.0));
 #endif
+        if (outputFull()) {
+            saveRay(kPhaseWalk, cell, startT, startLast, startClass, startCount, outputNextBegin(true));
+            gPaused = true;
+            return;
+        }
         if (columnDone() || tExit >= t1) {
             return;
         }
@@ -424,9 +513,11 @@ void traverse()
     }
 }
 
-// Traces the 2D ray `dir` (XZ) from the eye and emits its spans, bottom to top.
-void traceRay(vec2 dir)
+// Traces ray `ray` along the 2D direction `dir` (XZ) from the eye and emits its spans, bottom to top;
+// in passes after the first, from where the ray paused (or not at all when it is done).
+void traceRay(int ray, vec2 dir)
 {
+    gRay = ray;
     gEye = uEye.xz;
     gDir = normalize(dir);
 
@@ -435,11 +526,34 @@ void traceRay(vec2 dir)
     // h.w = dot(dir, forward) > 0 for every ray on screen while |pitch| < 90 degrees (the camera clamps it).
     gHorizonRow = h.w > 1e-6 ? ndcToRow(clamp(h.y / h.w, -kBig, kBig)) : uViewport.y;
 
-    traverse();
+    RayState state = RayState(ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, 0, 0);
+    if (uPass > 0) {
+        state = uRayState[ray];
+        if (state.phase == kPhaseDone) {
+            return;
+        }
+    }
+    gLast = state.last;
+    gLastClass = state.lastClass;
+    outputResume(state.count, state.windowBegin);
+    if (state.phase <= kPhaseWalk) {
+        traverse(state.phase == kPhaseWalk, state.cell, state.tEnter);
+        if (gPaused) {
+            return;
+        }
+    }
+    int finishLast = gLast, finishCount = outputCount();
+    uint finishClass = gLastClass;
     if (!columnDone()) { // finishColumn (thesis 4.2.5)
         span(gHorizonRow, uint(CITY_CLASS_GROUND), 0u, vec2(terrainAt(gEye + gDir * 1e4), 0.0));
         span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);
     }
+    if (outputFull()) {
+        saveRay(kPhaseFinish, ivec2(0), 0.0, finishLast, finishClass, finishCount, outputNextBegin(true));
+        return;
+    }
+    saveRay(kPhaseDone, ivec2(0), 0.0, gLast, gLastClass, outputCount(), 0);
+    atomicMax(uMaxCount, uint(max(outputCount() - 1, 0)));
 }
 
 // The thesis' ray of screen column `column`.
@@ -511,6 +625,6 @@ void traceWedge(int wedge)
         }
     }
     if (gRowLo < gRowHi) {
-        traceRay(wedgeRay(wedge));
+        traceRay(wedge, wedgeRay(wedge));
     }
 }

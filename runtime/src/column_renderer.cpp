@@ -117,6 +117,13 @@ GLuint uploadDistance(const std::vector<uint16_t>& distance, uint32_t width, uin
 }
 
 constexpr int kCounterCount = 5;
+constexpr size_t kRayStateBytes = 8 * sizeof(uint32_t); // column.trace.glsl RayState (std430)
+// Mesa llvmpipe ends every loop of a shader invocation after 65535 loop iterations in all, counted per
+// SIMD vector (LP_MAX_TGSI_LOOP_ITERATIONS). A vector spends far more than one lane counts: measured, a
+// lone long walk was cut after 13,000-20,000 of its own iterations, divergent fly-over walks after ~3,900
+// (2,000 passed, 3,000 did not). A quarter of the lowest, checked between cells.
+constexpr int kLlvmpipeIterationBudget = 1024;
+constexpr int kMaxPasses = 100000;
 
 // The exact projection's fan of wedges (see shaders/column.geom.glsl): screen lines x = V.x + D(y) t
 // through the vertical vanishing point V, D(y) = |y - V.y| in pixels.
@@ -242,7 +249,10 @@ struct ColumnRenderer::Impl {
     int listWidth = 1, rowSegments = 1;
     int spansPerPass = 0;
     ColumnRendererOptions options;
-    GLuint program = 0, vao = 0, neededBuffer = 0, counterBuffer = 0;
+    GLuint program = 0, vao = 0, passBuffer = 0, counterBuffer = 0;
+    GLuint rayStateBuffer = 0;
+    size_t rayStateBytes = 0;
+    int iterationBudget = 0;
     GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
@@ -349,8 +359,15 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
                                  defines);
     }
     glCreateVertexArrays(1, &s.vao);
-    glCreateBuffers(1, &s.neededBuffer);
-    glNamedBufferStorage(s.neededBuffer, sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glCreateBuffers(1, &s.passBuffer); // column.trace.glsl Passes: pending rays, most output of a ray
+    glNamedBufferStorage(s.passBuffer, 2 * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glCreateBuffers(1, &s.rayStateBuffer);
+    if (options.iterationBudget > 0) {
+        s.iterationBudget = options.iterationBudget;
+    } else if (options.iterationBudget == 0) {
+        const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+        s.iterationBudget = name != nullptr && std::string(name).find("llvmpipe") != std::string::npos ? kLlvmpipeIterationBudget : 0;
+    }
     if (options.gpuCounters) {
         glCreateBuffers(1, &s.counterBuffer);
         glNamedBufferStorage(s.counterBuffer, kCounterCount * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
@@ -372,7 +389,8 @@ ColumnRenderer::~ColumnRenderer()
     Impl& s = *impl_;
     const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
-    glDeleteBuffers(1, &s.neededBuffer);
+    glDeleteBuffers(1, &s.passBuffer);
+    glDeleteBuffers(1, &s.rayStateBuffer);
     if (s.counterBuffer != 0) {
         glDeleteBuffers(1, &s.counterBuffer);
     }
@@ -505,9 +523,33 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     glBindVertexArray(s.vao);
     const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
     glBindTextures(0, GLsizei(std::size(units)), units);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.neededBuffer);
-    const uint32_t zero = 0;
-    glNamedBufferSubData(s.neededBuffer, 0, sizeof zero, &zero);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.passBuffer);
+    const uint32_t zeros2[2] = {0, 0};
+    glNamedBufferSubData(s.passBuffer, 0, sizeof zeros2, zeros2);
+    if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {
+        s.rayStateBytes = size_t(rays) * kRayStateBytes;
+        glNamedBufferData(s.rayStateBuffer, GLsizeiptr(s.rayStateBytes), nullptr, GL_DYNAMIC_COPY);
+    }
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, s.rayStateBuffer);
+    glProgramUniform1i(p, s.location("uIterationBudget"), s.iterationBudget);
+    // Passes: every ray starts in pass 0; a ray that paused (GS window full, or its loop budget spent)
+    // saved its state and counted itself pending, and the next pass resumes it.
+    const auto runPasses = [&](const auto& drawPass) {
+        for (int pass = 0;; ++pass) {
+            if (pass == kMaxPasses) {
+                throw Error(ExitCode::Runtime, "column renderer: rays still pending after " + std::to_string(kMaxPasses) + " passes");
+            }
+            glProgramUniform1i(p, passLocation, pass);
+            glNamedBufferSubData(s.passBuffer, 0, sizeof(uint32_t), zeros2);
+            drawPass();
+            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+            uint32_t pending = 0;
+            glGetNamedBufferSubData(s.passBuffer, 0, sizeof pending, &pending);
+            if (pending == 0) {
+                return uint32_t(pass + 1);
+            }
+        }
+    };
     if (s.counterBuffer != 0) {
         const uint32_t zeros[kCounterCount] = {};
         glNamedBufferSubData(s.counterBuffer, 0, sizeof zeros, zeros);
@@ -545,27 +587,16 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glBindImageTexture(0, s.images[0], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32UI);
         glBindImageTexture(1, s.images[1], 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
         glProgramUniform1i(p, s.location("uRayCount"), rays);
-        glDispatchCompute(GLuint((rays + 63) / 64), 1, 1);
+        stats.passes = runPasses([&] { glDispatchCompute(GLuint((rays + 63) / 64), 1, 1); });
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
         glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
         glUseProgram(s.blitProgram);
         glBindTextures(9, 2, s.images); // units 2..6 (segments, textures) stay bound for the shading
         glDrawArrays(GL_TRIANGLES, 0, 3);
-        stats.passes = 1;
     } else {
-        for (int pass = 0;; ++pass) {
-        glProgramUniform1i(p, passLocation, pass);
-            glDrawArrays(GL_POINTS, 0, rays);
-            ++stats.passes;
-            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
-            glGetNamedBufferSubData(s.neededBuffer, 0, sizeof needed, &needed);
-            // Each pass stops a column one span past its window, so `needed` exceeds the windows drawn so
-            // far exactly when some column still has spans to draw.
-            if (needed <= uint32_t(pass + 1) * uint32_t(s.spansPerPass)) {
-                break;
-            }
-        }
+        stats.passes = runPasses([&] { glDrawArrays(GL_POINTS, 0, rays); });
     }
+    glGetNamedBufferSubData(s.passBuffer, sizeof(uint32_t), sizeof needed, &needed);
     stats.maxColumnSpans = needed;
     glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
     if (s.counterBuffer != 0) {

@@ -100,11 +100,12 @@ void compare(const BakedCity& city, Projection projection, const std::vector<Cam
             worst = std::max(worst, double(std::abs(a.depth[i] - b.depth[i])));
         }
         EXPECT_LE(worst, 1e-6) << name << ": depth";
-        if (a.stats.passes == 1) { // extra geometry-shader passes walk the ray again
+        // A GS window that fills resumes at the start of its cell, which is walked again; walks paused for
+        // the loop budget (both pipelines) resume where they stopped, so the counts agree without overflow.
+        if (a.stats.maxColumnSpans <= uint32_t(gs.spansPerPass())) {
             EXPECT_EQ(a.stats.counters.cellsVisited, b.stats.counters.cellsVisited) << name << ": same traversal";
             EXPECT_EQ(a.stats.counters.segmentTests, b.stats.counters.segmentTests) << name << ": same traversal";
         }
-        EXPECT_EQ(b.stats.passes, 1u);
     }
 }
 

@@ -1,6 +1,7 @@
 #include "scene_fixture.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace city::test {
@@ -95,14 +96,32 @@ BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::op
     const GridSpec& g = m.grid;
     std::vector<uint32_t> ids;
     city.grid = {g.cellsX, g.cellsZ, 2, std::vector<uint32_t>(size_t(g.cellsX) * g.cellsZ * 2, 0)};
+    // Candidates per cell from each segment's bounding box (in id order), so big test grids stay fast;
+    // the exact touch test below decides.
+    const double dilation = 1e-3;
+    std::vector<std::vector<uint32_t>> candidates(size_t(g.cellsX) * g.cellsZ);
+    const auto cellRange = [&](float a, float b, float origin, uint32_t cells) {
+        const auto index = [&](double v) {
+            return uint32_t(std::clamp(std::floor((v - origin) / g.cellSize), 0.0, double(cells - 1)));
+        };
+        return std::array<uint32_t, 2>{index(std::min(a, b) - 2 * dilation), index(std::max(a, b) + 2 * dilation)};
+    };
+    for (uint32_t s = 0; s < segments.size(); ++s) {
+        const auto xs = cellRange(segments[s].x0, segments[s].x1, g.originX, g.cellsX);
+        const auto zs = cellRange(segments[s].z0, segments[s].z1, g.originZ, g.cellsZ);
+        for (uint32_t j = zs[0]; j <= zs[1]; ++j) {
+            for (uint32_t i = xs[0]; i <= xs[1]; ++i) {
+                candidates[size_t(j) * g.cellsX + i].push_back(s);
+            }
+        }
+    }
     for (uint32_t j = 0; j < g.cellsZ; ++j) {
         for (uint32_t i = 0; i < g.cellsX; ++i) {
-            const double dilation = 1e-3;
             const double lox = g.originX + double(i) * g.cellSize - dilation, hix = lox + g.cellSize + 2 * dilation;
             const double loz = g.originZ + double(j) * g.cellSize - dilation, hiz = loz + g.cellSize + 2 * dilation;
             const auto offset = uint32_t(ids.size());
             float cellTop = 0;
-            for (uint32_t s = 0; s < segments.size(); ++s) {
+            for (const uint32_t s : candidates[size_t(j) * g.cellsX + i]) {
                 if (touches(segments[s], lox, loz, hix, hiz)) {
                     ids.push_back(s);
                     cellTop = std::max(cellTop, segments[s].ymax);

@@ -55,6 +55,10 @@ struct ColumnRendererOptions {
     bool skipLowSegments = true; // a segment whose top cannot rise above the filled rows is not intersected
     bool earlyExit = true;       // the walk stops once the ray is above the tallest wall (manifest tallestWall) for good
     bool emptySpaceSkipping = true; // the walk jumps over empty cells (distance texture derived at upload)
+    // Loop iterations a ray's walk may spend in one pass before it pauses at a cell boundary and the next
+    // pass resumes it: 0 = automatic (Mesa llvmpipe ends every loop of an invocation for good after 65535
+    // iterations in all, so a budget that keeps it below that there; no limit elsewhere), < 0 = no limit.
+    int iterationBudget = 0;
 };
 
 // Work done by the shader in one frame (all passes; ColumnRendererOptions::gpuCounters).
@@ -72,7 +76,7 @@ struct FrameStats {
     // GL_FRAGMENT_SHADER_INVOCATIONS pipeline-statistics query (only when counting was requested): a
     // cross-check; the exact count is RenderTarget::countFragments.
     uint64_t fragments = 0;
-    uint32_t passes = 0;        // geometry-shader passes drawn (more than 1 when a column overflowed)
+    uint32_t passes = 0;        // passes drawn or dispatched (more than 1 when a ray overflowed the GS output or paused)
     uint32_t maxColumnSpans = 0; // the most spans (strip quads) any column needed
     GpuCounters counters;
 };
