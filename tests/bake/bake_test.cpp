@@ -324,6 +324,42 @@ TEST(Bake, CellOverflowRefinesAnAutomaticGridAndSaysSo) {
     EXPECT_NE(report.notes[0].find("halved"), std::string::npos);
 }
 
+// The 2^24 limits of the segment and list textures, checked at lowered limits: three separate boxes
+// have 12 walls (12 list entries in one cell of 100 m).
+TEST(Bake, MoreWallsOrListEntriesThanTheFormatHoldsIsAnError) {
+    InputScene s;
+    s.sourceName = "three_boxes";
+    for (int k = 0; k < 3; ++k)
+        addBox(s, 10.0 * k, 0, 10.0 * k + 5, 5, 0, 10);
+    const auto bakeWith = [&](uint64_t maxSegments, uint64_t maxListEntries) {
+        BakeOptions options;
+        options.cellSize = 100;
+        options.maxSegments = maxSegments;
+        options.maxListEntries = maxListEntries;
+        BakeReport report;
+        return bakeScene(s, options, report);
+    };
+    EXPECT_EQ(bakeWith(12, 12).manifest.segmentCount, 12u); // at the limits: fine
+    try {
+        bakeWith(11, 12);
+        FAIL() << "accepted 12 walls with room for 11";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::Input);
+        EXPECT_NE(std::string(e.what()).find("three_boxes: 12 walls, more than the format's 11 segments"), std::string::npos)
+            << e.what();
+    }
+    try {
+        bakeWith(12, 11);
+        FAIL() << "accepted 12 list entries with room for 11";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.code(), ExitCode::Input);
+        EXPECT_NE(std::string(e.what()).find("12 list entries, more than the format's 11"), std::string::npos) << e.what();
+    }
+    BakeOptions defaults;
+    EXPECT_EQ(defaults.maxSegments, uint64_t(1) << 24);
+    EXPECT_EQ(defaults.maxListEntries, uint64_t(1) << 24);
+}
+
 TEST(Bake, EmptySceneIsAnError) {
     InputScene s;
     s.sourceName = "roofs_only";

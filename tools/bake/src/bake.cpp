@@ -143,9 +143,10 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     if (extracted.walls.empty())
         throw Error(ExitCode::Input, scene.sourceName + ": empty scene: no vertical rectangular walls among " +
                                          std::to_string(extracted.inputFaces) + " faces");
-    if (extracted.walls.size() > CITY_MAX_SEGMENTS)
+    const uint64_t maxSegments = std::min<uint64_t>(options.maxSegments, CITY_MAX_SEGMENTS);
+    if (extracted.walls.size() > maxSegments)
         throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(extracted.walls.size()) +
-                                         " walls, more than the format's 2^24 segments");
+                                         " walls, more than the format's " + std::to_string(maxSegments) + " segments");
 
     BakedCity city;
     Manifest& m = city.manifest;
@@ -182,9 +183,11 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + overflowed + "; halved the cell size");
         grid = fitGrid(segments, double(grid.cellSize) * 0.5);
     }
-    if (lists.ids.size() > CITY_MAX_LIST_ENTRIES)
+    const uint64_t maxListEntries = std::min<uint64_t>(options.maxListEntries, CITY_MAX_LIST_ENTRIES);
+    if (lists.ids.size() > maxListEntries)
         throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(lists.ids.size()) +
-                                         " list entries, more than the format's 2^24: use a larger --cell-size");
+                                         " list entries, more than the format's " + std::to_string(maxListEntries) +
+                                         ": use a larger --cell-size");
     // Every texture must fit the player's GL_MAX_TEXTURE_SIZE, not only the grid.
     const auto checkTexture = [&](const char* name, std::array<uint32_t, 2> size, const std::string& advice) {
         if (size[0] > options.maxTextureSize || size[1] > options.maxTextureSize)

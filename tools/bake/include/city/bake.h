@@ -24,6 +24,10 @@ struct BakeOptions {
     TerrainOptions terrain;
     unsigned threads = 0;    // for rasterization (by rows); 0 = one per core. The result does not depend on it
     HiddenWallOptions hidden; // back-to-back walls removed after extraction
+    // The format's limits (gpu_layout.h); a value above them is clamped. Tests lower them, because a scene
+    // of 2^24 + 1 walls cannot be built in a test's time and memory.
+    uint64_t maxSegments = CITY_MAX_SEGMENTS;
+    uint64_t maxListEntries = CITY_MAX_LIST_ENTRIES;
 };
 
 struct BakeReport {
