@@ -91,8 +91,8 @@ Scenario makeScenario(InputScene input, BakeOptions options = {}, RaisedWalls ra
     return s;
 }
 
-// Bake options whose terrain is one flat plane at the lowest wall bottom: what the reference draws. (The
-// terrain the bake fits to hillside scenes is checked by the runtime tests; the reference has no terrain.)
+// Bake options whose terrain is one flat plane at the lowest wall bottom, so these tests look at walls and
+// roofs alone. (The fitted terrain against the reference, which draws it too, is terrain_render_test.)
 BakeOptions flatGround() {
     BakeOptions options;
     options.terrain.tolerance = std::numeric_limits<double>::infinity();
@@ -375,8 +375,8 @@ TEST_F(GlTest, DataScenesMatchReference) {
 //   sloped roof faces are drawn by neither. The column renderer draws a "ceiling" span up to the top
 //   of every back-facing wall it meets after entering a building, which is a flat lid at each back
 //   wall's top: it agrees with the reference only over flat-roofed closed buildings.
-// - Ground: baked here with a flat terrain at the lowest wall bottom of the tile (flatGround), because the
-//   reference has no terrain. Linz's ground slopes, so walls stand at different heights; the column
+// - Ground: baked here with a flat terrain at the lowest wall bottom of the tile (flatGround), so walls and
+//   roofs are compared alone (terrain_render_test compares the fitted terrain). Linz's ground slopes, so walls stand at different heights; the column
 //   renderer continues a raised facade down to the ground plane, so the reference does too here
 //   (RaisedWalls::DownToGround). The fitted terrain is checked by the runtime and bake tests.
 // - Walls missing from the bake (non-rectangular) leave buildings open: where the ray meets a back

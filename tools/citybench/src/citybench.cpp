@@ -367,7 +367,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         sd.meshBadPolygons = r.mesh->badPolygons();
         // The modelled scene: the walls exactly as baked (a raised wall floats where the input puts it: the
         // column renderer draws ground below it; extending it down would make stacked walls, e.g. a facade
-        // above a shop, overlap and z-fight) plus the input's flat roofs, on a flat ground plane.
+        // above a shop, overlap and z-fight) plus the input's flat roofs, on the baked terrain.
         ReferenceScene modelled = referenceSceneFromBaked(baked);
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
