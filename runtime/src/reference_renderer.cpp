@@ -165,9 +165,10 @@ std::array<float, 16> viewProjection(const CameraPose& pose, const std::array<do
     const double a = n / (fa - n), b = n * fa / (fa - n);
     // Rows of the view matrix: r, u, -f, translation -dot(axis, eye).
     const glm::dvec4 rowR(r, -glm::dot(r, eye)), rowU(u, -glm::dot(u, eye)), rowB(-f, glm::dot(f, eye));
-    const glm::dvec4 clipX = rowR * (focal / aspect);
-    const glm::dvec4 clipY = rowU * focal;
     const glm::dvec4 clipW = -rowB;                             // w = -z_view
+    // The image shifted by pixelShift pixels: NDC moves by 2 * shift / size, i.e. clip by that times w.
+    const glm::dvec4 clipX = rowR * (focal / aspect) + clipW * (2.0 * double(options.pixelShift[0]) / double(viewport.width));
+    const glm::dvec4 clipY = rowU * focal + clipW * (2.0 * double(options.pixelShift[1]) / double(viewport.height));
     const glm::dvec4 clipZ = rowB * a + glm::dvec4(0, 0, 0, b); // a * z_view + b
     std::array<float, 16> m{};
     for (int col = 0; col < 4; ++col) {

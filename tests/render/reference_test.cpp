@@ -176,6 +176,31 @@ TEST_F(ReferenceRender, WallAheadMatchesHandComputedPixels) {
     EXPECT_EQ(image.rgb(59, 20), kSky);
 }
 
+// pixelShift moves the picture by whole pixels exactly: 3 right, 2 up is the same image, offset.
+TEST_F(ReferenceRender, PixelShiftMovesThePicture) {
+    ReferenceScene scene;
+    scene.walls.push_back({10, -5, 10, 5, 0, 10});
+    scene.roofs.push_back({{20, 4, -8}, {20, 4, 8}, {30, 4, 8}, {30, 4, -8}});
+    const CameraPose pose{{0, 7, 0}, 10, -5};
+    const int w = 160, h = 90;
+    const ImageRGBA8 plain = renderReference(scene, pose, w, h);
+    RenderTarget target(w, h);
+    target.bind();
+    ReferenceOptions options;
+    options.pixelShift = {3, 2};
+    ReferenceRenderer shifted(scene, options);
+    shifted.render(pose, {w, h});
+    const ImageRGBA8 moved = target.readColor();
+    int differing = 0, changed = 0;
+    for (int y = 0; y + 2 < h; ++y) // image rows run top-down: up 2 = 2 rows nearer the top
+        for (int x = 3; x < w; ++x) {
+            differing += moved.rgb(x, y) != plain.rgb(x - 3, y + 2) ? 1 : 0;
+            changed += moved.rgb(x, y) != plain.rgb(x, y) ? 1 : 0;
+        }
+    EXPECT_EQ(differing, 0);
+    EXPECT_GT(changed, 100); // the shift is visible
+}
+
 TEST_F(ReferenceRender, RoofSeenFromAboveAndGroundToTheHorizon) {
     ReferenceScene scene;
     scene.roofs.push_back({{20, 10, -5}, {20, 10, 5}, {30, 10, 5}, {30, 10, -5}});

@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
         ("wedge-widths", "wedge widths of the wedge sweep, pixels", cxxopts::value<std::string>()->default_value("0.25,0.5,1,2,4"))
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
         ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
+        ("wedge-width", "exact projection: widest wedge in pixels, everywhere but the wedge sweep (cityplay --wedge-width)",
+         cxxopts::value<double>()->default_value("1"))
         ("pipeline", "column renderer pipeline: geometry (the thesis) or compute", cxxopts::value<std::string>()->default_value("geometry"))
         ("no-compute", "do not also time the compute pipeline on the walk, fly-over and pitch sweep")
         ("no-counters", "no second, counting render per frame (no cells visited / segment tests)")
@@ -150,6 +152,9 @@ int main(int argc, char** argv) {
         for (const std::string& s : splitList(args["budgets"].as<std::string>()))
             o.budgets.push_back(int(number(s, "budgets")));
         o.thesisProjection = args.count("thesis") > 0;
+        o.wedgeWidth = float(args["wedge-width"].as<double>());
+        if (!(o.wedgeWidth >= 0.05f && o.wedgeWidth <= 4.0f))
+            throw city::Error(city::ExitCode::Usage, "--wedge-width: expected 0.05 to 4 pixels");
         o.counters = !args.count("no-counters");
         const std::string pipeline = args["pipeline"].as<std::string>();
         if (pipeline != "geometry" && pipeline != "compute")

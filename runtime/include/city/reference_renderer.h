@@ -53,6 +53,9 @@ struct ReferenceOptions {
     // thesis' "0-height point at the far plane", which lies atan(h / far) lower: 1.3 rows at 181 rows
     // from 150 m up. At 1e7 m it is within a thousandth of a row of the vanishing line below 1 km.
     float farPlane = 1e7f;
+    // The picture moved by this many pixels (x right, y up): citybench's sampling floor, the reference
+    // against itself sampled a fraction of a pixel off (what an exact renderer's edge pixels may differ by).
+    std::array<float, 2> pixelShift{0, 0};
 };
 
 // Renders a ReferenceScene. Needs a current GL 4.5 core context.

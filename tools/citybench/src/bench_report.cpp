@@ -145,7 +145,8 @@ void framesCsv(std::ostringstream& c, const std::string& scene, const std::strin
             c << f.cellsPerRay() << ',' << f.testsPerRay() << ',' << f.spansPerRay() << ',' << f.rays;
         else
             c << ",,,";
-        c << ',' << (f.changedFromBaseline >= 0 ? std::to_string(f.changedFromBaseline) : std::string()) << '\n';
+        c << ',' << (f.changedFromBaseline >= 0 ? std::to_string(f.changedFromBaseline) : std::string());
+        c << ',' << (f.samplingFloor >= 0 ? std::to_string(f.samplingFloor) : std::string()) << '\n';
     }
 }
 
@@ -153,7 +154,7 @@ const char* kFrameCsvHeader =
     "scene,path,frame,width,height,x,y,z,yaw,pitch,column_gpu_ms,column_wall_ms,reference_gpu_ms,reference_wall_ms,"
     "ratio_gpu,ratio_wall,column_fragments_per_pixel,reference_fragments_per_pixel,column_passes,column_max_spans,"
     "mismatch_modelled,interior_modelled,see_through_modelled,mismatch_original,interior_original,"
-    "cells_visited_per_column,segment_tests_per_column,spans_per_column,rays,changed_from_baseline\n";
+    "cells_visited_per_column,segment_tests_per_column,spans_per_column,rays,changed_from_baseline,sampling_floor\n";
 
 // The headline table over one path of every scene.
 void pathTable(std::ostringstream& md, const BenchData& data, bool walk) {
@@ -327,9 +328,12 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     if (!pitchScenes.empty()) {
         md << "\n## Pitch sweep (" << size << "): exact projection against the thesis' projection\n\nTwo poses per pitch: the "
               "walk's middle pose (eye 1.7 m) and the first fly-over pose. Mismatch against the modelled scene in % of pixels, "
-              "`street / fly`; ms are medians of the two poses.\n\n| scene | pitch | exact: mismatch % | thesis: mismatch % | "
-              "exact ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|---|\n";
-        double worst[2] = {0, 0}, worstPitch[2] = {0, 0};
+              "`street / fly`; ms are medians of the two poses. Sampling floor: the reference against itself drawn a quarter pixel "
+              "to the right (the mean distance of a pixel centre from its ray with 1-pixel wedges): what two exact renderers "
+              "sampling a quarter pixel apart differ by, at edges and where buildings are smaller than a pixel.\n\n"
+              "| scene | pitch | exact: mismatch % | sampling floor % | thesis: mismatch % | "
+              "exact ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        double worst[2] = {0, 0}, worstPitch[2] = {0, 0}, worstFloor = 0, worstExcess = 0;
         std::string worstScene[2];
         for (const std::string& n : pitchScenes) {
             std::vector<double> pitches;
@@ -351,7 +355,18 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
                     return formatNumber(100 * r->frames[0].mismatchModelled, 2) + " / " +
                            formatNumber(100 * r->frames[1].mismatchModelled, 2);
                 };
-                md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << mismatch(t, 1) << " | "
+                auto floorCell = [&](const BenchSweepRow* r) {
+                    if (!r || r->frames[0].samplingFloor < 0 || r->frames[1].samplingFloor < 0)
+                        return std::string("–");
+                    for (const BenchFrame& f : r->frames) {
+                        worstFloor = std::max(worstFloor, f.samplingFloor);
+                        worstExcess = std::max(worstExcess, f.mismatchModelled - f.samplingFloor);
+                    }
+                    return formatNumber(100 * r->frames[0].samplingFloor, 2) + " / " +
+                           formatNumber(100 * r->frames[1].samplingFloor, 2);
+                };
+                md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << floorCell(e) << " | "
+                   << mismatch(t, 1) << " | "
                    << (e ? med(over(e->frames, kColumnWall), 1) : "–") << " | " << (t ? med(over(t->frames, kColumnWall), 1) : "–")
                    << " | " << (e && haveCompute(e->frames) ? med(over(e->frames, kComputeWall), 1) : "–") << " | "
                    << (e ? med(over(e->frames, kReferenceWall), 1) : "–") << " | "
@@ -361,7 +376,9 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         md << "\nReading: the largest mismatch against the modelled scene was " << formatNumber(100 * worst[0], 2)
            << "% with the exact projection (" << worstScene[0] << ", pitch " << formatNumber(worstPitch[0], 0) << "°) and "
            << formatNumber(100 * worst[1], 2) << "% with the thesis' projection (" << worstScene[1] << ", pitch "
-           << formatNumber(worstPitch[1], 0) << "°); the issue's target is at most 0.5% at any pitch within ±60°. The thesis "
+           << formatNumber(worstPitch[1], 0) << "°); the issue's target is at most 0.5% at any pitch within ±60°. The sampling "
+              "floor reached " << formatNumber(100 * worstFloor, 2) << "%, and the exact projection exceeded its frame's floor by "
+              "at most " << formatNumber(100 * worstExcess, 2) << " points. The thesis "
               "projects hit points with the full view-projection matrix but keeps them in screen columns, exact only at pitch "
               "0: with pitch, vertical edges lean in true perspective, so its error grows with |pitch| and with the wall "
               "edges in view. The exact projection casts one ray per screen line through the vertical vanishing point.\n";

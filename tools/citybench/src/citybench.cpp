@@ -174,6 +174,8 @@ struct Renderers {
                       // shader variants at their first draw, which must not be timed)
     std::unique_ptr<MeshRenderer> mesh;
     std::unique_ptr<ReferenceRenderer> modelled;
+    std::unique_ptr<ReferenceRenderer> modelledShifted; // the same, a quarter pixel to the right
+    bool measureFloor = false;                          // measure(): also the sampling floor
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
 
     void setColumn(const BakedCity& city, const ColumnVariant& v, bool counters, bool withCompute = false) {
@@ -280,6 +282,11 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
     target.bind();
     r.modelled->render(pose, viewport);
     modelledImage = target.readColor();
+    if (r.measureFloor && r.modelledShifted) {
+        target.bind();
+        r.modelledShifted->render(pose, viewport);
+        f.samplingFloor = compareClassImages(target.readColor(), modelledImage).differingFraction();
+    }
     const ImageComparison m = compareClassImages(columnImage, modelledImage);
     const ImageComparison o = compareClassImages(columnImage, meshImage);
     f.mismatchModelled = m.differingFraction();
@@ -357,6 +364,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
 
         Renderers r;
         ColumnVariant base{0, options.thesisProjection};
+        base.wedgeWidth = options.wedgeWidth;
         base.compute = options.computePipeline;
         const bool compareCompute = options.comparePipelines && !options.computePipeline;
         r.setColumn(baked, base, options.counters, compareCompute);
@@ -371,6 +379,11 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         ReferenceScene modelled = referenceSceneFromBaked(baked);
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
+        if (wants("pitch")) {
+            ReferenceOptions shifted;
+            shifted.pixelShift = {0.25f, 0.0f};
+            r.modelledShifted = std::make_unique<ReferenceRenderer>(modelled, shifted);
+        }
         sd.modelledTriangles = r.modelled->triangleCount();
 
         std::vector<CameraPose> walk = filePath.empty() ? streetWalk(baked, options.walkFrames) : filePath;
@@ -449,6 +462,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                 ColumnVariant v = base;
                 v.thesisProjection = thesis;
                 r.setColumn(baked, v, options.counters, compareCompute);
+                r.measureFloor = !thesis;
                 for (double pitch : pitches) {
                     std::vector<BenchFrame> frames;
                     for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
@@ -460,6 +474,8 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                     data.sweeps.push_back(std::move(row));
                 }
             }
+            r.measureFloor = false;
+            r.modelledShifted.reset();
             r.setColumn(baked, base, options.counters, compareCompute);
             log << "citybench: " << sd.name << ": pitch sweep done\n" << std::flush;
         }
