@@ -331,10 +331,12 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
               "`street / fly`; ms are medians of the two poses. Sampling floor: the reference against itself drawn a quarter pixel "
               "to the right (the mean distance of a pixel centre from its ray with 1-pixel wedges): what two exact renderers "
               "sampling a quarter pixel apart differ by, at edges and where buildings are smaller than a pixel.\n\n"
-              "| scene | pitch | exact: mismatch % | sampling floor % | thesis: mismatch % | "
-              "exact ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n|---|---|---|---|---|---|---|---|---|---|\n";
-        double worst[2] = {0, 0}, worstPitch[2] = {0, 0}, worstFloor = 0, worstExcess = 0;
-        std::string worstScene[2];
+              "`exact ½` is the exact projection with wedges half as wide (`--wedge-width`).\n\n"
+              "| scene | pitch | exact: mismatch % | exact ½: mismatch % | sampling floor % | thesis: mismatch % | "
+              "exact ms | exact ½ ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        double worst[3] = {0, 0, 0}, worstPitch[3] = {0, 0, 0}, worstFloor = 0, worstExcess = 0;
+        std::string worstScene[3];
         for (const std::string& n : pitchScenes) {
             std::vector<double> pitches;
             for (const BenchSweepRow* r : rowsOf(data, "pitch", n))
@@ -343,6 +345,7 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
             for (double p : pitches) {
                 const BenchSweepRow* e = pitchRow(n, p, "exact");
                 const BenchSweepRow* t = pitchRow(n, p, "thesis");
+                const BenchSweepRow* e2 = pitchRow(n, p, "exact-half");
                 auto mismatch = [&](const BenchSweepRow* r, int k) {
                     if (!r)
                         return std::string("–");
@@ -365,9 +368,10 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
                     return formatNumber(100 * r->frames[0].samplingFloor, 2) + " / " +
                            formatNumber(100 * r->frames[1].samplingFloor, 2);
                 };
-                md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << floorCell(e) << " | "
-                   << mismatch(t, 1) << " | "
-                   << (e ? med(over(e->frames, kColumnWall), 1) : "–") << " | " << (t ? med(over(t->frames, kColumnWall), 1) : "–")
+                md << "| " << n << " | " << formatNumber(p, 0) << " | " << mismatch(e, 0) << " | " << mismatch(e2, 2) << " | "
+                   << floorCell(e) << " | " << mismatch(t, 1) << " | "
+                   << (e ? med(over(e->frames, kColumnWall), 1) : "–") << " | " << (e2 ? med(over(e2->frames, kColumnWall), 1) : "–")
+                   << " | " << (t ? med(over(t->frames, kColumnWall), 1) : "–")
                    << " | " << (e && haveCompute(e->frames) ? med(over(e->frames, kComputeWall), 1) : "–") << " | "
                    << (e ? med(over(e->frames, kReferenceWall), 1) : "–") << " | "
                    << (e ? counterCell(e->frames, kCells) : "–") << " |\n";
@@ -376,7 +380,9 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
         md << "\nReading: the largest mismatch against the modelled scene was " << formatNumber(100 * worst[0], 2)
            << "% with the exact projection (" << worstScene[0] << ", pitch " << formatNumber(worstPitch[0], 0) << "°) and "
            << formatNumber(100 * worst[1], 2) << "% with the thesis' projection (" << worstScene[1] << ", pitch "
-           << formatNumber(worstPitch[1], 0) << "°); the issue's target is at most 0.5% at any pitch within ±60°. The sampling "
+           << formatNumber(worstPitch[1], 0) << "°); with wedges half as wide " << formatNumber(100 * worst[2], 2) << "% ("
+           << worstScene[2] << ", pitch " << formatNumber(worstPitch[2], 0) << "°). The issue's target is at most 0.5% at any "
+              "pitch within ±60°. The sampling "
               "floor reached " << formatNumber(100 * worstFloor, 2) << "%, and the exact projection exceeded its frame's floor by "
               "at most " << formatNumber(100 * worstExcess, 2) << " points. The thesis "
               "projects hit points with the full view-projection matrix but keeps them in screen columns, exact only at pitch "

@@ -379,6 +379,9 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         ReferenceScene modelled = referenceSceneFromBaked(baked);
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
+        if (r.modelled->badRoofPolygons() > 0)
+            sd.notes.push_back(std::to_string(r.modelled->badRoofPolygons()) + " of " + std::to_string(modelled.roofs.size()) +
+                               " flat roof polygons could not be triangulated completely: the modelled reference draws them in part");
         if (wants("pitch")) {
             ReferenceOptions shifted;
             shifted.pixelShift = {0.25f, 0.0f};
@@ -458,11 +461,16 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             sd.notes.push_back("pitch sweep thinned to " + std::to_string(pitches.size()) + " pitches to fit the time budget");
         }
         if (wants("pitch")) {
-            for (bool thesis : {false, true}) {
+            // The exact projection at the run's wedge width (with the sampling floor), at half that width
+            // (the error knob: about twice the rays), and the thesis' projection.
+            for (const std::string variant : {"exact", "exact-half", "thesis"}) {
                 ColumnVariant v = base;
-                v.thesisProjection = thesis;
-                r.setColumn(baked, v, options.counters, compareCompute);
-                r.measureFloor = !thesis;
+                v.thesisProjection = variant == "thesis";
+                const bool half = variant == "exact-half";
+                if (half)
+                    v.wedgeWidth = std::max(0.05f, 0.5f * base.wedgeWidth);
+                r.setColumn(baked, v, options.counters && !half, compareCompute && !half);
+                r.measureFloor = variant == "exact";
                 for (double pitch : pitches) {
                     std::vector<BenchFrame> frames;
                     for (CameraPose pose : {walk[walk.size() / 2], fly.front()}) {
@@ -470,7 +478,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                         frames.push_back(measure(r, pose, options.viewport, frames.empty(), false, nullptr));
                     }
                     BenchSweepRow row = summariseSweep("pitch", sd.name, formatNumber(pitch, 0), pitch, frames);
-                    row.variant = thesis ? "thesis" : "exact";
+                    row.variant = variant;
                     data.sweeps.push_back(std::move(row));
                 }
             }
