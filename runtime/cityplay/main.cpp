@@ -89,7 +89,7 @@ int main(int argc, char** argv)
             ("fly", "start the window in fly mode")
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
              cxxopts::value<std::string>()->default_value("exact"))
-            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels", cxxopts::value<float>()->default_value("1"))
+            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"))
             ("pipeline", "gs (the thesis' geometry shader) or compute (compute shader storing pixels, no output cap)",
              cxxopts::value<std::string>()->default_value("gs"))
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")

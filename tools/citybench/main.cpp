@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
         ("budgets", "spans per pass of the budget sweep (0 = the GL limit)", cxxopts::value<std::string>()->default_value("0,32,16,8,4"))
         ("thesis", "the thesis' projection for the walk, fly-over and sweeps other than pitch (default: exact)")
         ("wedge-width", "exact projection: widest wedge in pixels, everywhere but the wedge sweep (cityplay --wedge-width)",
-         cxxopts::value<double>()->default_value("1"))
+         cxxopts::value<double>()->default_value("0.5"))
         ("pipeline", "column renderer pipeline: geometry (the thesis) or compute", cxxopts::value<std::string>()->default_value("geometry"))
         ("no-compute", "do not also time the compute pipeline on the walk, fly-over and pitch sweep")
         ("no-counters", "no second, counting render per frame (no cells visited / segment tests)")

@@ -45,8 +45,9 @@ struct ColumnRendererOptions {
     Projection projection = Projection::Exact;
     // Exact projection: the widest a wedge may be anywhere on screen, in pixels (0.05..4). Each wedge is
     // drawn with its middle ray, so pixels are up to about half this (plus 1/8 px) off their ray: a speed
-    // against error knob (rays ~ 1 / width).
-    float wedgeWidth = 1.0f;
+    // against error knob (rays ~ 1 / width). 0.5 keeps the sample scenes within the 0.5% mismatch target at
+    // every pitch (1 reached 0.54%) for 1.6-2x the time of pitched frames (pitch 0 draws columns either way).
+    float wedgeWidth = 0.5f;
     Pipeline pipeline = Pipeline::Geometry;
     // Per-frame work counters from the shader (FrameStats::counters). Off: compiled out, no cost.
     bool gpuCounters = false;

@@ -328,9 +328,10 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     if (!pitchScenes.empty()) {
         md << "\n## Pitch sweep (" << size << "): exact projection against the thesis' projection\n\nTwo poses per pitch: the "
               "walk's middle pose (eye 1.7 m) and the first fly-over pose. Mismatch against the modelled scene in % of pixels, "
-              "`street / fly`; ms are medians of the two poses. Sampling floor: the reference against itself drawn a quarter pixel "
-              "to the right (the mean distance of a pixel centre from its ray with 1-pixel wedges): what two exact renderers "
-              "sampling a quarter pixel apart differ by, at edges and where buildings are smaller than a pixel.\n\n"
+              "`street / fly`; ms are medians of the two poses. Sampling floor: the reference against itself drawn a quarter of the "
+              "widest wedge to the right (" << formatNumber(0.25 * options.wedgeWidth, 3) << " px, the mean distance of a pixel "
+              "centre from its ray where wedges are widest): what two exact renderers sampling that far apart differ by, at "
+              "edges and where buildings are smaller than a pixel.\n\n"
               "`exact ½` is the exact projection with wedges half as wide (`--wedge-width`).\n\n"
               "| scene | pitch | exact: mismatch % | exact ½: mismatch % | sampling floor % | thesis: mismatch % | "
               "exact ms | exact ½ ms | thesis ms | compute (exact) ms | reference ms | exact cells/ray |\n"

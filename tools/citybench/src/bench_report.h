@@ -30,8 +30,8 @@ struct BenchFrame {
     uint32_t passes = 0, maxColumnSpans = 0;
     double mismatchModelled = 0, interiorModelled = 0, seeThroughModelled = 0; // fractions of pixels
     double mismatchOriginal = 0, interiorOriginal = 0;
-    // The sampling floor: the modelled scene's reference against itself shifted a quarter pixel sideways
-    // (the mean offset of a pixel from its ray with 1-pixel wedges); -1 = not measured (pitch sweep only).
+    // The sampling floor: the modelled scene's reference against itself shifted a quarter of the widest wedge
+    // sideways (a pixel's mean offset from its ray where wedges are widest); -1 = not measured (pitch sweep only).
     double samplingFloor = -1;
     // Shader work counters (a second, counting render of the same frame; ColumnRendererOptions::gpuCounters).
     bool counters = false;

@@ -149,7 +149,7 @@ struct ColumnVariant {
     bool thesisProjection = false;
     bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
     bool compute = false; // Pipeline::Compute instead of the geometry shader
-    float wedgeWidth = 1.0f; // exact projection: widest wedge in pixels
+    float wedgeWidth = 0.5f; // exact projection: widest wedge in pixels
 };
 
 ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
@@ -174,7 +174,7 @@ struct Renderers {
                       // shader variants at their first draw, which must not be timed)
     std::unique_ptr<MeshRenderer> mesh;
     std::unique_ptr<ReferenceRenderer> modelled;
-    std::unique_ptr<ReferenceRenderer> modelledShifted; // the same, a quarter pixel to the right
+    std::unique_ptr<ReferenceRenderer> modelledShifted; // the same, a quarter wedge width to the right
     bool measureFloor = false;                          // measure(): also the sampling floor
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
 
@@ -384,7 +384,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
                                " flat roof polygons could not be triangulated completely: the modelled reference draws them in part");
         if (wants("pitch")) {
             ReferenceOptions shifted;
-            shifted.pixelShift = {0.25f, 0.0f};
+            shifted.pixelShift = {0.25f * options.wedgeWidth, 0.0f}; // the mean offset at the widest wedges
             r.modelledShifted = std::make_unique<ReferenceRenderer>(modelled, shifted);
         }
         sd.modelledTriangles = r.modelled->triangleCount();
