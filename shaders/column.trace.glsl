@@ -413,28 +413,80 @@ void saveRay(int phase, ivec2 cell, float tEnter, int last, uint lastClass, int 
 
 // Walks the grid from the eye, or from the resumed cell (entered at tEnter), until the column is full,
 // the ray leaves the grid, or it pauses (gPaused: the state is saved, see "Passes" above).
-void traverse(bool resume, ivec2 resumeCell, float resumeT)
+// The ray's distances inside the grid box, [t0, t1]; false when it misses the box.
+bool gridInterval(out float t0, out float t1)
 {
     vec2 lo = uGridOrigin;
     vec2 hi = uGridOrigin + vec2(uCells) * uCellSize;
-    float t0 = 0.0, t1 = kInf;
-    ivec2 stepDir = ivec2(0);
+    t0 = 0.0;
+    t1 = kInf;
     for (int axis = 0; axis < 2; ++axis) {
         if (gDir[axis] == 0.0) { // exactly parallel to the axis: inside the slab or never
             if (gEye[axis] < lo[axis] || gEye[axis] > hi[axis]) {
-                return;
+                return false;
             }
         } else {
-            stepDir[axis] = gDir[axis] > 0.0 ? 1 : -1;
             float ta = (lo[axis] - gEye[axis]) / gDir[axis];
             float tb = (hi[axis] - gEye[axis]) / gDir[axis];
             t0 = max(t0, min(ta, tb));
             t1 = min(t1, max(ta, tb));
         }
     }
-    if (t0 > t1) {
-        return; // the ray misses the grid (eye outside, looking away)
+    return t0 <= t1; // else the eye is outside, looking away
+}
+
+#ifdef CITY_TERRAIN
+// The ground where the ray is outside the grid (no walls there), from tFrom to tTo: the terrain sampled
+// along the ray about once per terrain cell (at most 256 samples), the ground rising to each sample's
+// height (Voxel Space, as inside the grid). Without it a hill beyond the grid's edge, or between an eye
+// outside the grid and the grid, would be sky.
+void marchTerrain(float tFrom, float tTo)
+{
+    if (!(tTo > tFrom)) {
+        return;
     }
+    float step = max(uTerrainCell / max(max(abs(gDir.x), abs(gDir.y)), 1e-6), (tTo - tFrom) / 256.0);
+    int n = int(ceil((tTo - tFrom) / step));
+    CITY_ITERATE;
+    for (int i = 1; i <= n && !columnDone(); ++i) {
+        CITY_ITERATE;
+        float t = min(tFrom + float(i) * step, tTo);
+        if (uTallestWall > uEye.y && rowAt(t, uTallestWall) <= gLast) {
+            break; // no terrain this far or farther can rise above the filled rows any more
+        }
+        float h = terrainAt(gEye + gDir * t);
+        span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
+    }
+}
+
+// Beyond this distance the clamped height field no longer changes along the ray: the ray has left the
+// samples' range on every axis it moves along.
+float terrainEnd()
+{
+    vec2 lo = uTerrainOrigin, hi = uTerrainOrigin + vec2(uTerrainSamples - 1) * uTerrainCell;
+    float tEnd = 0.0;
+    for (int axis = 0; axis < 2; ++axis) {
+        if (gDir[axis] != 0.0) {
+            tEnd = max(tEnd, max((lo[axis] - gEye[axis]) / gDir[axis], (hi[axis] - gEye[axis]) / gDir[axis]));
+        }
+    }
+    return tEnd;
+}
+#endif
+
+void traverse(bool resume, ivec2 resumeCell, float resumeT)
+{
+    vec2 lo = uGridOrigin;
+    float t0, t1;
+    if (!gridInterval(t0, t1)) {
+        return;
+    }
+    ivec2 stepDir = ivec2(gDir.x > 0.0 ? 1 : (gDir.x < 0.0 ? -1 : 0), gDir.y > 0.0 ? 1 : (gDir.y < 0.0 ? -1 : 0));
+#ifdef CITY_TERRAIN
+    if (!resume) {
+        marchTerrain(0.0, t0); // an eye outside the grid: the ground up to it
+    }
+#endif
     vec2 start = gEye + gDir * t0;
     ivec2 cell = clamp(ivec2(floor((start - lo) / uCellSize)), ivec2(0), uCells - 1);
     // A start exactly on a grid line going backwards begins in the cell behind the line.
@@ -544,6 +596,10 @@ void traceRay(int ray, vec2 dir)
     }
     int finishLast = gLast, finishCount = outputCount();
     uint finishClass = gLastClass;
+#ifdef CITY_TERRAIN
+    float t0, t1;
+    marchTerrain(gridInterval(t0, t1) ? t1 : 0.0, terrainEnd()); // beyond the grid
+#endif
     if (!columnDone()) { // finishColumn (thesis 4.2.5)
         span(gHorizonRow, uint(CITY_CLASS_GROUND), 0u, vec2(terrainAt(gEye + gDir * 1e4), 0.0));
         span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);

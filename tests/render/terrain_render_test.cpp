@@ -97,8 +97,9 @@ TEST_F(GlTest, TerrainSlopingStreetMatchesReference) {
     ASSERT_FALSE(s.reference.terrainHeights.empty());
     // The street climbs 12.8 m over the scene. With the reference's ground a flat plane at the lowest
     // wall bottom these views differ on 1.4-26 % of the pixels, mostly see-through; with the terrain,
-    // measured 0.005-0.55 %, all but 49 pixels 1-pixel edges (the horizon row of a 181-row view lies
-    // exactly on a pixel centre: a tie the two renderers break differently).
+    // measured 0.005-0.55 %, all 1-pixel edges (the horizon row of a 181-row view lies exactly on a pixel
+    // centre: a tie the two renderers break differently). Before the column renderer marched the terrain
+    // beyond the grid, "across" had 49 interior pixels where the street climbs past the grid's end.
     const struct {
         const char* name;
         CameraPose pose;
@@ -111,18 +112,18 @@ TEST_F(GlTest, TerrainSlopingStreetMatchesReference) {
     for (const auto& camera : cameras) {
         SCOPED_TRACE(camera.name);
         const ImageComparison c = renderBoth(s, camera.pose, camera.name);
-        EXPECT_LE(c.interiorFraction(), 0.005) << describe(c);
-        EXPECT_LE(double(c.differing) / double(c.pixels), 0.02) << describe(c);
+        EXPECT_LE(c.interiorFraction(), 0.0002) << describe(c);
+        EXPECT_LE(double(c.differing) / double(c.pixels), 0.01) << describe(c);
         EXPECT_EQ(c.seeThrough, 0u) << describe(c);
     }
 }
 
 // The Linz tile (its ground slopes ~25 m across), baked with its fitted terrain: what citybench's
 // "mismatch vs modelled" measures. Walls as baked, floating where the input puts them (a facade
-// stacked on a shop must not be extended down into it), roofs the input's up-facing faces. Most of
-// what differs is the column renderer's cliff where the grid ends (README, known limitations): the
-// reference continues the terrain's edge beyond its samples as the format defines (clamped), the
-// column renderer shows sky above the grid's last ground; measured 0.3-4.0 % interior on these views.
+// stacked on a shop must not be extended down into it), roofs the input's up-facing faces. Beyond the
+// grid the column renderer marches the terrain (clamped beyond its samples, as the format defines);
+// before it did, it showed sky above the grid's last ground: 2.6 and 4.0 % interior on linz_2 and
+// linz_3, now 0.20-0.26 % on every view (roof and wall details that are not terrain).
 TEST_F(GlTest, TerrainLinzTileMatchesReference) {
     static const Scenario s = [] {
         Scenario l = bakeWithTerrain(readObj(std::filesystem::path(CITY_SHARED_DIR) / "data/linz/linz_a_00_10.obj"));
@@ -154,7 +155,7 @@ TEST_F(GlTest, TerrainLinzTileMatchesReference) {
                         terrainHeightAt(m.terrain, s.baked.terrain, pose.position.x - m.origin[0], pose.position.z - m.origin[2]),
                     pose.position.y - m.origin[1] - m.groundHeight);
         const ImageComparison c = renderBoth(s, pose, "linz_" + std::to_string(k++));
-        EXPECT_LE(c.interiorFraction(), 0.05) << describe(c);
+        EXPECT_LE(c.interiorFraction(), 0.005) << describe(c);
         EXPECT_LE(double(c.seeThrough), 0.001 * double(c.pixels)) << describe(c);
     }
 }
