@@ -74,6 +74,7 @@ uniform int uPass;            // 0: every ray starts; later passes resume the ra
 uniform int uIterationBudget; // loop iterations before the walk stops at a cell boundary (0: no limit)
 
 // A paused ray (std430: 8 words). phase: what the ray does when resumed.
+const int kPhaseStart = 0;  // from the eye again (a GS window filled before the grid), output window as saved
 const int kPhaseWalk = 1;   // walk on from `cell`, entered at tEnter
 const int kPhaseFinish = 2; // the walk is over: ground to the horizon, then sky
 const int kPhaseDone = 3;
@@ -485,6 +486,11 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
 #ifdef CITY_TERRAIN
     if (!resume) {
         marchTerrain(0.0, t0); // an eye outside the grid: the ground up to it
+        if (outputFull()) {
+            saveRay(kPhaseStart, ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, outputNextBegin(true));
+            gPaused = true;
+            return;
+        }
     }
 #endif
     vec2 start = gEye + gDir * t0;
@@ -578,7 +584,7 @@ void traceRay(int ray, vec2 dir)
     // h.w = dot(dir, forward) > 0 for every ray on screen while |pitch| < 90 degrees (the camera clamps it).
     gHorizonRow = h.w > 1e-6 ? ndcToRow(clamp(h.y / h.w, -kBig, kBig)) : uViewport.y;
 
-    RayState state = RayState(ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, 0, 0);
+    RayState state = RayState(ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, 0, kPhaseStart);
     if (uPass > 0) {
         state = uRayState[ray];
         if (state.phase == kPhaseDone) {

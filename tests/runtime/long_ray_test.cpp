@@ -84,7 +84,8 @@ TEST_P(LongRayTest, FarWallAtTheEndOfTheWalkIsDrawn)
 }
 
 // Pausing and resuming must not change a pixel: tiny loop budgets (a pause every few cells) and tiny
-// GS windows (a full window inside a cell, resumed at its start) against one uninterrupted pass.
+// GS windows (a full window inside a cell, resumed at its start; or in the terrain before the grid,
+// resumed from the ray's start) against one uninterrupted pass.
 TEST(ResumedWalkTest, PausesChangeNoPixel)
 {
     OffscreenContext context;
@@ -95,12 +96,23 @@ TEST(ResumedWalkTest, PausesChangeNoPixel)
             boxes.push_back({x, z, x + 9, z + 9, 5.0f + float((i * 5 + j * 3) % 7) * 4.0f, (i + j) % 4 == 0});
         }
     }
-    const BakedCity city = test::makeCity(test::boxWalls(boxes), 2.0f);
+    BakedCity city = test::makeCity(test::boxWalls(boxes), 2.0f);
+    // Rolling terrain reaching 60 m beyond the grid on every side: the ground outside the grid is marched
+    // too (before the grid for an eye outside it, and beyond it), so windows fill there as well.
+    TerrainSpec& t = city.manifest.terrain;
+    t.originX = -60;
+    t.originZ = -60;
+    t.cellSize = 10;
+    t.samplesX = t.samplesZ = 22;
+    city.terrain = {t.samplesX, t.samplesZ, 1, {}};
+    for (uint32_t j = 0; j < t.samplesZ; ++j)
+        for (uint32_t i = 0; i < t.samplesX; ++i)
+            city.terrain.texels.push_back(floatBits(float(3.0 * std::sin(0.7 * i) * std::cos(0.5 * j) + 0.15 * i)));
     const int w = 160, h = 90;
     struct View {
         double x, y, z, yaw, pitch;
     };
-    const View views[] = {{-20, 1.7, -15, 40, 0}, {-30, 60, -30, 45, -30}, {40, 1.7, 40, 200, 20}};
+    const View views[] = {{-50, 6.0, -45, 40, 0}, {-30, 60, -30, 45, -30}, {40, 5.0, 40, 200, 20}};
     for (const Pipeline pipeline : {Pipeline::Geometry, Pipeline::Compute}) {
         for (const Projection projection : {Projection::Thesis, Projection::Exact}) {
             ColumnRendererOptions whole;
