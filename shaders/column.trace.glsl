@@ -437,22 +437,44 @@ bool gridInterval(out float t0, out float t1)
 }
 
 #ifdef CITY_TERRAIN
-// The ground where the ray is outside the grid (no walls there), from tFrom to tTo: the terrain sampled
-// along the ray about once per terrain cell (at most 256 samples), the ground rising to each sample's
-// height (Voxel Space, as inside the grid). Without it a hill beyond the grid's edge, or between an eye
-// outside the grid and the grid, would be sky.
+// The ground where the ray is outside the grid (no walls there), from tFrom to tTo, Voxel Space as inside
+// the grid: the ground rises to the terrain at each place the ray crosses a line of terrain samples
+// (there the bilinear field is linear along the line, so ridges are not missed between samples; beyond
+// the samples' range on an axis the field is clamped and only the other axis' lines count), and at tTo.
+// At most 512 crossings: a longer march samples evenly instead. Without it a hill beyond the grid's
+// edge, or between an eye outside the grid and the grid, would be sky.
 void marchTerrain(float tFrom, float tTo)
 {
     if (!(tTo > tFrom)) {
         return;
     }
-    float step = max(uTerrainCell / max(max(abs(gDir.x), abs(gDir.y)), 1e-6), (tTo - tFrom) / 256.0);
-    int n = int(ceil((tTo - tFrom) / step));
+    vec2 lo = uTerrainOrigin, hi = uTerrainOrigin + vec2(uTerrainSamples - 1) * uTerrainCell;
+    vec2 next = vec2(kInf), stride = vec2(kInf);
+    for (int axis = 0; axis < 2; ++axis) {
+        if (gDir[axis] != 0.0) {
+            stride[axis] = uTerrainCell / abs(gDir[axis]);
+            // The first sample line at or beyond tFrom in the ray's direction.
+            float p = gEye[axis] + gDir[axis] * tFrom;
+            float k = gDir[axis] > 0.0 ? floor((p - lo[axis]) / uTerrainCell) + 1.0 : ceil((p - lo[axis]) / uTerrainCell) - 1.0;
+            next[axis] = (lo[axis] + k * uTerrainCell - gEye[axis]) / gDir[axis];
+        }
+    }
+    float even = (tTo - tFrom) / 512.0;
+    bool evenly = (tTo - tFrom) / min(stride.x, stride.y) > 512.0;
+    float t = tFrom;
     CITY_ITERATE;
-    for (int i = 1; i <= n && !columnDone(); ++i) {
+    for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
         CITY_ITERATE;
-        float t = min(tFrom + float(i) * step, tTo);
-        if (uTallestWall > uEye.y && rowAt(t, uTallestWall) <= gLast) {
+        if (evenly) {
+            t = min(t + even, tTo);
+        } else if (next.x <= next.y) {
+            t = min(next.x, tTo);
+            next.x += stride.x;
+        } else {
+            t = min(next.y, tTo);
+            next.y += stride.y;
+        }
+        if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
             break; // no terrain this far or farther can rise above the filled rows any more
         }
         float h = terrainAt(gEye + gDir * t);
@@ -471,7 +493,9 @@ float terrainEnd()
             tEnd = max(tEnd, max((lo[axis] - gEye[axis]) / gDir[axis], (hi[axis] - gEye[axis]) / gDir[axis]));
         }
     }
-    return tEnd;
+    // A ray almost along an edge stays beside it for ever: 16 field widths out is as good as the horizon.
+    float width = length(hi - lo) + length(gEye - clamp(gEye, lo, hi));
+    return min(tEnd, 16.0 * width + uTerrainCell);
 }
 #endif
 

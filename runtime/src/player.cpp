@@ -29,8 +29,13 @@ CameraPose defaultPose(const BakedCity& city)
     const double localX = double(m.sceneMin[0]) - back;
     const double localZ = double(m.sceneMin[2]) - back;
     CameraPose pose;
-    // Eye 1.7 m above the terrain there (on a hillside the lowest ground may lie far below it).
-    const double ground = double(terrainHeightAt(m.terrain, city.terrain, localX, localZ));
+    // Eye 1.7 m above the terrain there (on a hillside the lowest ground may lie far below it), and above
+    // the highest terrain: outside the samples the terrain goes on at its edge heights (clamped), so a
+    // corner on a hillside would otherwise stand behind a plateau that hides the whole city.
+    double ground = double(terrainHeightAt(m.terrain, city.terrain, localX, localZ));
+    for (uint32_t bits : city.terrain.texels) {
+        ground = std::max(ground, double(bitsFloat(bits)));
+    }
     pose.position = {m.origin[0] + localX, m.origin[1] + ground + 1.7, m.origin[2] + localZ};
     pose.yawDegrees = glm::degrees(std::atan2(centreZ - localZ, centreX - localX));
     pose.pitchDegrees = 0;

@@ -3,6 +3,7 @@
 // one fragment, and a flat height field draws exactly what the ground plane drew.
 #include "city/column_renderer.h"
 #include "city/gl_context.h"
+#include "city/player.h"
 #include "city/render_target.h"
 #include "scene_fixture.h"
 
@@ -151,6 +152,26 @@ TEST(TerrainTest, FlatHeightFieldDrawsTheGroundPlane)
         EXPECT_EQ(a.readColor().pixels, b.readColor().pixels);
         EXPECT_EQ(a.readDepth(), b.readDepth());
     }
+}
+
+// The default camera stands 1.7 m above the ground under it, and above the highest terrain: beyond the
+// samples the terrain goes on at its edge heights, and a corner on a hillside would stand behind a
+// plateau hiding the city.
+TEST(DefaultPose, StandsAboveTheHighestTerrain)
+{
+    BakedCity city = test::makeCity(test::boxWalls({{0, 0, 10, 10, 8}, {20, 0, 30, 10, 12}}), 2.0f);
+    const CameraPose flat = defaultPose(city);
+    EXPECT_NEAR(flat.position.y, 1.7, 1e-9) << "flat ground at 0";
+    EXPECT_LT(flat.position.x, 0.0);
+    EXPECT_LT(flat.position.z, 0.0);
+    TerrainSpec& t = city.manifest.terrain;
+    t.originX = 0;
+    t.originZ = 0;
+    t.cellSize = 10;
+    t.samplesX = 4;
+    t.samplesZ = 2;
+    city.terrain = {4, 2, 1, {floatBits(2), floatBits(3), floatBits(25), floatBits(4), floatBits(2), floatBits(3), floatBits(5), floatBits(4)}};
+    EXPECT_NEAR(defaultPose(city).position.y, 25 + 1.7, 1e-6);
 }
 
 } // namespace
