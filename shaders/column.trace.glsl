@@ -248,6 +248,12 @@ void generateLines(uint id, float t, uint key)
              gapClass == uint(CITY_CLASS_GROUND) ? vec2(ground, 0.0) : hit);
         span(rowMax, wallClass, id, hit);
     } else {
+        // A back face met only within the slack beyond its end while the column shows ground: a ray
+        // passing just outside a convex corner, nearly along the other wall (whose hit lies too far beyond
+        // its own end to count). It never entered the building: its ceiling would cover the ground.
+        if ((key >> 30) == 2u && gLastClass == uint(CITY_CLASS_GROUND)) {
+            return;
+        }
         // A back face met while the column still shows ground (a building left open by walls the bake
         // dropped) by an eye below its top: the ground runs on up to the foot of that wall before its
         // ceiling. An eye above the top looks down onto the roof (the thesis' ceiling from lastPoint).

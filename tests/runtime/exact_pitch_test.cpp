@@ -188,7 +188,9 @@ TEST_F(ExactPitchTest, MatchesTheReferenceWhereTheThesisProjectionDrifts)
         std::printf("[ mismatch ] pitch %+5.1f: exact %.3f%% interior (%.3f%% all), thesis %.3f%% interior (%.3f%% all)\n", pitch,
                     100 * ce.interiorFraction(), 100 * ce.differingFraction(), 100 * ct.interiorFraction(),
                     100 * ct.differingFraction());
-        EXPECT_LE(ce.interiorFraction(), 0.005) << "pitch " << pitch << ": " << describe(ce);
+        // 0.076 % at pitch -30 before lone back faces beyond a corner were skipped (lines of ceiling
+        // through the ground towards the vanishing point); 0.002 % at most since.
+        EXPECT_LE(ce.interiorFraction(), 0.0002) << "pitch " << pitch << ": " << describe(ce);
         // A wedge is up to a pixel wide and drawn with its middle ray: a gap narrower than that between two
         // silhouettes can show through on a pixel that is not next to a reference boundary. Rare.
         EXPECT_LE(ce.seeThrough, ce.pixels / 2000) << "pitch " << pitch << ": " << describe(ce);
