@@ -1,11 +1,11 @@
 // Column renderer, compute pipeline: one invocation per ray (screen column, or wedge of the exact
 // projection) runs the same traversal as the geometry shader (column.trace.glsl) and, instead of emitting
 // quads, stores each span's attributes (class, segment, hit: what the geometry shader's quads carry) into
-// every pixel of the span, with a per-pixel write count. No output limit, so no passes. The copy pass
-// (column.blit.frag.glsl) shades every pixel from them with the fragment stage's code, in parallel:
-// shading inside the ray's loop over its pixels was 4 times slower on llvmpipe (the SIMD lanes of a
-// workgroup wait for the longest span). Passes: a walk that spends its loop budget pauses and the next
-// dispatch resumes it (column.trace.glsl). A wedge owns the pixels whose centres lie in
+// every pixel of the span, with a per-pixel write count. No output limit, so passes only for the loop
+// budget (a walk that spends it pauses and the next dispatch resumes it: column.trace.glsl "Passes").
+// The copy pass (column.blit.frag.glsl) shades every pixel from them with the fragment stage's code, in
+// parallel: shading inside the ray's loop over its pixels was 4 times slower on llvmpipe (the SIMD lanes
+// of a workgroup wait for the longest span). A wedge owns the pixels whose centres lie in
 // [left boundary, right boundary) on the pixel's row, the rule rasterization applies to the geometry
 // shader's quads (a centre on a shared edge belongs to the triangle on its right: top-left rule), so both
 // pipelines give the same pixels to the same ray.

@@ -418,8 +418,6 @@ void saveRay(int phase, ivec2 cell, float tEnter, int last, uint lastClass, int 
     }
 }
 
-// Walks the grid from the eye, or from the resumed cell (entered at tEnter), until the column is full,
-// the ray leaves the grid, or it pauses (gPaused: the state is saved, see "Passes" above).
 // The ray's distances inside the grid box, [t0, t1]; false when it misses the box.
 bool gridInterval(out float t0, out float t1)
 {
@@ -505,6 +503,8 @@ float terrainEnd()
 }
 #endif
 
+// Walks the grid from the eye, or from the resumed cell (entered at tEnter), until the column is full,
+// the ray leaves the grid, or it pauses (gPaused: the state is saved, see "Passes" above).
 void traverse(bool resume, ivec2 resumeCell, float resumeT)
 {
     vec2 lo = uGridOrigin;
@@ -512,7 +512,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
     if (!gridInterval(t0, t1)) {
         return;
     }
-    ivec2 stepDir = ivec2(gDir.x > 0.0 ? 1 : (gDir.x < 0.0 ? -1 : 0), gDir.y > 0.0 ? 1 : (gDir.y < 0.0 ? -1 : 0));
+    ivec2 stepDir = ivec2(sign(gDir));
 #ifdef CITY_TERRAIN
     if (!resume) {
         marchTerrain(0.0, t0); // an eye outside the grid: the ground up to it

@@ -29,10 +29,10 @@ CameraPose defaultPose(const BakedCity& city)
     const double localX = double(m.sceneMin[0]) - back;
     const double localZ = double(m.sceneMin[2]) - back;
     CameraPose pose;
-    // Eye 1.7 m above the terrain there (on a hillside the lowest ground may lie far below it), and above
-    // the highest terrain: outside the samples the terrain goes on at its edge heights (clamped), so a
-    // corner on a hillside would otherwise stand behind a plateau that hides the whole city.
-    double ground = double(terrainHeightAt(m.terrain, city.terrain, localX, localZ));
+    // Eye 1.7 m above the highest terrain sample, so above the terrain under it too (on a hillside the
+    // lowest ground may lie far below it): outside the samples the terrain goes on at its edge heights
+    // (clamped), so a corner on a hillside would otherwise stand behind a plateau hiding the whole city.
+    double ground = double(m.groundHeight);
     for (uint32_t bits : city.terrain.texels) {
         ground = std::max(ground, double(bitsFloat(bits)));
     }

@@ -149,7 +149,7 @@ struct ColumnVariant {
     bool thesisProjection = false;
     bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
     bool compute = false; // Pipeline::Compute instead of the geometry shader
-    float wedgeWidth = 0.5f; // exact projection: widest wedge in pixels
+    float wedgeWidth = ColumnRendererOptions{}.wedgeWidth; // exact projection: widest wedge in pixels
 };
 
 ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {

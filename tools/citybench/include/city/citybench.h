@@ -4,6 +4,7 @@
 #pragma once
 
 #include "city/camera.h"
+#include "city/column_renderer.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -40,7 +41,7 @@ struct BenchOptions {
     // "wedge": the exact projection's wedge width on fly-over poses.
     std::vector<std::string> sweeps{"cell", "resolution", "pitch", "budget", "flags", "wedge"};
     bool thesisProjection = false; // walk, fly-over and sweeps other than pitch: the thesis' projection
-    float wedgeWidth = 0.5f;       // exact projection: widest wedge (pixels) everywhere but the wedge sweep
+    float wedgeWidth = ColumnRendererOptions{}.wedgeWidth; // exact projection: widest wedge (px), all but the wedge sweep
     bool counters = true;          // cells visited / segment tests per ray from a second, counting render
     bool computePipeline = false;  // the column renderer on its compute pipeline instead of the geometry shader
     bool comparePipelines = true;  // walk, fly-over and pitch sweep: also time the compute pipeline (same image)
