@@ -10,6 +10,10 @@
 
 namespace city {
 
+// What the input itself says a surface is (CityJSON / CityGML semantics). Unknown: judge by the normal
+// (the OBJ and Barcelona rules). Ground surfaces are never drawn.
+enum class SurfaceKind : uint8_t { Unknown, Wall, Roof, Ground };
+
 // One polygon of the input. Its corners are corners[firstCorner .. firstCorner + cornerCount).
 struct InputFace {
     uint32_t firstCorner = 0;
@@ -17,6 +21,7 @@ struct InputFace {
     uint32_t building = 0;  // index of the building (Barcelona record, OBJ `o`/`g` group) it belongs to
     int32_t texture = -1;   // texture index from the file, -1 when none
     uint32_t sourceLine = 0; // 1-based line in the input file where the face is defined (0 if unknown)
+    SurfaceKind surface = SurfaceKind::Unknown;
 };
 
 struct InputScene {
