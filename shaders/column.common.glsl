@@ -1,7 +1,7 @@
 // Column renderer: declarations shared by every stage that reads the baked city (traversal, shading).
 // Compiled in front of column.trace.glsl / column.shade.glsl by the renderer.
 
-layout(binding = 2) uniform usampler2D uSegments;
+layout(binding = CITY_TEX_SEGMENTS) uniform usampler2D uSegments;
 
 uniform int uRowSegments;
 uniform mat4 uViewProj;
@@ -17,7 +17,7 @@ ivec2 segmentTexel(uint id, int k)
 // The ground: the baked height field (format v2) with CITY_TERRAIN, else the plane y = uGroundHeight.
 #ifdef CITY_TERRAIN
 uniform int uTerrainJump; // the longest empty-space jump (cells) that still samples every terrain cell
-layout(binding = 8) uniform usampler2D uTerrain; // R32UI float bits (gpu_layout.h "terrain")
+layout(binding = CITY_TEX_TERRAIN) uniform usampler2D uTerrain; // R32UI float bits (gpu_layout.h "terrain")
 uniform vec2 uTerrainOrigin;
 uniform float uTerrainCell;
 uniform ivec2 uTerrainSamples;

@@ -1,5 +1,7 @@
-// Column renderer, geometry stage (thesis 4.2.3 and 4.2.5): one invocation per screen column traces the
-// column's ray (column.trace.glsl, compiled in front of this file) and emits its spans.
+// Column renderer, the thesis' geometry stage (thesis 4.2.3 and 4.2.5; SpanOutput::Quads, kept for
+// comparison): one invocation per screen column traces the column's ray (column.trace.glsl, compiled in
+// front of this file) and emits its spans as quads. The default records spans instead
+// (column.record.glsl) and resolves them in one full-screen pass.
 // Spans are whole pixel rows [lastPoint, top), emitted as one triangle strip of 1-pixel-wide quads whose
 // edges lie on pixel boundaries. Pixel centres are never on an edge, so each pixel of the column is
 // covered by exactly one triangle of exactly one span: one fragment per pixel, independent of line
@@ -40,9 +42,6 @@ bool gNeedBottom = false; // resumed one pair after the window's first: the next
 int gWindowBegin, gWindowEnd; // pair indices this pass emits: [begin, end]
 float gX0, gX1;      // NDC x of the column's left and right pixel edges
 int gSplit = 1 << 30; // quads are split at multiples of this row count
-#ifdef CITY_COUNTERS
-uint gCountSpans = 0u;
-#endif
 
 uniform float uVertexBias; // a quarter subpixel, so the rasterizer's snapping cannot round a vertex away
 uniform vec4 uPadding; // the widened viewport: margin x, y and its size (the screen sits at the margin)
@@ -99,7 +98,7 @@ void outputQuad(int bottom, int top, uint info, vec2 hit)
 // One pair past the window is generated (not emitted): the window is full and the ray goes on next pass.
 bool outputFull() { return gPairs > gWindowEnd + 1; }
 
-int outputCount() { return gNeedBottom ? gPairs + 1 : gPairs; }
+int outputCount() { return gNeedBottom ? gPairs + 1 : gPairs; } // strip pairs: quads + 1
 
 // Pairs before windowBegin are generated again but not emitted. A ray resumed at the start of a cell
 // whose previous pair (count - 1) opens the window generates that pair again as its next quad's bottom.
@@ -118,24 +117,13 @@ void outputResume(int count, int windowBegin)
 // the last pair generated (emitted, unless the window was not reached yet) does.
 int outputNextBegin(bool full) { return full ? gWindowEnd : max(outputCount() - 1, gWindowBegin); }
 
+void outputDone() {}
+
 void main()
 {
     int column = vColumn[0];
-    if (uWedgeMode != 0) {
-        gSplit = uFixedRows;
-        traceWedge(column);
-    } else {
-        gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
-        gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;
-        traceRay(column, columnRay(column));
-    }
-#ifdef CITY_COUNTERS
-    atomicAdd(uCellsVisited, gCountCells);
-    atomicAdd(uSegmentTests, gCountTests);
-    atomicAdd(uHitsAccepted, gCountHits);
-    atomicAdd(uSpansEmitted, gCountSpans);
-    if (uPass == 0) {
-        atomicAdd(uRays, 1u);
-    }
-#endif
+    gSplit = uWedgeMode != 0 ? uFixedRows : gSplit;
+    gX0 = 2.0 * float(column) / float(uViewport.x) - 1.0;
+    gX1 = 2.0 * float(column + 1) / float(uViewport.x) - 1.0;
+    traceOne(column);
 }

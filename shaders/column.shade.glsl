@@ -2,10 +2,10 @@
 // geometry pipeline's fragment stage and the compute pipeline's copy pass. Texture coordinates and depth are computed per pixel from the
 // view ray, which makes ground and roof texturing perspective-correct (hard case 9) and writes true
 // depth so other geometry can share the frame.
-layout(binding = 3) uniform sampler2DArray uFacades;
-layout(binding = 4) uniform sampler2DArray uShops;
-layout(binding = 5) uniform sampler2D uGroundTexture;
-layout(binding = 6) uniform sampler2D uSkyTexture;
+layout(binding = CITY_TEX_FACADES) uniform sampler2DArray uFacades;
+layout(binding = CITY_TEX_SHOPS) uniform sampler2DArray uShops;
+layout(binding = CITY_TEX_GROUND) uniform sampler2D uGroundTexture;
+layout(binding = CITY_TEX_SKY) uniform sampler2D uSkyTexture;
 
 uniform vec3 uForward;
 uniform vec3 uRight;
@@ -17,8 +17,17 @@ uniform int uClassShading; // 1: flat class colours (the class view), 0: texture
 uniform int uFacadeLayers;
 uniform int uShopLayers;
 
-const vec3 kClassColors[5] = vec3[5](vec3(0.0, 1.0, 0.0), vec3(1.0, 1.0, 0.0), vec3(1.0, 128.0 / 255.0, 0.0),
-                                     vec3(0.0, 0.0, 1.0), vec3(0.0, 1.0, 1.0));
+vec3 rgb(int c) { return vec3((c >> 16) & 255, (c >> 8) & 255, c & 255) / 255.0; }
+
+// Selects rather than an indexed array: llvmpipe indexes a local array lane by lane.
+vec3 classColor(uint cls)
+{
+    return cls == uint(CITY_CLASS_GROUND)    ? rgb(CITY_COLOR_GROUND)
+           : cls == uint(CITY_CLASS_WALL)    ? rgb(CITY_COLOR_WALL)
+           : cls == uint(CITY_CLASS_SHOP)    ? rgb(CITY_COLOR_SHOP)
+           : cls == uint(CITY_CLASS_CEILING) ? rgb(CITY_COLOR_CEILING)
+                                             : rgb(CITY_COLOR_SKY);
+}
 const vec3 kSun = vec3(0.42, 0.80, 0.43);
 
 
@@ -65,7 +74,7 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
         vec3 p = vec3(gHit.x, y, gHit.y);
         depth = windowDepth(p);
         if (uClassShading != 0) {
-            color = kClassColors[cls];
+            color = classColor(cls);
         } else {
             vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
             vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
@@ -97,7 +106,7 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
         vec3 p = planePoint(planeY, viewRay(fragCoord));
         depth = windowDepth(p);
         if (uClassShading != 0) {
-            color = kClassColors[cls];
+            color = classColor(cls);
         } else {
             vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
             color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
@@ -106,7 +115,7 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
     } else {
         depth = 1.0;
         if (uClassShading != 0) {
-            color = kClassColors[CITY_CLASS_SKY];
+            color = classColor(uint(CITY_CLASS_SKY));
         } else {
             vec3 ray = viewRay(fragCoord);
             float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;

@@ -14,7 +14,8 @@
 //   bool outputFull(): no more quads are wanted from this invocation (the GS pass window is used up);
 //   int outputCount(): output generated so far along the ray (GS: strip pairs, emitted or not);
 //   void outputResume(int count, int windowBegin): continue a ray's output in a later pass;
-//   int outputNextBegin(bool full): where the next pass's output window starts.
+//   int outputNextBegin(bool full): where the next pass's output window starts;
+//   void outputDone(): the ray is complete (all passes).
 //
 // Passes. A ray's walk may stop at a cell boundary and resume there in the next pass (draw or
 // dispatch) from the state it saved (uRayState): when the GS window is full (the pass resumes at the
@@ -32,17 +33,17 @@
 //   CITY_SKIP_SEGMENTS   a segment whose top cannot rise above lastPoint is not intersected
 //   CITY_EARLY_EXIT      the walk stops once the ray is above the tallest wall for good (thesis ch. 6)
 //   CITY_EMPTY_SPACE     the walk jumps over empty cells with the distance texture (see traverse())
-//   CITY_COUNTERS        per-frame work counters (SSBO binding 1)
+//   CITY_COUNTERS        per-frame work counters (CITY_SSBO_COUNTERS)
 //   CITY_TERRAIN         the ground is the baked height field, not the plane y = uGroundHeight: as the
 //                        ray walks, the ground between consecutive steps rises to the terrain height at
 //                        each step (Voxel Space), and walls stand on it
 
-layout(binding = 0) uniform usampler2D uGrid;
-layout(binding = 1) uniform usampler2D uLists;
-layout(binding = 7) uniform usampler2D uEmptyDistance; // Chebyshev distance to the nearest non-empty cell
+layout(binding = CITY_TEX_GRID) uniform usampler2D uGrid;
+layout(binding = CITY_TEX_LISTS) uniform usampler2D uLists;
+layout(binding = CITY_TEX_EMPTY_DISTANCE) uniform usampler2D uEmptyDistance; // Chebyshev distance to the nearest non-empty cell
 
 #ifdef CITY_COUNTERS
-layout(std430, binding = 1) buffer Counters
+layout(std430, binding = CITY_SSBO_COUNTERS) buffer Counters
 {
     uint uCellsVisited;  // cells whose list was looked at (one texelFetch of the grid each)
     uint uSegmentTests;  // segments whose intersection with the ray was computed
@@ -50,7 +51,7 @@ layout(std430, binding = 1) buffer Counters
     uint uSpansEmitted;  // quads (spans, or pieces of spans) drawn
     uint uRays;          // rays traced (first pass only)
 };
-uint gCountCells = 0u, gCountTests = 0u, gCountHits = 0u;
+uint gCountCells = 0u, gCountTests = 0u, gCountHits = 0u, gCountSpans = 0u;
 #define CITY_COUNT(counter) ++counter
 #else
 #define CITY_COUNT(counter)
@@ -73,11 +74,11 @@ const int kMaxHits = 16;       // hits sorted in registers; more fall back to re
 uniform int uPass;            // 0: every ray starts; later passes resume the rays that saved a state
 uniform int uIterationBudget; // loop iterations before the walk stops at a cell boundary (0: no limit)
 
-// A paused ray (std430: 8 words). phase: what the ray does when resumed.
+// A paused ray (std430: CITY_RAY_STATE_WORDS words). phase: what the ray does when resumed.
 const int kPhaseStart = 0;  // from the eye again (a GS window filled before the grid), output window as saved
 const int kPhaseWalk = 1;   // walk on from `cell`, entered at tEnter
 const int kPhaseFinish = 2; // the walk is over: ground to the horizon, then sky
-const int kPhaseDone = 3;
+const int kPhaseDone = 3;   // count: the ray's output in all (spans recorded, or GS strip pairs)
 struct RayState {
     ivec2 cell;
     float tEnter;
@@ -87,11 +88,12 @@ struct RayState {
     int windowBegin;
     int phase;
 };
-layout(std430, binding = 4) buffer RayStates { RayState uRayState[]; };
-layout(std430, binding = 0) buffer Passes
+layout(std430, binding = CITY_SSBO_RAY_STATES) buffer RayStates { RayState uRayState[]; };
+
+layout(std430, binding = CITY_SSBO_PASSES) buffer Passes
 {
     uint uPending;  // rays that saved a state this pass: another pass is needed
-    uint uMaxCount; // the most output (GS: strip quads) any ray generated
+    uint uMaxCount; // the most output (outputCount(): GS strip pairs, or spans recorded) any ray generated
 };
 
 int gIterations = 0;
@@ -111,6 +113,7 @@ bool outputFull();
 int outputCount();
 void outputResume(int count, int windowBegin);
 int outputNextBegin(bool full);
+void outputDone();
 
 float rowToNdc(int row) { return 2.0 * float(row) / float(uViewport.y) - 1.0; }
 
@@ -196,7 +199,7 @@ bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint 
     // a roof seen from below (back first would fill the whole column with ceiling).
     bool atEnd = u < uSlack || u > 1.0 - uSlack;
     uint order = denom > 0.0 ? 1u : (atEnd ? 2u : 0u);
-    key = order << 30 | heightOrder << 22 | (id & 0x3FFFFFu); // id: ties only
+    key = order << 30 | heightOrder << CITY_SORT_ID_BITS | (id & ((1u << CITY_SORT_ID_BITS) - 1u)); // id: ties only
     return true;
 }
 
@@ -645,7 +648,8 @@ void traceRay(int ray, vec2 dir)
         return;
     }
     saveRay(kPhaseDone, ivec2(0), 0.0, gLast, gLastClass, outputCount(), 0);
-    atomicMax(uMaxCount, uint(max(outputCount() - 1, 0)));
+    atomicMax(uMaxCount, uint(outputCount()));
+    outputDone();
 }
 
 // The thesis' ray of screen column `column`.
@@ -653,50 +657,6 @@ vec2 columnRay(int column)
 {
     float ndcX = (2.0 * (float(column) + 0.5)) / float(uViewport.x) - 1.0;
     return uColumnBase + uColumnStep * ndcX;
-}
-
-// --- Exact projection: screen lines through the vertical vanishing point V (hard case 8). ---
-// Every vertical world line projects onto a screen line through V, and the world points seen along one
-// such line are those of one vertical plane through the eye: its 2D ray is the thesis' ray, exactly.
-// Screen lines are x = V.x + D(y) * t in pixels, D(y) = |y - V.y| (V lies above or below the screen);
-// wedge k lies between boundaries t_k and t_k+1 (uWedges[k].x), traced with the ray of its middle line
-// (uWedges[k].z), spaced by the renderer so that no wedge is wider than a pixel on screen.
-// Rows still index the spans: along a line through V, rows rise with the elevation seen from the eye.
-uniform vec4 uVanish;    // V.x, V.y (pixels), +1 when V is above the screen (pitch > 0), else -1
-uniform vec2 uWedgeBase; // 2D ray of the line t = 0 ...
-uniform vec2 uWedgeStep; // ... plus t times this
-
-layout(std430, binding = 2) readonly buffer Wedges { vec4 uWedges[]; };
-
-float vanishDistance(float row) { return uVanish.z * (uVanish.y - row); }
-
-vec2 wedgeRay(int wedge) { return uWedgeBase + uWedgeStep * uWedges[wedge].z; }
-
-uniform int uWedgeMode;  // 1: wedges (exact projection), 0: columns
-uniform int uFixedRows;  // S, a power of two
-uniform float uOffscreenMargin; // pixels
-
-// Wedge boundaries are polylines with fixed vertices every S rows, rounded to a grid of S subpixels
-// (see column.geom.glsl for why). Fixed rows are counted from the screen edge nearest to V
-// (uFixedAnchor: the top row for V above, 0 for V below), so no polyline segment reaches past V, where
-// the lines' order flips. The fixed vertices are computed once per frame on the CPU (so neighbouring
-// wedges read the very same numbers): boundary k's vertex j, at row anchor -+ j * S, is
-// uFixed[k * uFixedCount + j].
-uniform int uFixedAnchor;
-layout(std430, binding = 3) readonly buffer Fixed { float uFixed[]; };
-uniform int uFixedCount;
-
-// Boundary `k` at a whole row: exactly on its polyline, exactly on a subpixel.
-float boundaryX(int k, int row)
-{
-    int side = uVanish.z > 0.0 ? 1 : -1;
-    int u = side * (uFixedAnchor - row); // rows away from the anchor, >= 0 on screen
-    int j = clamp(u / uFixedRows, 0, uFixedCount - 2);
-    int u0 = j * uFixedRows;
-    float f0 = uFixed[k * uFixedCount + j];
-    float f1 = uFixed[k * uFixedCount + j + 1];
-    precise float x = f0 + float(u - u0) * ((f1 - f0) / float(uFixedRows)); // exact: all multiples of 2^-8
-    return x;
 }
 
 // Traces wedge `wedge`: rows where the whole wedge is beyond the left or right screen edge are skipped.
@@ -719,4 +679,24 @@ void traceWedge(int wedge)
     if (gRowLo < gRowHi) {
         traceRay(wedge, wedgeRay(wedge));
     }
+}
+
+// Traces ray `ray` (a wedge of the exact projection, or a screen column) and adds this invocation's work
+// to the frame's counters.
+void traceOne(int ray)
+{
+    if (uWedgeMode != 0) {
+        traceWedge(ray);
+    } else {
+        traceRay(ray, columnRay(ray));
+    }
+#ifdef CITY_COUNTERS
+    atomicAdd(uCellsVisited, gCountCells);
+    atomicAdd(uSegmentTests, gCountTests);
+    atomicAdd(uHitsAccepted, gCountHits);
+    atomicAdd(uSpansEmitted, gCountSpans);
+    if (uPass == 0) {
+        atomicAdd(uRays, 1u);
+    }
+#endif
 }

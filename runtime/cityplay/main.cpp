@@ -90,8 +90,11 @@ int main(int argc, char** argv)
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
              cxxopts::value<std::string>()->default_value("exact"))
             ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"))
-            ("pipeline", "gs (the thesis' geometry shader) or compute (compute shader storing pixels, no output cap)",
+            ("pipeline", "gs (the thesis' geometry shader traces the rays) or compute (a compute shader traces them)",
              cxxopts::value<std::string>()->default_value("gs"))
+            ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
+                      "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
+             cxxopts::value<std::string>()->default_value("resolve"))
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
              cxxopts::value<std::string>())
@@ -167,6 +170,15 @@ int main(int argc, char** argv)
                 settings.renderer.pipeline = city::Pipeline::Compute;
             } else if (pipeline != "gs") {
                 usage("--pipeline '" + pipeline + "': expected gs or compute");
+            }
+            const std::string spans = args["spans"].as<std::string>();
+            if (spans == "quads") {
+                settings.renderer.spanOutput = city::SpanOutput::Quads;
+                if (pipeline == "compute") {
+                    usage("--spans quads needs --pipeline gs");
+                }
+            } else if (spans != "resolve") {
+                usage("--spans '" + spans + "': expected resolve or quads");
             }
         }
         settings.renderer.wedgeWidth = args["wedge-width"].as<float>();

@@ -1,9 +1,10 @@
-// ColumnRenderer: uploads the baked city, draws one GL_POINT per screen column through the column
-// geometry shader, and repeats the draw for further span windows while some column overflowed the
-// geometry shader's output limit (see shaders/column.geom.glsl).
+// ColumnRenderer: uploads the baked city, traces one ray per screen column (or wedge) in the geometry
+// shader or a compute shader, and repeats the trace pass while some ray paused (loop budget, or a full
+// GS window with SpanOutput::Quads); then the resolve pass shades every pixel from the recorded spans.
 #include "city/column_renderer.h"
 
 #include "city/error.h"
+#include "city/gpu_layout.h"
 #include "gl_debug.h"
 #include "shader_program.h"
 
@@ -116,8 +117,30 @@ GLuint uploadDistance(const std::vector<uint16_t>& distance, uint32_t width, uin
     return name;
 }
 
-constexpr int kCounterCount = 5;
-constexpr size_t kRayStateBytes = 8 * sizeof(uint32_t); // column.trace.glsl RayState (std430)
+constexpr size_t kRayStateBytes = CITY_RAY_STATE_WORDS * sizeof(uint32_t); // column.trace.glsl RayState (std430)
+constexpr int kInitialSpanCapacity = 32; // texels per ray (column.spans.glsl): the count and 31 spans
+
+// A linear array of `count` texels (CITY_LINEAR_ROW_TEXELS a row) as a 2D texture of at least that many;
+// `texture` is recreated when it is too small. Returns the rows.
+int ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum internalFormat, GLint maxSize)
+{
+    const size_t needed = std::max<size_t>(1, (count + CITY_LINEAR_ROW_TEXELS - 1) / CITY_LINEAR_ROW_TEXELS);
+    if (needed > size_t(maxSize)) {
+        throw Error(ExitCode::Runtime, "column renderer: " + std::to_string(count) + " texels do not fit a " +
+                                           std::to_string(CITY_LINEAR_ROW_TEXELS) + "-wide texture of at most " +
+                                           std::to_string(maxSize) + " rows (GL_MAX_TEXTURE_SIZE)");
+    }
+    if (texture == 0 || size_t(rows) < needed) {
+        glDeleteTextures(1, &texture);
+        rows = int(std::max(needed, size_t(rows) * 2));
+        rows = std::min(rows, maxSize);
+        glCreateTextures(GL_TEXTURE_2D, 1, &texture);
+        glTextureStorage2D(texture, 1, internalFormat, CITY_LINEAR_ROW_TEXELS, rows);
+        glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    }
+    return rows;
+}
 // Mesa llvmpipe ends every loop of a shader invocation after 65535 loop iterations in all, counted per
 // SIMD vector (LP_MAX_TGSI_LOOP_ITERATIONS). A vector spends far more than one lane counts: measured, a
 // lone long walk was cut after 13,000-20,000 of its own iterations, divergent fly-over walks after ~3,900
@@ -135,6 +158,7 @@ struct WedgeFan {
     float fixedGrid = 0.25f, vertexBias = 0;
     std::vector<float> table; // per boundary k: (t_k, 0, t of wedge k's middle line, 0)
     int fixedCount = 0;       // fixed vertices per boundary
+    float phiMax = 0, dPhi = 0; // wedge k spans the angles [-phiMax + k dPhi, -phiMax + (k + 1) dPhi] of atan(t)
     std::vector<float> fixed; // boundary k's fixed vertex j: x at row anchor -+ j * fixedRows, on the grid
 };
 
@@ -166,6 +190,8 @@ WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subp
     const int wedges = int(std::ceil(2.0 * phiMax / step));
     const double dPhi = 2.0 * phiMax / wedges;
     fan.wedges = wedges;
+    fan.phiMax = float(phiMax);
+    fan.dPhi = float(dPhi);
     fan.vanishX = float(halfWidth);
     fan.vanishY = float(vanishY);
     fan.side = float(side);
@@ -252,6 +278,10 @@ struct ColumnRenderer::Impl {
     GLuint program = 0, vao = 0, passBuffer = 0, counterBuffer = 0;
     GLuint rayStateBuffer = 0;
     size_t rayStateBytes = 0;
+    GLuint spanTexture = 0, fixedTexture = 0; // column.spans.glsl; wedge boundaries' fixed vertices
+    int spanRows = 0, fixedRows = 0;
+    int spanCapacity = kInitialSpanCapacity; // texels per ray in spanTexture; grows when a ray needs more
+    GLint maxTextureSize = 0;
     int iterationBudget = 0;
     GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0;
     bool hasTerrain = false;
@@ -260,11 +290,9 @@ struct ColumnRenderer::Impl {
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
     bool hasStatistics = false;
-    GLuint wedgeBuffer = 0, fixedBuffer = 0;
-    GLuint blitProgram = 0;
-    GLuint images[2] = {0, 0}; // compute pipeline: span attributes RGBA32UI, write count R32UI
-    int imageWidth = 0, imageHeight = 0;
-    size_t wedgeBufferBytes = 0, fixedBufferBytes = 0;
+    GLuint wedgeBuffer = 0;
+    GLuint resolveProgram = 0; // 0 with SpanOutput::Quads
+    size_t wedgeBufferBytes = 0;
     int subpixelBits = 8;
 
     GLint location(const char* name) const { return glGetUniformLocation(program, name); }
@@ -347,21 +375,34 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
             defines += std::string("#define ") + name + "\n";
         }
     }
-    if (options.pipeline == Pipeline::Compute) {
-        s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl", {"column.common.glsl", "column.trace.glsl"}}}, defines);
-        s.blitProgram = buildProgram({{GL_VERTEX_SHADER, "column.blit.vert.glsl"},
-                                      {GL_FRAGMENT_SHADER, "column.blit.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
-                                     defines);
-    } else {
+    if (options.spanOutput == SpanOutput::Quads && options.pipeline != Pipeline::Geometry) {
+        throw Error(ExitCode::Usage, "quads span output needs the geometry-shader pipeline");
+    }
+    const std::vector<std::string> trace = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"};
+    std::vector<std::string> record = trace;
+    record.insert(record.end(), {"column.spans.glsl", "column.record.glsl"});
+    if (options.spanOutput == SpanOutput::Quads) {
         s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
-                                  {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.common.glsl", "column.trace.glsl"}},
+                                  {GL_GEOMETRY_SHADER, "column.geom.glsl", trace},
                                   {GL_FRAGMENT_SHADER, "column.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
                                  defines);
+    } else {
+        if (options.pipeline == Pipeline::Compute) {
+            s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl", record}}, defines);
+        } else {
+            s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"}, {GL_GEOMETRY_SHADER, "column.record.geom.glsl", record}},
+                                     defines);
+        }
+        s.resolveProgram = buildProgram(
+            {{GL_VERTEX_SHADER, "column.fullscreen.vert.glsl"},
+             {GL_FRAGMENT_SHADER, "column.resolve.frag.glsl", {"column.common.glsl", "column.wedge.glsl", "column.spans.glsl", "column.shade.glsl"}}},
+            defines);
     }
     glCreateVertexArrays(1, &s.vao);
     glCreateBuffers(1, &s.passBuffer); // column.trace.glsl Passes: pending rays, most output of a ray
-    glNamedBufferStorage(s.passBuffer, 2 * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glNamedBufferStorage(s.passBuffer, CITY_PASS_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateBuffers(1, &s.rayStateBuffer);
+    s.maxTextureSize = maxTexture;
     if (options.iterationBudget > 0) {
         s.iterationBudget = options.iterationBudget;
     } else if (options.iterationBudget == 0) {
@@ -370,14 +411,13 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     }
     if (options.gpuCounters) {
         glCreateBuffers(1, &s.counterBuffer);
-        glNamedBufferStorage(s.counterBuffer, kCounterCount * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+        glNamedBufferStorage(s.counterBuffer, CITY_COUNTER_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     }
     glCreateQueries(GL_TIME_ELAPSED, 1, &s.timerQuery);
     s.hasStatistics = epoxy_has_gl_extension("GL_ARB_pipeline_statistics_query");
     glGetIntegerv(GL_SUBPIXEL_BITS, &s.subpixelBits);
     s.subpixelBits = std::clamp(s.subpixelBits, 2, 8); // points on a 2^-8 grid are on any finer grid too
     glCreateBuffers(1, &s.wedgeBuffer);
-    glCreateBuffers(1, &s.fixedBuffer);
     if (s.hasStatistics) {
         glGenQueries(1, &s.statsQuery); // Mesa rejects this target in glCreateQueries
     }
@@ -391,16 +431,16 @@ ColumnRenderer::~ColumnRenderer()
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
+    glDeleteTextures(1, &s.spanTexture);
+    glDeleteTextures(1, &s.fixedTexture);
     if (s.counterBuffer != 0) {
         glDeleteBuffers(1, &s.counterBuffer);
     }
     glDeleteBuffers(1, &s.wedgeBuffer);
-    glDeleteBuffers(1, &s.fixedBuffer);
     glDeleteVertexArrays(1, &s.vao);
     glDeleteProgram(s.program);
-    if (s.blitProgram != 0) {
-        glDeleteProgram(s.blitProgram);
-        glDeleteTextures(2, s.images);
+    if (s.resolveProgram != 0) {
+        glDeleteProgram(s.resolveProgram);
     }
     glDeleteQueries(1, &s.timerQuery);
     if (s.statsQuery != 0) {
@@ -435,8 +475,8 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     const GridSpec& grid = s.manifest.grid;
 
     const GLuint p = s.program;
-    // The trace stage's uniforms, and the shading uniforms of the compute pipeline's copy pass.
-    for (const GLuint q : {s.program, s.blitProgram}) {
+    // The trace stage's uniforms, and the shading uniforms of the resolve pass.
+    for (const GLuint q : {s.program, s.resolveProgram}) {
         if (q == 0) {
             continue;
         }
@@ -475,7 +515,6 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
     const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.subpixelBits, std::clamp(double(s.options.wedgeWidth), 0.05, 4.0)) : WedgeFan{};
     const int rays = fan.wedges > 0 ? fan.wedges : viewport.width;
-    glProgramUniform1i(p, s.location("uWedgeMode"), fan.wedges > 0 ? 1 : 0);
     if (fan.wedges > 0) {
         const size_t bytes = fan.table.size() * sizeof(float);
         if (bytes > s.wedgeBufferBytes) {
@@ -483,33 +522,47 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             s.wedgeBufferBytes = bytes;
         }
         glNamedBufferSubData(s.wedgeBuffer, 0, GLsizeiptr(bytes), fan.table.data());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, s.wedgeBuffer);
-        const size_t fixedBytes = fan.fixed.size() * sizeof(float);
-        if (fixedBytes > s.fixedBufferBytes) {
-            glNamedBufferData(s.fixedBuffer, GLsizeiptr(fixedBytes), nullptr, GL_DYNAMIC_DRAW);
-            s.fixedBufferBytes = fixedBytes;
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_WEDGES, s.wedgeBuffer);
+        std::vector<float> fixed = fan.fixed; // whole rows of the linear texture
+        const int rows = int((fixed.size() + CITY_LINEAR_ROW_TEXELS - 1) / CITY_LINEAR_ROW_TEXELS);
+        fixed.resize(size_t(rows) * CITY_LINEAR_ROW_TEXELS, 0.0f);
+        ensureLinearTexture(s.fixedTexture, s.fixedRows, fixed.size(), GL_R32F, s.maxTextureSize);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTextureSubImage2D(s.fixedTexture, 0, 0, 0, CITY_LINEAR_ROW_TEXELS, rows, GL_RED, GL_FLOAT, fixed.data());
+    }
+    // The wedge geometry: the trace stage casts the wedges' rays, the resolve pass finds each pixel's wedge.
+    for (const GLuint q : {s.program, s.resolveProgram}) {
+        if (q == 0) {
+            continue;
         }
-        glNamedBufferSubData(s.fixedBuffer, 0, GLsizeiptr(fixedBytes), fan.fixed.data());
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, s.fixedBuffer);
-        glProgramUniform1i(p, s.location("uFixedCount"), fan.fixedCount);
-        glProgramUniform4f(p, s.location("uVanish"), fan.vanishX, fan.vanishY, fan.side, 0.0f);
+        const auto at = [q](const char* name) { return glGetUniformLocation(q, name); };
+        glProgramUniform1i(q, at("uWedgeMode"), fan.wedges > 0 ? 1 : 0);
+        glProgramUniform1i(q, at("uRayCount"), rays);
+        glProgramUniform1i(q, at("uSpanCapacity"), s.spanCapacity);
+        if (fan.wedges == 0) {
+            continue;
+        }
+        glProgramUniform1i(q, at("uFixedCount"), fan.fixedCount);
+        glProgramUniform4f(q, at("uVanish"), fan.vanishX, fan.vanishY, fan.side, 0.0f);
         const glm::vec2 right = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
         const glm::vec2 ahead = float(std::abs(std::sin(glm::radians(clamped.pitchDegrees)))) *
                                 glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
-        glProgramUniform2fv(p, s.location("uWedgeBase"), 1, glm::value_ptr(ahead));
-        glProgramUniform2fv(p, s.location("uWedgeStep"), 1, glm::value_ptr(right));
-        glProgramUniform1i(p, s.location("uFixedRows"), fan.fixedRows);
-        glProgramUniform1i(p, s.location("uFixedAnchor"), fan.fixedAnchor);
-        glProgramUniform1f(p, s.location("uFixedGrid"), fan.fixedGrid);
-        glProgramUniform1f(p, s.location("uVertexBias"), fan.vertexBias);
-        glProgramUniform1f(p, s.location("uOffscreenMargin"), 2.0f);
+        glProgramUniform2fv(q, at("uWedgeBase"), 1, glm::value_ptr(ahead));
+        glProgramUniform2fv(q, at("uWedgeStep"), 1, glm::value_ptr(right));
+        glProgramUniform1i(q, at("uFixedRows"), fan.fixedRows);
+        glProgramUniform1i(q, at("uFixedAnchor"), fan.fixedAnchor);
+        glProgramUniform1f(q, at("uFixedGrid"), fan.fixedGrid);
+        glProgramUniform1f(q, at("uVertexBias"), fan.vertexBias);
+        glProgramUniform1f(q, at("uOffscreenMargin"), 2.0f);
+        glProgramUniform2f(q, at("uWedgeAngles"), fan.phiMax, fan.dPhi);
     }
     // Wedges reach beyond the screen's sides. Triangles crossing the clip volume would be clipped, and
     // clipping moves their vertices off the boundary lines (llvmpipe): so the viewport is widened by a
     // margin (the framebuffer's edges still bound the pixels drawn) and the shader maps pixels into it.
     GLint savedViewport[4] = {0, 0, viewport.width, viewport.height};
     glGetIntegerv(GL_VIEWPORT, savedViewport);
-    if (fan.wedges > 0) {
+    const bool quads = s.resolveProgram == 0;
+    if (fan.wedges > 0 && quads) {
         GLint maxViewport[2] = {16384, 16384};
         glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);
         const int padX = std::clamp((maxViewport[0] - viewport.width) / 2, 0, 4096);
@@ -521,28 +574,45 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
 
     glUseProgram(p);
     glBindVertexArray(s.vao);
-    const GLuint units[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
-    glBindTextures(0, GLsizei(std::size(units)), units);
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.passBuffer);
-    const uint32_t zeros2[2] = {0, 0};
-    glNamedBufferSubData(s.passBuffer, 0, sizeof zeros2, zeros2);
+    GLuint units[CITY_TEX_UNITS] = {};
+    units[CITY_TEX_GRID] = s.grid;
+    units[CITY_TEX_LISTS] = s.lists;
+    units[CITY_TEX_SEGMENTS] = s.segments;
+    units[CITY_TEX_FACADES] = s.facades;
+    units[CITY_TEX_SHOPS] = s.shops;
+    units[CITY_TEX_GROUND] = s.ground;
+    units[CITY_TEX_SKY] = s.sky;
+    units[CITY_TEX_EMPTY_DISTANCE] = s.emptyDistance;
+    units[CITY_TEX_TERRAIN] = s.terrain;
+    units[CITY_TEX_WEDGE_FIXED] = s.fixedTexture;
+    glBindTextures(0, CITY_TEX_UNITS, units);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PASSES, s.passBuffer);
     if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {
         s.rayStateBytes = size_t(rays) * kRayStateBytes;
         glNamedBufferData(s.rayStateBuffer, GLsizeiptr(s.rayStateBytes), nullptr, GL_DYNAMIC_COPY);
     }
-    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, s.rayStateBuffer);
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_RAY_STATES, s.rayStateBuffer);
     glProgramUniform1i(p, s.location("uIterationBudget"), s.iterationBudget);
+    if (s.counterBuffer != 0) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_COUNTERS, s.counterBuffer);
+    }
     // Passes: every ray starts in pass 0; a ray that paused (GS window full, or its loop budget spent)
     // saved its state and counted itself pending, and the next pass resumes it.
     const auto runPasses = [&](const auto& drawPass) {
+        const uint32_t zeros[CITY_PASS_WORDS] = {};
+        glNamedBufferSubData(s.passBuffer, 0, sizeof zeros, zeros);
+        if (s.counterBuffer != 0) {
+            const uint32_t counterZeros[CITY_COUNTER_WORDS] = {};
+            glNamedBufferSubData(s.counterBuffer, 0, sizeof counterZeros, counterZeros);
+        }
         for (int pass = 0;; ++pass) {
             if (pass == kMaxPasses) {
                 throw Error(ExitCode::Runtime, "column renderer: rays still pending after " + std::to_string(kMaxPasses) + " passes");
             }
             glProgramUniform1i(p, passLocation, pass);
-            glNamedBufferSubData(s.passBuffer, 0, sizeof(uint32_t), zeros2);
+            glNamedBufferSubData(s.passBuffer, 0, sizeof(uint32_t), zeros);
             drawPass();
-            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
+            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
             uint32_t pending = 0;
             glGetNamedBufferSubData(s.passBuffer, 0, sizeof pending, &pending);
             if (pending == 0) {
@@ -550,57 +620,60 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             }
         }
     };
-    if (s.counterBuffer != 0) {
-        const uint32_t zeros[kCounterCount] = {};
-        glNamedBufferSubData(s.counterBuffer, 0, sizeof zeros, zeros);
-        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.counterBuffer);
-    }
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LEQUAL);
     glDisable(GL_CULL_FACE);
 
     FrameStats stats;
     glBeginQuery(GL_TIME_ELAPSED, s.timerQuery);
+    // Counted around the draws that shade pixels only (llvmpipe crashes counting a draw of the
+    // recording program, which has no fragment stage, with rasterization discarded).
     const bool statistics = countFragments && s.hasStatistics;
-    if (statistics) {
-        glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
-    }
     uint32_t needed = 0;
-    if (s.blitProgram != 0) {
-        // Compute pipeline: trace and shade into images, then copy them into the frame.
-        if (s.imageWidth != viewport.width || s.imageHeight != viewport.height) {
-            if (s.images[0] != 0) {
-                glDeleteTextures(2, s.images);
-            }
-            const GLenum formats[2] = {GL_RGBA32UI, GL_R32UI};
-            for (int i = 0; i < 2; ++i) {
-                glCreateTextures(GL_TEXTURE_2D, 1, &s.images[i]);
-                glTextureStorage2D(s.images[i], 1, formats[i], viewport.width, viewport.height);
-                glTextureParameteri(s.images[i], GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-                glTextureParameteri(s.images[i], GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-            }
-            s.imageWidth = viewport.width;
-            s.imageHeight = viewport.height;
+    if (quads) {
+        if (statistics) {
+            glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
         }
-        const uint32_t zeroCount = 0;
-        glClearTexImage(s.images[1], 0, GL_RED_INTEGER, GL_UNSIGNED_INT, &zeroCount);
-        glBindImageTexture(0, s.images[0], 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32UI);
-        glBindImageTexture(1, s.images[1], 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32UI);
-        glProgramUniform1i(p, s.location("uRayCount"), rays);
-        stats.passes = runPasses([&] { glDispatchCompute(GLuint((rays + 63) / 64), 1, 1); });
-        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-        glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
-        glUseProgram(s.blitProgram);
-        glBindTextures(9, 2, s.images); // units 2..6 (segments, textures) stay bound for the shading
-        glDrawArrays(GL_TRIANGLES, 0, 3);
-    } else {
         stats.passes = runPasses([&] { glDrawArrays(GL_POINTS, 0, rays); });
+        glGetNamedBufferSubData(s.passBuffer, sizeof(uint32_t), sizeof needed, &needed);
+        stats.maxColumnSpans = needed > 0 ? needed - 1 : 0; // strip pairs: quads + 1
+        stats.traces = 1;
+    } else {
+        // Trace (recording spans), and again with room for them if some ray recorded more than fit.
+        for (;;) {
+            ensureLinearTexture(s.spanTexture, s.spanRows, size_t(rays) * size_t(s.spanCapacity), GL_RGBA32UI, s.maxTextureSize);
+            glBindImageTexture(CITY_IMAGE_SPANS, s.spanTexture, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA32UI);
+            ++stats.traces;
+            if (s.options.pipeline == Pipeline::Compute) {
+                stats.passes += runPasses([&] { glDispatchCompute(GLuint((rays + 63) / 64), 1, 1); });
+            } else {
+                glEnable(GL_RASTERIZER_DISCARD);
+                stats.passes += runPasses([&] { glDrawArrays(GL_POINTS, 0, rays); });
+                glDisable(GL_RASTERIZER_DISCARD);
+            }
+            glGetNamedBufferSubData(s.passBuffer, sizeof(uint32_t), sizeof needed, &needed);
+            if (needed < uint32_t(s.spanCapacity)) {
+                break;
+            }
+            while (uint32_t(s.spanCapacity) <= needed) {
+                s.spanCapacity *= 2;
+            }
+            for (const GLuint q : {s.program, s.resolveProgram}) {
+                glProgramUniform1i(q, glGetUniformLocation(q, "uSpanCapacity"), s.spanCapacity);
+            }
+        }
+        stats.maxColumnSpans = needed;
+        glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
+        glUseProgram(s.resolveProgram);
+        glBindTextureUnit(CITY_TEX_SPANS, s.spanTexture);
+        if (statistics) {
+            glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
+        }
+        glDrawArrays(GL_TRIANGLES, 0, 3);
     }
-    glGetNamedBufferSubData(s.passBuffer, sizeof(uint32_t), sizeof needed, &needed);
-    stats.maxColumnSpans = needed;
     glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
     if (s.counterBuffer != 0) {
-        uint32_t counts[kCounterCount] = {};
+        uint32_t counts[CITY_COUNTER_WORDS] = {};
         glGetNamedBufferSubData(s.counterBuffer, 0, sizeof counts, counts);
         stats.counters.valid = true;
         stats.counters.cellsVisited = counts[0];

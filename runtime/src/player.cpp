@@ -195,6 +195,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             {"projection", settings.renderer.projection == Projection::Thesis ? "thesis" : "exact"},
             {"wedge_width", settings.renderer.wedgeWidth},
             {"pipeline", settings.renderer.pipeline == Pipeline::Compute ? "compute" : "gs"},
+            {"spans", settings.renderer.spanOutput == SpanOutput::Quads ? "quads" : "resolve"},
             {"traversal",
              {{"skip_low_cells", settings.renderer.skipLowCells},
               {"skip_low_segments", settings.renderer.skipLowSegments},

@@ -259,6 +259,7 @@ INSTANTIATE_TEST_SUITE_P(Cameras, BoxCity, ::testing::ValuesIn(kBoxCameras),
 TEST_F(GlTest, SpansOverflowIntoExtraPassesCompletely) {
     const Scenario& s = boxCity();
     ColumnRendererOptions options;
+    options.spanOutput = SpanOutput::Quads; // the thesis' output: bounded per pass
     options.spansPerPass = 2;
     const RenderPair p = renderBoth(s, {{1, kEyeHeight, 16}, 0, 0}, kView, options);
     EXPECT_GT(p.stats.passes, 1u);

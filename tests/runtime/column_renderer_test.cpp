@@ -276,8 +276,10 @@ BakedCity staircase(int walls)
 TEST_F(ColumnRendererTest, OverflowingColumnsAreDrawnCompletelyInExtraPasses)
 {
     const BakedCity city = staircase(100);
-    ColumnRenderer full(city);
-    ColumnRendererOptions small;
+    ColumnRendererOptions quads;
+    quads.spanOutput = SpanOutput::Quads; // the thesis' output: bounded per pass
+    ColumnRenderer full(city, quads);
+    ColumnRendererOptions small = quads;
     small.spansPerPass = 7;
     ColumnRenderer narrow(city, small);
     ASSERT_GT(full.spansPerPass(), 20);

@@ -54,6 +54,44 @@
 #define CITY_CLASS_CEILING 3
 #define CITY_CLASS_SKY 4
 
+/* The player's GPU bindings and buffer layouts (cityplay and its shaders only; not stored in baked files).
+ * Texture units: */
+#define CITY_TEX_GRID 0
+#define CITY_TEX_LISTS 1
+#define CITY_TEX_SEGMENTS 2
+#define CITY_TEX_FACADES 3
+#define CITY_TEX_SHOPS 4
+#define CITY_TEX_GROUND 5
+#define CITY_TEX_SKY 6
+#define CITY_TEX_EMPTY_DISTANCE 7
+#define CITY_TEX_TERRAIN 8
+#define CITY_TEX_HEIGHT_PYRAMID 9
+#define CITY_TEX_SPANS 10         /* the recorded spans, read by the resolve pass */
+#define CITY_TEX_WEDGE_FIXED 11   /* R32F: wedge boundaries' fixed vertices */
+#define CITY_TEX_UNITS 12
+/* Image units: */
+#define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
+/* Linear texel arrays (spans, fixed vertices) wrap at this many texels a row. */
+#define CITY_LINEAR_ROW_TEXELS 4096
+/* Shader storage buffers: */
+#define CITY_SSBO_PASSES 0     /* uint pending rays, uint most output of any ray (CITY_PASS_WORDS) */
+#define CITY_SSBO_COUNTERS 1   /* CITY_COUNTER_WORDS uints: cells, segment tests, hits, spans, rays */
+#define CITY_SSBO_WEDGES 2     /* vec4 per wedge boundary: (t_k, 0, t of wedge k's middle line, 0) */
+#define CITY_SSBO_RAY_STATES 4 /* CITY_RAY_STATE_WORDS words per ray (column.rays.glsl RayState) */
+#define CITY_PASS_WORDS 2
+#define CITY_COUNTER_WORDS 5
+#define CITY_RAY_STATE_WORDS 8
+/* Hit sort key (column.trace.glsl intersectSegment): order class << 30 | whole metres above the ground
+ * (8 bits) << CITY_SORT_ID_BITS | the segment id's low CITY_SORT_ID_BITS bits (ties only). */
+#define CITY_SORT_ID_BITS 22
+
+/* Class view colours, 0xRRGGBB, indexed by CITY_CLASS_* (the thesis' figure colours). */
+#define CITY_COLOR_GROUND 0x00FF00
+#define CITY_COLOR_WALL 0xFFFF00
+#define CITY_COLOR_SHOP 0xFF8000
+#define CITY_COLOR_CEILING 0x0000FF
+#define CITY_COLOR_SKY 0x00FFFF
+
 /* Procedural texture set sizes (thesis 4.1.1: 20 facades, 20 shops). */
 #define CITY_FACADE_TEXTURES 20
 #define CITY_SHOP_TEXTURES 20

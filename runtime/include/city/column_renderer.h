@@ -1,5 +1,6 @@
 // The thesis' renderer: one GL_POINT per screen column, a geometry shader that walks the grid and
-// emits the column's spans (ground, shop, wall, ceiling, sky), a fragment shader that textures them.
+// records the column's spans (ground, shop, wall, ceiling, sky), one full-screen pass that shades them
+// (or, as in the thesis, quads emitted by the geometry shader and textured by a fragment shader).
 // Draws into the currently bound framebuffer; needs a current GL 4.5 core context. The fragment shader
 // writes colour to location 0 and 1.0 to location 1 (RenderTarget's fragment counter).
 #pragma once
@@ -35,6 +36,16 @@ enum class Pipeline {
     Compute,  // one compute invocation per ray shades and stores its pixels itself (no output cap), then a copy pass
 };
 
+// How the traced spans become pixels.
+enum class SpanOutput {
+    // Each ray records its spans compactly; one full-screen pass shades every pixel from its ray's spans
+    // (exactly one fragment per pixel by construction, texture derivatives along both screen axes).
+    Resolve,
+    // The thesis: the geometry shader emits each span as a 1-pixel-wide quad (Pipeline::Geometry only;
+    // kept for comparison). Bounded output: a ray that fills its window resumes in another pass.
+    Quads,
+};
+
 struct ColumnRendererOptions {
     // Spans one geometry-shader invocation may emit per pass; 0 = the most the GL output limit allows.
     // Smaller values force extra passes (tests use them to exercise the overflow path cheaply).
@@ -49,6 +60,7 @@ struct ColumnRendererOptions {
     // every pitch (1 reached 0.54%) for 1.6-2x the time of pitched frames (pitch 0 draws columns either way).
     float wedgeWidth = 0.5f;
     Pipeline pipeline = Pipeline::Geometry;
+    SpanOutput spanOutput = SpanOutput::Resolve; // Quads needs Pipeline::Geometry
     // Per-frame work counters from the shader (FrameStats::counters). Off: compiled out, no cost.
     bool gpuCounters = false;
     // The thesis' future work (chapter 6); each leaves the image unchanged and only saves work.
@@ -78,7 +90,8 @@ struct FrameStats {
     // cross-check; the exact count is RenderTarget::countFragments.
     uint64_t fragments = 0;
     uint32_t passes = 0;        // passes drawn or dispatched (more than 1 when a ray overflowed the GS output or paused)
-    uint32_t maxColumnSpans = 0; // the most spans (strip quads) any column needed
+    uint32_t maxColumnSpans = 0; // the most spans (recorded spans, or strip quads) any ray needed
+    uint32_t traces = 0;         // Resolve: times the frame was traced (more than 1 when the span capacity grew)
     GpuCounters counters;
 };
 
@@ -99,7 +112,7 @@ public:
     // (GL_LEQUAL) on. Exactly one fragment per pixel of the viewport.
     FrameStats render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments = false);
 
-    int spansPerPass() const; // K: spans per column and pass
+    int spansPerPass() const; // K: spans per column and pass (SpanOutput::Quads)
     std::string glRenderer() const;
 
 private:

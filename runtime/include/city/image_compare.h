@@ -13,14 +13,9 @@
 
 namespace city {
 
-// The class-view colours (DESIGN conventions), indexed by CITY_CLASS_*.
-constexpr std::array<uint32_t, 5> kClassColors = {
-    0x00FF00u, // CITY_CLASS_GROUND
-    0xFFFF00u, // CITY_CLASS_WALL
-    0xFF8000u, // CITY_CLASS_SHOP
-    0x0000FFu, // CITY_CLASS_CEILING (roofs too)
-    0x00FFFFu, // CITY_CLASS_SKY
-};
+// The class-view colours (DESIGN conventions, gpu_layout.h), indexed by CITY_CLASS_*.
+constexpr std::array<uint32_t, 5> kClassColors = {CITY_COLOR_GROUND, CITY_COLOR_WALL, CITY_COLOR_SHOP, CITY_COLOR_CEILING,
+                                                   CITY_COLOR_SKY};
 
 // The class of a 0xRRGGBB colour, or -1 when it is none of the five.
 int classOfColor(uint32_t rgb);

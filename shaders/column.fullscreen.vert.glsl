@@ -1,4 +1,4 @@
-// Compute pipeline, copy pass: one triangle covering the viewport.
+// One triangle covering the viewport (the resolve pass).
 void main()
 {
     vec2 p = vec2(float((gl_VertexID & 1) << 2) - 1.0, float((gl_VertexID & 2) << 1) - 1.0);
