@@ -3,6 +3,7 @@
 #include "city/error.h"
 #include "city/player.h"
 #include "city/render_target.h"
+#include "city/window_title.h"
 #include "gl_debug.h"
 
 #include <epoxy/gl.h>
@@ -126,8 +127,8 @@ void runWindow(const PlayerSettings& settings)
             return m.origin[1] + double(terrainHeightAt(m.terrain, city.terrain, position.x - m.origin[0], position.z - m.origin[2])) + kEyeHeight;
         };
         auto last = std::chrono::steady_clock::now();
-        double smoothedMs = 0;
-        std::string note;
+        auto frameEnd = last;
+        WindowTitle title;
         while (glfwWindowShouldClose(window) == GLFW_FALSE) {
             glfwPollEvents();
             const auto now = std::chrono::steady_clock::now();
@@ -178,20 +179,20 @@ void runWindow(const PlayerSettings& settings)
                 ++controls.screenshots;
                 try {
                     writePng(target->readColor(), file);
-                    note = " | saved " + file.string();
+                    title.note = "saved " + file.string();
                 } catch (const Error& error) {
-                    note = std::string(" | ") + error.what();
+                    title.note = error.what();
                 }
             }
             glfwSwapBuffers(window);
             checkGl("window frame");
-            smoothedMs = smoothedMs == 0 ? stats.gpuMilliseconds : 0.9 * smoothedMs + 0.1 * stats.gpuMilliseconds;
-            const double frameMs = dt * 1000.0;
-            char title[512];
-            std::snprintf(title, sizeof title, "cityplay | %.1f ms GPU, %.0f fps | %s%s%s", smoothedMs,
-                          frameMs > 0 ? 1000.0 / frameMs : 0.0, controls.fly ? "fly" : "walk",
-                          controls.classes ? " | classes" : "", note.c_str());
-            glfwSetWindowTitle(window, title);
+            // Swap to swap: everything the frame cost, the work the driver defers to the swap included.
+            const auto swapped = std::chrono::steady_clock::now();
+            title.times.add(std::chrono::duration<double, std::milli>(swapped - frameEnd).count(), stats.gpuMilliseconds);
+            frameEnd = swapped;
+            title.fly = controls.fly;
+            title.classes = controls.classes;
+            glfwSetWindowTitle(window, formatWindowTitle(title).c_str());
         }
     }
     glfwDestroyWindow(window);
