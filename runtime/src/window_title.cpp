@@ -5,8 +5,7 @@
 
 namespace city {
 
-void FrameTimes::add(double wallMs, double gpuMs)
-{
+void FrameTimes::add(double wallMs, double gpuMs) {
     constexpr double kNewest = 0.1;
     if (empty_) {
         wallMs_ = wallMs;
@@ -18,14 +17,14 @@ void FrameTimes::add(double wallMs, double gpuMs)
     gpuMs_ += kNewest * (gpuMs - gpuMs_);
 }
 
-std::string formatWindowTitle(const WindowTitle& title)
-{
+std::string formatWindowTitle(const WindowTitle& title) {
     char gpu[64] = "";
     if (title.times.gpuMs() > 0) {
         std::snprintf(gpu, sizeof gpu, " (%.1f ms GPU)", title.times.gpuMs());
     }
     char times[160];
-    std::snprintf(times, sizeof times, "%.1f ms frame%s, %.0f fps", title.times.wallMs(), gpu, title.times.fps());
+    std::snprintf(times, sizeof times, "%.1f ms frame%s, %.0f fps", title.times.wallMs(), gpu,
+                  title.times.fps());
     std::string text = std::string("cityplay | ") + times + " | " + (title.fly ? "fly" : "walk");
     if (title.classes) {
         text += " | classes";

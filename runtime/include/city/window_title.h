@@ -10,14 +10,14 @@ namespace city {
 // Frame times smoothed over recent frames (an exponential moving average, 10% weight to the newest),
 // so the title is readable at any frame rate. The first frame is taken as is.
 class FrameTimes {
-public:
+  public:
     // wallMs: wall-clock time since the previous frame; gpuMs: the frame's timer query (0 if none).
     void add(double wallMs, double gpuMs);
     double wallMs() const { return wallMs_; }
     double gpuMs() const { return gpuMs_; }
     double fps() const { return wallMs_ > 0 ? 1000.0 / wallMs_ : 0.0; }
 
-private:
+  private:
     double wallMs_ = 0, gpuMs_ = 0;
     bool empty_ = true;
 };
