@@ -5,10 +5,13 @@
 #include <cxxopts.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #ifndef CITY_VERSION
 #define CITY_VERSION "unknown"
@@ -45,6 +48,17 @@ std::vector<double> numbers(const std::string& text, size_t count, const std::st
     return values;
 }
 
+// Recording progress is one updating line on a terminal; an error must start on a line of its own.
+bool gProgressLineOpen = false;
+
+void endProgressLine()
+{
+    if (gProgressLineOpen) {
+        std::fputc('\n', stderr);
+        gProgressLineOpen = false;
+    }
+}
+
 const char* kEpilog = R"(
 Camera: positions are world coordinates of the input (as the baked manifest's origin records them, UTM
 for real tiles); yaw 0 looks along +X, yaw 90 along +Z, pitch > 0 looks up; vertical field of view 60
@@ -53,13 +67,23 @@ at its centre.
 
 Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks, '#' starts a comment,
 blank lines are ignored. Frames cycle through the poses (--frames defaults to the number of poses).
+The source tree's data/sample_city.path is an example for the bundled sample city (data/README.md).
+
+Recording (--record DIR): one PNG a frame, numbered from frame_000000.png, progress on stderr. DIR is
+created if missing (its parent must exist); a DIR that already holds frame_000000.png is refused, so two
+recordings never mix. The folder is checked before the first frame is rendered; if a frame cannot be
+written (disk full) cityplay stops with exit code 73, keeping the frames already complete and no partial
+file (and removing DIR again if it created it and no frame was complete). To make a video:
+  ffmpeg -framerate 30 -i DIR/frame_%06d.png -c:v libx264 -pix_fmt yuv420p city.mp4
+(yuv420p needs an even width and height: e.g. --size 1280x720.)
 
 Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers
 from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
 azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
 
 Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
-R reset view, P or F12 screenshot, C class view, Esc quit. The title shows ms per frame and fps.
+R reset view, P or F12 screenshot, C class view, Esc quit. The title shows the wall-clock time per frame,
+the GPU timer's time in brackets (it misses work a driver defers, e.g. llvmpipe's) and frames per second.
 
 Exit codes: 0 success, 64 bad command line, 65 malformed baked folder / path / texture, 66 missing
 input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output cannot be written.
@@ -83,6 +107,8 @@ int main(int argc, char** argv)
             ("shading", "textured or classes (flat class colours)", cxxopts::value<std::string>()->default_value("textured"))
             ("frames", "offscreen frames to render", cxxopts::value<int>())
             ("path", "camera path file, one 'x y z yaw pitch' a line", cxxopts::value<std::string>())
+            ("record", "render offscreen and write every frame as DIR/frame_000000.png, frame_000001.png, ... "
+             "(usually with --path; see Recording below)", cxxopts::value<std::string>())
             ("stats", "write frame statistics as JSON (offscreen)", cxxopts::value<std::string>())
             ("format", "texture files to read when both exist: exr or bin", cxxopts::value<std::string>()->default_value("bin"))
             ("textures", "folder of facade_XX.png, shop_XX.png, ground.png, sky.png", cxxopts::value<std::string>())
@@ -144,6 +170,14 @@ int main(int argc, char** argv)
         }
         if (args.count("path")) settings.path = args["path"].as<std::string>();
         if (args.count("screenshot")) settings.screenshot = args["screenshot"].as<std::string>();
+        if (args.count("record")) {
+            settings.record = args["record"].as<std::string>();
+            // cxxopts takes the next word as the value, so "--record --path p" would record into "--path".
+            if (settings.record.string().rfind('-', 0) == 0) {
+                usage("--record needs a folder name, not '" + settings.record.string() + "'");
+            }
+            settings.offscreen = true; // a recording is always rendered offscreen
+        }
         if (args.count("stats")) settings.stats = args["stats"].as<std::string>();
         if (args.count("textures")) settings.textures = args["textures"].as<std::string>();
         const std::string format = args["format"].as<std::string>();
@@ -196,6 +230,18 @@ int main(int argc, char** argv)
         }
 
         if (settings.offscreen) {
+            const bool terminal = ::isatty(STDERR_FILENO) == 1;
+            settings.onFrameRecorded = [terminal](int written, int frames, const std::filesystem::path& file) {
+                // One updating line on a terminal; in a log, one line per tenth of the frames and the last.
+                if (terminal) {
+                    std::fprintf(stderr, "\rcityplay: recorded %d/%d frames (%s)", written, frames, file.c_str());
+                    gProgressLineOpen = true;
+                    if (written == frames) endProgressLine();
+                } else if (written == frames || written * 10 / frames != (written - 1) * 10 / frames) {
+                    std::fprintf(stderr, "cityplay: recorded %d/%d frames (%s)\n", written, frames, file.c_str());
+                }
+                std::fflush(stderr);
+            };
             const city::OffscreenReport report = city::runOffscreen(settings);
             std::printf("cityplay: %d frame(s) %dx%d on %s: %.2f ms median (GPU %.2f ms), %.4f fragments/pixel, %u pass(es)\n",
                         report.frames, settings.size.width, settings.size.height, report.renderer.c_str(),
@@ -205,12 +251,14 @@ int main(int argc, char** argv)
         }
         return 0;
     } catch (const city::Error& error) {
+        endProgressLine();
         std::fprintf(stderr, "cityplay: %s\n", error.what());
         return static_cast<int>(error.code());
     } catch (const cxxopts::exceptions::exception& error) {
         std::fprintf(stderr, "cityplay: %s (see cityplay --help)\n", error.what());
         return static_cast<int>(city::ExitCode::Usage);
     } catch (const std::exception& error) {
+        endProgressLine();
         std::fprintf(stderr, "cityplay: internal error: %s\n", error.what());
         return static_cast<int>(city::ExitCode::Runtime);
     }

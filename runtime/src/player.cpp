@@ -2,6 +2,7 @@
 #include "city/player.h"
 
 #include "city/error.h"
+#include "city/frame_recorder.h"
 #include "city/gl_context.h"
 #include "city/render_target.h"
 
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 namespace city {
@@ -44,9 +46,16 @@ CameraPose defaultPose(const BakedCity& city)
 
 std::vector<CameraPose> readCameraPath(const std::filesystem::path& file)
 {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) {
+        throw Error(ExitCode::NoInput, "cannot open camera path '" + file.string() + "': no such file");
+    }
+    if (std::filesystem::is_directory(file, ec)) {
+        throw Error(ExitCode::NoInput, "cannot open camera path '" + file.string() + "': it is a folder");
+    }
     std::ifstream in(file);
     if (!in) {
-        throw Error(ExitCode::NoInput, "cannot open camera path '" + file.string() + "'");
+        throw Error(ExitCode::NoInput, "cannot open camera path '" + file.string() + "': cannot be read");
     }
     std::vector<CameraPose> poses;
     std::string line;
@@ -124,6 +133,11 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
         throw Error(ExitCode::Usage, "--frames must be at least 1");
     }
 
+    std::optional<FrameRecorder> recorder; // before the GL context: an unwritable folder fails at once
+    if (!settings.record.empty()) {
+        recorder.emplace(settings.record);
+    }
+
     OffscreenContext context;
     ColumnRendererOptions options = settings.renderer;
     if (!settings.textures.empty()) {
@@ -157,6 +171,12 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             c.hitsAccepted += stats.counters.hitsAccepted;
             c.spansEmitted += stats.counters.spansEmitted;
             c.rays += stats.counters.rays;
+        }
+        if (recorder) {
+            const std::filesystem::path file = recorder->write(target.readColor());
+            if (settings.onFrameRecorded) {
+                settings.onFrameRecorded(recorder->framesWritten(), frames, file);
+            }
         }
     }
     const Summary w = summarize(wall), g = summarize(gpu), f = summarize(perPixel);

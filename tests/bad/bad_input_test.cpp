@@ -321,7 +321,8 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
                                          {"{baked}", baked.string()},
                                          {"{out}", (work / "out").string()},
                                          {"{work}", work.string()},
-                                         {"{unwritable}", unwritable.string()}})
+                                         {"{unwritable}", unwritable.string()},
+                                         {"{inputs}", (kHere / "inputs").string()}})
             for (size_t at; (at = a.find(key)) != std::string::npos;) a.replace(at, key.size(), value);
         screenshot = screenshot || a == "--screenshot";
         size = size || a == "--size";

@@ -2,3 +2,15 @@ city_add_test(runtime_test
   SOURCES gl_basics_test.cpp column_renderer_test.cpp traversal_options_test.cpp exact_pitch_test.cpp terrain_test.cpp compute_pipeline_test.cpp long_ray_test.cpp scene_fixture.cpp
   LIBS city_runtime glm::glm
   LABELS gl)
+
+# cityplay's player library without a GL context: the window title, camera paths, the --record folder.
+city_add_test(player_test
+  SOURCES window_title_test.cpp camera_path_test.cpp frame_recorder_test.cpp
+  LIBS city_runtime glm::glm
+  LABELS unit)
+
+# Recorded paths rendered offscreen (issue 12).
+city_add_test(record_test
+  SOURCES record_test.cpp scene_fixture.cpp
+  LIBS city_runtime glm::glm
+  LABELS gl)

@@ -7,6 +7,7 @@
 #include "city/column_renderer.h"
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct PlayerSettings {
     std::filesystem::path path;        // camera path file (see readCameraPath)
     std::filesystem::path screenshot;  // offscreen: PNG of the last frame; window: name for P / F12
     std::filesystem::path stats;       // JSON statistics (offscreen)
+    std::filesystem::path record;      // offscreen: every frame as record/frame_000000.png ... (FrameRecorder)
+    // Called after each recorded frame is complete: frames written so far, frames in all, the file.
+    std::function<void(int written, int frames, const std::filesystem::path& file)> onFrameRecorded;
     std::filesystem::path textures;    // folder of PNGs instead of the procedural set
     bool fly = false;                  // window: start in fly mode
     // Projection, traversal flags and GPU counters (textures come from `textures` above).
@@ -52,7 +56,8 @@ struct OffscreenReport {
     GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
 };
 
-// Renders offscreen, writes the screenshot and the statistics JSON if asked. Throws city::Error.
+// Renders offscreen, records every frame if asked (the folder is prepared before rendering starts), writes
+// the screenshot of the last frame and the statistics JSON if asked. Throws city::Error.
 OffscreenReport runOffscreen(const PlayerSettings& settings);
 
 // Opens the window and runs until it is closed. Throws city::Error(ExitCode::Runtime) without a display.
