@@ -82,8 +82,11 @@ from 00; all facades one size, all shops one size), ground.png (tiles 8 m of gro
 azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
 
 Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
-R reset view, P or F12 screenshot, C class view, Esc quit. The title shows the wall-clock time per frame,
-the GPU timer's time in brackets (it misses work a driver defers, e.g. llvmpipe's) and frames per second.
+R reset view, P or F12 screenshot, C class view, K print the pose as a camera path line on stdout, Esc
+quit. To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one
+frame a pose, no in-between: press K often, or write the poses with a script as data/README.md does).
+The title shows the wall-clock time per frame, the GPU timer's time in brackets (it misses work a
+driver defers, e.g. llvmpipe's) and frames per second.
 
 Exit codes: 0 success, 64 bad command line, 65 malformed baked folder / path / texture, 66 missing
 input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output cannot be written.

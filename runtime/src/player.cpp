@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -96,6 +97,14 @@ std::vector<CameraPose> readCameraPath(const std::filesystem::path& file)
         throw Error(ExitCode::Input, file.string() + ": the camera path holds no pose");
     }
     return poses;
+}
+
+std::string cameraPathLine(const CameraPose& pose)
+{
+    char line[160];
+    std::snprintf(line, sizeof line, "%.3f %.3f %.3f %.2f %.2f", pose.position.x, pose.position.y, pose.position.z,
+                  pose.yawDegrees, pose.pitchDegrees);
+    return line;
 }
 
 namespace {

@@ -31,6 +31,7 @@ struct Controls {
     double lastX = 0, lastY = 0;
     bool haveMouse = false;
     bool screenshotRequested = false;
+    bool posePrintRequested = false;
     int screenshots = 0;
 };
 
@@ -50,6 +51,7 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods
     case GLFW_KEY_R: c->pose = c->home; break;
     case GLFW_KEY_P:
     case GLFW_KEY_F12: c->screenshotRequested = true; break;
+    case GLFW_KEY_K: c->posePrintRequested = true; break;
     default: break;
     }
 }
@@ -183,6 +185,12 @@ void runWindow(const PlayerSettings& settings)
                 } catch (const Error& error) {
                     title.note = error.what();
                 }
+            }
+            if (controls.posePrintRequested) { // a camera path line, for `cityplay BAKED > walk.path`
+                controls.posePrintRequested = false;
+                std::printf("%s\n", cameraPathLine(controls.pose).c_str());
+                std::fflush(stdout);
+                title.note = "pose printed";
             }
             glfwSwapBuffers(window);
             checkGl("window frame");

@@ -64,6 +64,30 @@ TEST(CameraPath, MalformedLinesNameFileAndLine) {
     expectError([&] { readCameraPath(empty); }, ExitCode::Input, "holds no pose");
 }
 
+// The window's K key prints cameraPathLine: a file of such lines reads back as the same poses (to a
+// millimetre and a hundredth of a degree), UTM-sized coordinates included.
+TEST(CameraPath, PrintedPoseLinesReadBack) {
+    CameraPose a;
+    a.position = {444060.1234, 340.5678, 5350700.9876};
+    a.yawDegrees = 30.125;
+    a.pitchDegrees = -29.994;
+    CameraPose b;
+    b.position = {-1.5, 1.7, 0};
+    b.yawDegrees = -90;
+    const fs::path file = writeFile("printed.path", cameraPathLine(a) + "\n" + cameraPathLine(b) + "\n");
+    const std::vector<CameraPose> poses = readCameraPath(file);
+    ASSERT_EQ(poses.size(), 2u);
+    for (int k = 0; k < 2; ++k) {
+        const CameraPose& expected = k == 0 ? a : b;
+        for (int axis = 0; axis < 3; ++axis) {
+            EXPECT_NEAR(poses[k].position[axis], expected.position[axis], 0.0005)
+                << "pose " << k << " axis " << axis;
+        }
+        EXPECT_NEAR(poses[k].yawDegrees, expected.yawDegrees, 0.005);
+        EXPECT_NEAR(poses[k].pitchDegrees, expected.pitchDegrees, 0.005);
+    }
+}
+
 TEST(CameraPath, SampleCityExampleIsAWalkOfManyPoses) {
     const std::vector<CameraPose> poses =
         readCameraPath(fs::path(CITY_SOURCE_DIR) / "data" / "sample_city.path");

@@ -44,6 +44,10 @@ CameraPose defaultPose(const BakedCity& city);
 // missing, ExitCode::Input with "file:line: what" for a malformed line or an empty path.
 std::vector<CameraPose> readCameraPath(const std::filesystem::path& file);
 
+// One camera path line for `pose`, "x y z yaw pitch" (millimetres, hundredths of a degree), without the
+// newline: what the window's K key prints, so that a path can be made by walking it.
+std::string cameraPathLine(const CameraPose& pose);
+
 struct OffscreenReport {
     std::string renderer;
     int frames = 0;
