@@ -4,6 +4,7 @@
 
 #include <cxxopts.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -62,12 +63,15 @@ void endProgressLine()
 const char* kEpilog = R"(
 Camera: positions are world coordinates of the input (as the baked manifest's origin records them, UTM
 for real tiles); yaw 0 looks along +X, yaw 90 along +Z, pitch > 0 looks up; vertical field of view 60
-degrees. Without --camera: on the ground (eye 1.7 m) outside the city's min-x, min-z corner, looking
-at its centre.
+degrees. The default pose stands outside the city's min-x, min-z corner, 1.7 m above its highest ground
+(on flat ground: at eye height), looking level at its centre; --camera, --yaw and --pitch each replace
+their part of it.
 
-Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks, '#' starts a comment,
-blank lines are ignored. Frames cycle through the poses (--frames defaults to the number of poses).
-The source tree's data/sample_city.path is an example for the bundled sample city (data/README.md).
+Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks (the same numbers as
+--camera, --yaw and --pitch), '#' starts a comment, blank lines are ignored, pitch is clamped to +-89.
+Frame k shows pose k; with more --frames than poses the poses repeat. The source tree's
+data/sample_city.path is an example for the bundled sample city (data/README.md); the window's K key
+prints poses in this format.
 
 Recording (--record DIR): one PNG a frame, numbered from frame_000000.png, progress on stderr. DIR is
 created if missing (its parent must exist); a DIR that already holds frame_000000.png is refused, so two
@@ -75,7 +79,8 @@ recordings never mix. The folder is checked before the first frame is rendered; 
 written (disk full) cityplay stops with exit code 73, keeping the frames already complete and no partial
 file (and removing DIR again if it created it and no frame was complete). To make a video:
   ffmpeg -framerate 30 -i DIR/frame_%06d.png -c:v libx264 -pix_fmt yuv420p city.mp4
-(yuv420p needs an even width and height: e.g. --size 1280x720.)
+(yuv420p needs an even width and height.) On Mesa llvmpipe a 1280x720 frame takes about a second: try a
+small --size such as 640x360 first.
 
 Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers
 from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
@@ -97,33 +102,34 @@ input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output
 int main(int argc, char** argv)
 {
     try {
-        cxxopts::Options options("cityplay", "Renders a baked city (citybake output) with the thesis' column renderer.");
+        cxxopts::Options options("cityplay", "Plays BAKED, a city folder written by citybake, in a window (walk and fly), or renders it\n"
+                                             "offscreen for screenshots, recordings and timings (--offscreen, --record).");
         options.positional_help("BAKED");
         options.add_options()
             ("baked", "baked city folder (manifest.json and textures)", cxxopts::value<std::string>())
-            ("offscreen", "render without a window (EGL) and exit")
-            ("size", "image or window size WxH", cxxopts::value<std::string>()->default_value("1280x720"))
-            ("camera", "eye position x,y,z in world coordinates", cxxopts::value<std::string>())
-            ("yaw", "yaw in degrees (0 = +X, 90 = +Z)", cxxopts::value<double>())
-            ("pitch", "pitch in degrees (positive looks up, clamped to +-89)", cxxopts::value<double>())
-            ("screenshot", "PNG of the last offscreen frame (window: name used by P / F12)", cxxopts::value<std::string>())
-            ("shading", "textured or classes (flat class colours)", cxxopts::value<std::string>()->default_value("textured"))
-            ("frames", "offscreen frames to render", cxxopts::value<int>())
-            ("path", "camera path file, one 'x y z yaw pitch' a line", cxxopts::value<std::string>())
+            ("offscreen", "render without a window (EGL), print the frame time and exit; add --screenshot, --record or --stats to keep the result")
+            ("size", "image or window size WxH in pixels", cxxopts::value<std::string>()->default_value("1280x720"), "WxH")
+            ("camera", "eye position x,y,z in world coordinates (default: see Camera below)", cxxopts::value<std::string>(), "X,Y,Z")
+            ("yaw", "yaw in degrees: 0 looks along +X, 90 along +Z (default: see Camera below)", cxxopts::value<double>(), "DEG")
+            ("pitch", "pitch in degrees: positive looks up, clamped to +-89 (default 0)", cxxopts::value<double>(), "DEG")
+            ("screenshot", "write the last offscreen frame to this PNG (window: the file P / F12 write, numbered _1, _2, ... after the first)", cxxopts::value<std::string>(), "FILE")
+            ("shading", "textured, or classes: flat class colours (ground green, wall yellow, shop orange, roof blue, sky cyan)", cxxopts::value<std::string>()->default_value("textured"), "textured|classes")
+            ("frames", "offscreen: frames to render (default 1, or one per --path pose); more give steadier timings", cxxopts::value<int>(), "N")
+            ("path", "offscreen: camera path file, one 'x y z yaw pitch' a line (see Camera path below)", cxxopts::value<std::string>(), "FILE")
             ("record", "render offscreen and write every frame as DIR/frame_000000.png, frame_000001.png, ... "
-             "(usually with --path; see Recording below)", cxxopts::value<std::string>())
-            ("stats", "write frame statistics as JSON (offscreen)", cxxopts::value<std::string>())
-            ("format", "texture files to read when both exist: exr or bin", cxxopts::value<std::string>()->default_value("bin"))
-            ("textures", "folder of facade_XX.png, shop_XX.png, ground.png, sky.png", cxxopts::value<std::string>())
-            ("fly", "start the window in fly mode")
+             "(usually with --path; see Recording below)", cxxopts::value<std::string>(), "DIR")
+            ("stats", "offscreen: write frame times, fragments per pixel and passes as JSON to this file", cxxopts::value<std::string>(), "FILE")
+            ("format", "the texture files of BAKED to read when it holds both: bin or exr", cxxopts::value<std::string>()->default_value("bin"), "bin|exr")
+            ("textures", "folder of PNGs to use instead of the procedural textures (see Textures below)", cxxopts::value<std::string>(), "DIR")
+            ("fly", "start the window in fly mode (else walk: the eye stays 1.7 m above the ground)")
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
-             cxxopts::value<std::string>()->default_value("exact"))
-            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"))
+             cxxopts::value<std::string>()->default_value("exact"), "exact|thesis")
+            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"), "PIXELS")
             ("pipeline", "gs (the thesis' geometry shader) or compute (compute shader storing pixels, no output cap)",
-             cxxopts::value<std::string>()->default_value("gs"))
+             cxxopts::value<std::string>()->default_value("gs"), "gs|compute")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
-             cxxopts::value<std::string>())
+             cxxopts::value<std::string>(), "LIST")
             ("version", "print the version")
             ("h,help", "show this help");
         options.parse_positional({"baked"});
@@ -160,7 +166,7 @@ int main(int argc, char** argv)
             settings.camera = glm::dvec3(v[0], v[1], v[2]);
         }
         if (args.count("yaw")) settings.yawDegrees = args["yaw"].as<double>();
-        if (args.count("pitch")) settings.pitchDegrees = args["pitch"].as<double>();
+        if (args.count("pitch")) settings.pitchDegrees = std::clamp(args["pitch"].as<double>(), -89.0, 89.0);
         const std::string shading = args["shading"].as<std::string>();
         if (shading == "classes") {
             settings.shading = city::Shading::Classes;

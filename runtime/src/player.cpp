@@ -90,7 +90,7 @@ std::vector<CameraPose> readCameraPath(const std::filesystem::path& file)
         CameraPose pose;
         pose.position = {values[0], values[1], values[2]};
         pose.yawDegrees = values[3];
-        pose.pitchDegrees = values[4];
+        pose.pitchDegrees = std::clamp(values[4], -89.0, 89.0); // as --pitch and the mouse are
         poses.push_back(pose);
     }
     if (poses.empty()) {

@@ -45,6 +45,16 @@ TEST(CameraPath, ReadsPosesSkippingCommentsAndBlankLines) {
     EXPECT_EQ(poses[1].yawDegrees, 90);
 }
 
+TEST(CameraPath, PitchIsClampedLikeThePitchOption)
+{
+    const fs::path file = writeFile("steep.path", "0 10 0 0 120\n0 10 0 0 -95\n0 10 0 0 -89\n");
+    const std::vector<CameraPose> poses = readCameraPath(file);
+    ASSERT_EQ(poses.size(), 3u);
+    EXPECT_EQ(poses[0].pitchDegrees, 89);
+    EXPECT_EQ(poses[1].pitchDegrees, -89);
+    EXPECT_EQ(poses[2].pitchDegrees, -89);
+}
+
 TEST(CameraPath, MissingFileIsNoInput) {
     expectError([] { readCameraPath(fs::path(CITY_BINARY_DIR) / "camera_path_test" / "missing.path"); },
                 ExitCode::NoInput, "missing.path");

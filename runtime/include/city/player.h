@@ -40,7 +40,7 @@ struct PlayerSettings {
 CameraPose defaultPose(const BakedCity& city);
 
 // A camera path: one pose a line, "x y z yaw pitch" (world coordinates, degrees), separated by blanks;
-// '#' starts a comment; blank lines are ignored. Throws city::Error(ExitCode::NoInput) when the file is
+// '#' starts a comment; blank lines are ignored; pitch is clamped to +-89 degrees. Throws city::Error(ExitCode::NoInput) when the file is
 // missing, ExitCode::Input with "file:line: what" for a malformed line or an empty path.
 std::vector<CameraPose> readCameraPath(const std::filesystem::path& file);
 
