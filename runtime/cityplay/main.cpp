@@ -4,11 +4,15 @@
 
 #include <cxxopts.hpp>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #ifndef CITY_VERSION
 #define CITY_VERSION "unknown"
@@ -45,21 +49,49 @@ std::vector<double> numbers(const std::string& text, size_t count, const std::st
     return values;
 }
 
+// Recording progress is one updating line on a terminal; an error must start on a line of its own.
+bool gProgressLineOpen = false;
+
+void endProgressLine()
+{
+    if (gProgressLineOpen) {
+        std::fputc('\n', stderr);
+        gProgressLineOpen = false;
+    }
+}
+
 const char* kEpilog = R"(
 Camera: positions are world coordinates of the input (as the baked manifest's origin records them, UTM
 for real tiles); yaw 0 looks along +X, yaw 90 along +Z, pitch > 0 looks up; vertical field of view 60
-degrees. Without --camera: on the ground (eye 1.7 m) outside the city's min-x, min-z corner, looking
-at its centre.
+degrees. The default pose stands outside the city's min-x, min-z corner, 1.7 m above its highest ground
+(on flat ground: at eye height), looking level at its centre; --camera, --yaw and --pitch each replace
+their part of it.
 
-Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks, '#' starts a comment,
-blank lines are ignored. Frames cycle through the poses (--frames defaults to the number of poses).
+Camera path (--path FILE): one pose a line, "x y z yaw pitch" separated by blanks (the same numbers as
+--camera, --yaw and --pitch), '#' starts a comment, blank lines are ignored, pitch is clamped to +-89.
+Frame k shows pose k; with more --frames than poses the poses repeat. The source tree's
+data/sample_city.path is an example for the bundled sample city (data/README.md); the window's K key
+prints poses in this format.
+
+Recording (--record DIR): one PNG a frame, numbered from frame_000000.png, progress on stderr. DIR is
+created if missing (its parent must exist); a DIR that already holds frame_000000.png is refused, so two
+recordings never mix. The folder is checked before the first frame is rendered; if a frame cannot be
+written (disk full) cityplay stops with exit code 73, keeping the frames already complete and no partial
+file (and removing DIR again if it created it and no frame was complete). To make a video:
+  ffmpeg -framerate 30 -i DIR/frame_%06d.png -c:v libx264 -pix_fmt yuv420p city.mp4
+(yuv420p needs an even width and height.) On Mesa llvmpipe a 1280x720 frame takes about a second: try a
+small --size such as 640x360 first.
 
 Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers
 from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
 azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
 
 Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
-R reset view, P or F12 screenshot, C class view, Esc quit. The title shows ms per frame and fps.
+R reset view, P or F12 screenshot, C class view, K print the pose as a camera path line on stdout, Esc
+quit. To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one
+frame a pose, no in-between: press K often, or write the poses with a script as data/README.md does).
+The title shows the wall-clock time per frame, the GPU timer's time in brackets (it misses work a
+driver defers, e.g. llvmpipe's) and frames per second.
 
 Exit codes: 0 success, 64 bad command line, 65 malformed baked folder / path / texture, 66 missing
 input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output cannot be written.
@@ -70,34 +102,37 @@ input, 70 GPU or driver failure (no display, no GL 4.5, shader error), 73 output
 int main(int argc, char** argv)
 {
     try {
-        cxxopts::Options options("cityplay", "Renders a baked city (citybake output) with the thesis' column renderer.");
+        cxxopts::Options options("cityplay", "Plays BAKED, a city folder written by citybake, in a window (walk and fly), or renders it\n"
+                                             "offscreen for screenshots, recordings and timings (--offscreen, --record).");
         options.positional_help("BAKED");
         options.add_options()
             ("baked", "baked city folder (manifest.json and textures)", cxxopts::value<std::string>())
-            ("offscreen", "render without a window (EGL) and exit")
-            ("size", "image or window size WxH", cxxopts::value<std::string>()->default_value("1280x720"))
-            ("camera", "eye position x,y,z in world coordinates", cxxopts::value<std::string>())
-            ("yaw", "yaw in degrees (0 = +X, 90 = +Z)", cxxopts::value<double>())
-            ("pitch", "pitch in degrees (positive looks up, clamped to +-89)", cxxopts::value<double>())
-            ("screenshot", "PNG of the last offscreen frame (window: name used by P / F12)", cxxopts::value<std::string>())
-            ("shading", "textured or classes (flat class colours)", cxxopts::value<std::string>()->default_value("textured"))
-            ("frames", "offscreen frames to render", cxxopts::value<int>())
-            ("path", "camera path file, one 'x y z yaw pitch' a line", cxxopts::value<std::string>())
-            ("stats", "write frame statistics as JSON (offscreen)", cxxopts::value<std::string>())
-            ("format", "texture files to read when both exist: exr or bin", cxxopts::value<std::string>()->default_value("bin"))
-            ("textures", "folder of facade_XX.png, shop_XX.png, ground.png, sky.png", cxxopts::value<std::string>())
-            ("fly", "start the window in fly mode")
+            ("offscreen", "render without a window (EGL), print the frame time and exit; add --screenshot, --record or --stats to keep the result")
+            ("size", "image or window size WxH in pixels", cxxopts::value<std::string>()->default_value("1280x720"), "WxH")
+            ("camera", "eye position x,y,z in world coordinates (default: see Camera below)", cxxopts::value<std::string>(), "X,Y,Z")
+            ("yaw", "yaw in degrees: 0 looks along +X, 90 along +Z (default: see Camera below)", cxxopts::value<double>(), "DEG")
+            ("pitch", "pitch in degrees: positive looks up, clamped to +-89 (default 0)", cxxopts::value<double>(), "DEG")
+            ("screenshot", "write the last offscreen frame to this PNG (window: the file P / F12 write, numbered _1, _2, ... after the first)", cxxopts::value<std::string>(), "FILE")
+            ("shading", "textured, or classes: flat class colours (ground green, wall yellow, shop orange, roof blue, sky cyan)", cxxopts::value<std::string>()->default_value("textured"), "textured|classes")
+            ("frames", "offscreen: frames to render (default 1, or one per --path pose); more give steadier timings", cxxopts::value<int>(), "N")
+            ("path", "offscreen: camera path file, one 'x y z yaw pitch' a line (see Camera path below)", cxxopts::value<std::string>(), "FILE")
+            ("record", "render offscreen and write every frame as DIR/frame_000000.png, frame_000001.png, ... "
+             "(usually with --path; see Recording below)", cxxopts::value<std::string>(), "DIR")
+            ("stats", "offscreen: write frame times, fragments per pixel and passes as JSON to this file", cxxopts::value<std::string>(), "FILE")
+            ("format", "the texture files of BAKED to read when it holds both: bin or exr", cxxopts::value<std::string>()->default_value("bin"), "bin|exr")
+            ("textures", "folder of PNGs to use instead of the procedural textures (see Textures below)", cxxopts::value<std::string>(), "DIR")
+            ("fly", "start the window in fly mode (else walk: the eye stays 1.7 m above the ground)")
             ("projection", "exact (screen lines through the vertical vanishing point, exact at any pitch within +-60) or thesis (screen columns)",
-             cxxopts::value<std::string>()->default_value("exact"))
-            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"))
+             cxxopts::value<std::string>()->default_value("exact"), "exact|thesis")
+            ("wedge-width", "exact projection: widest wedge (one ray each) in pixels, 0.05 to 4", cxxopts::value<float>()->default_value("0.5"), "PIXELS")
             ("pipeline", "gs (the thesis' geometry shader traces the rays) or compute (a compute shader traces them)",
-             cxxopts::value<std::string>()->default_value("gs"))
+             cxxopts::value<std::string>()->default_value("gs"), "gs|compute")
             ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
-             cxxopts::value<std::string>()->default_value("resolve"))
+             cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
-             cxxopts::value<std::string>())
+             cxxopts::value<std::string>(), "LIST")
             ("version", "print the version")
             ("h,help", "show this help");
         options.parse_positional({"baked"});
@@ -134,7 +169,7 @@ int main(int argc, char** argv)
             settings.camera = glm::dvec3(v[0], v[1], v[2]);
         }
         if (args.count("yaw")) settings.yawDegrees = args["yaw"].as<double>();
-        if (args.count("pitch")) settings.pitchDegrees = args["pitch"].as<double>();
+        if (args.count("pitch")) settings.pitchDegrees = std::clamp(args["pitch"].as<double>(), -89.0, 89.0);
         const std::string shading = args["shading"].as<std::string>();
         if (shading == "classes") {
             settings.shading = city::Shading::Classes;
@@ -147,6 +182,14 @@ int main(int argc, char** argv)
         }
         if (args.count("path")) settings.path = args["path"].as<std::string>();
         if (args.count("screenshot")) settings.screenshot = args["screenshot"].as<std::string>();
+        if (args.count("record")) {
+            settings.record = args["record"].as<std::string>();
+            // cxxopts takes the next word as the value, so "--record --path p" would record into "--path".
+            if (settings.record.string().rfind('-', 0) == 0) {
+                usage("--record needs a folder name, not '" + settings.record.string() + "'");
+            }
+            settings.offscreen = true; // a recording is always rendered offscreen
+        }
         if (args.count("stats")) settings.stats = args["stats"].as<std::string>();
         if (args.count("textures")) settings.textures = args["textures"].as<std::string>();
         const std::string format = args["format"].as<std::string>();
@@ -208,6 +251,18 @@ int main(int argc, char** argv)
         }
 
         if (settings.offscreen) {
+            const bool terminal = ::isatty(STDERR_FILENO) == 1;
+            settings.onFrameRecorded = [terminal](int written, int frames, const std::filesystem::path& file) {
+                // One updating line on a terminal; in a log, one line per tenth of the frames and the last.
+                if (terminal) {
+                    std::fprintf(stderr, "\rcityplay: recorded %d/%d frames (%s)", written, frames, file.c_str());
+                    gProgressLineOpen = true;
+                    if (written == frames) endProgressLine();
+                } else if (written == frames || written * 10 / frames != (written - 1) * 10 / frames) {
+                    std::fprintf(stderr, "cityplay: recorded %d/%d frames (%s)\n", written, frames, file.c_str());
+                }
+                std::fflush(stderr);
+            };
             const city::OffscreenReport report = city::runOffscreen(settings);
             std::printf("cityplay: %d frame(s) %dx%d on %s: %.2f ms median (GPU %.2f ms), %.4f fragments/pixel, %u pass(es)\n",
                         report.frames, settings.size.width, settings.size.height, report.renderer.c_str(),
@@ -217,12 +272,14 @@ int main(int argc, char** argv)
         }
         return 0;
     } catch (const city::Error& error) {
+        endProgressLine();
         std::fprintf(stderr, "cityplay: %s\n", error.what());
         return static_cast<int>(error.code());
     } catch (const cxxopts::exceptions::exception& error) {
         std::fprintf(stderr, "cityplay: %s (see cityplay --help)\n", error.what());
         return static_cast<int>(city::ExitCode::Usage);
     } catch (const std::exception& error) {
+        endProgressLine();
         std::fprintf(stderr, "cityplay: internal error: %s\n", error.what());
         return static_cast<int>(city::ExitCode::Runtime);
     }

@@ -7,6 +7,7 @@
 #include "city/column_renderer.h"
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ struct PlayerSettings {
     std::filesystem::path path;        // camera path file (see readCameraPath)
     std::filesystem::path screenshot;  // offscreen: PNG of the last frame; window: name for P / F12
     std::filesystem::path stats;       // JSON statistics (offscreen)
+    std::filesystem::path record;      // offscreen: every frame as record/frame_000000.png ... (FrameRecorder)
+    // Called after each recorded frame is complete: frames written so far, frames in all, the file.
+    std::function<void(int written, int frames, const std::filesystem::path& file)> onFrameRecorded;
     std::filesystem::path textures;    // folder of PNGs instead of the procedural set
     bool fly = false;                  // window: start in fly mode
     // Projection, traversal flags and GPU counters (textures come from `textures` above).
@@ -36,9 +40,13 @@ struct PlayerSettings {
 CameraPose defaultPose(const BakedCity& city);
 
 // A camera path: one pose a line, "x y z yaw pitch" (world coordinates, degrees), separated by blanks;
-// '#' starts a comment; blank lines are ignored. Throws city::Error(ExitCode::NoInput) when the file is
+// '#' starts a comment; blank lines are ignored; pitch is clamped to +-89 degrees. Throws city::Error(ExitCode::NoInput) when the file is
 // missing, ExitCode::Input with "file:line: what" for a malformed line or an empty path.
 std::vector<CameraPose> readCameraPath(const std::filesystem::path& file);
+
+// One camera path line for `pose`, "x y z yaw pitch" (millimetres, hundredths of a degree), without the
+// newline: what the window's K key prints, so that a path can be made by walking it.
+std::string cameraPathLine(const CameraPose& pose);
 
 struct OffscreenReport {
     std::string renderer;
@@ -52,7 +60,8 @@ struct OffscreenReport {
     GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
 };
 
-// Renders offscreen, writes the screenshot and the statistics JSON if asked. Throws city::Error.
+// Renders offscreen, records every frame if asked (the folder is prepared before rendering starts), writes
+// the screenshot of the last frame and the statistics JSON if asked. Throws city::Error.
 OffscreenReport runOffscreen(const PlayerSettings& settings);
 
 // Opens the window and runs until it is closed. Throws city::Error(ExitCode::Runtime) without a display.
