@@ -599,6 +599,13 @@ glm::vec2 WedgeFanMirror::ray(const CameraPose& rawPose, const Viewport& viewpor
 
 ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, const Viewport& viewport,
                              bool exactProjection, RayWalkCounters* counters, double wedgeWidth) {
+    return rayWalkClassImage(city, pose, rayWalkView(pose, city.manifest.origin, viewport), exactProjection,
+                             counters, wedgeWidth);
+}
+
+ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, const RayWalkView<float>& view,
+                             bool exactProjection, RayWalkCounters* counters, double wedgeWidth) {
+    const Viewport& viewport = view.viewport;
     ImageRGBA8 image;
     image.width = viewport.width;
     image.height = viewport.height;
@@ -619,7 +626,7 @@ ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, cons
             counters->hitsAccepted += c.hitsAccepted;
         }
     };
-    const RayWalker<float> walker(city, rayWalkView(pose, city.manifest.origin, viewport));
+    const RayWalker<float> walker(city, view);
     const WedgeFanMirror fan =
         exactProjection ? makeWedgeFanMirror(pose, viewport, wedgeWidth) : WedgeFanMirror{};
     if (fan.wedges == 0) {

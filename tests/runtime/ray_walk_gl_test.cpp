@@ -10,9 +10,12 @@
 #include "city/ray_walk.h"
 #include "city/render_target.h"
 #include "city/scene_generator.h"
+#include "scene_fixture.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -174,6 +177,28 @@ TEST_F(RayWalkGlTest, CountersEqualTheShadersWithoutOptimisations) {
         EXPECT_EQ(counters.segmentTests, gpu.stats.counters.segmentTests);
         EXPECT_EQ(counters.hitsAccepted, gpu.stats.counters.hitsAccepted);
         EXPECT_EQ(mirror.pixels, gpu.image.pixels);
+    }
+}
+
+TEST_F(RayWalkGlTest, WedgesEqualTheRendererFarFromTheOrigin) {
+    // Local coordinates of 12 km, where the renderer's float camera matrix is rounded most: the mirror
+    // uses the very same matrix, so it still draws the renderer's pixels.
+    std::vector<test::Box> boxes;
+    for (int i = 0; i < 8; ++i) {
+        for (int j = 0; j < 8; ++j) {
+            const float x = 12000.0f + float(i) * 30.0f, z = 6000.0f + float(j) * 30.0f;
+            boxes.push_back({x, z, x + 20, z + 20, 8.0f + float((i * 5 + j * 3) % 7) * 6.0f});
+        }
+    }
+    const BakedCity city = test::makeCity(test::boxWalls(boxes), 4.0f);
+    ColumnRendererOptions options;
+    const Viewport view{160, 90};
+    for (const CameraPose& pose :
+         {worldPose(city, 12400, 120, 6120, 180, -30), worldPose(city, 11979.9, 90, 6100, 10, -20)}) {
+        const ImageRGBA8 gpu = renderClasses(city, pose, view, options).image;
+        size_t count = 0;
+        const std::string where = differences(rayWalkClassImage(city, pose, view, true), gpu, count);
+        EXPECT_EQ(count, 0u) << where;
     }
 }
 

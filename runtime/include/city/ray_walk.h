@@ -124,10 +124,16 @@ struct WedgeFanMirror {
 WedgeFanMirror makeWedgeFanMirror(const CameraPose& pose, const Viewport& viewport, double wedgeWidth = 0.5,
                                   int subpixelBits = 8);
 
-// The class view the column renderer draws (Shading::Classes: kClassColors, row 0 of the image at the top),
-// built from RayWalker<float> walks: screen columns for Projection::Thesis, wedges for Projection::Exact
-// (columns where the renderer draws columns). `counters`, if given, receives the sum over all rays.
+// The class view the column renderer draws (Shading::Classes: kClassColors, row 0 of the image at the
+// top), built from RayWalker<float> walks: screen columns for Projection::Thesis, wedges for
+// Projection::Exact (columns where the renderer draws columns). `counters`, if given, receives the sum
+// over all rays.
 ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, const Viewport& viewport,
+                             bool exactProjection, RayWalkCounters* counters = nullptr,
+                             double wedgeWidth = 0.5);
+// The same with another camera matrix and eye for the walks (the rays' directions still come from
+// `pose`): what the renderer would draw with that camera.
+ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, const RayWalkView<float>& view,
                              bool exactProjection, RayWalkCounters* counters = nullptr,
                              double wedgeWidth = 0.5);
 
