@@ -476,13 +476,6 @@ glm::vec<2, Real> RayWalker<Real>::columnRay(const CameraPose& pose, int column)
     return glm::vec<2, Real>(base + step * ndcX);
 }
 
-template <typename Real> int RayWalker<Real>::rowOf(glm::vec<3, Real> point) const {
-    RayWalkResult unused;
-    Walk<Real> w{city_, view_, hasTerrain_, tallestWall_, unused};
-    w.rows = view_.viewport.height;
-    return w.ndcToRow(w.projectNdcY({point.x, point.z}, point.y));
-}
-
 template class RayWalker<float>;
 template class RayWalker<double>;
 

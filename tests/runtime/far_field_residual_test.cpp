@@ -1,5 +1,5 @@
 // The exact projection's far-field residual (runtime/README.md "Known residual"), reproduced with the
-// CPU mirror of the walk (city/ray_walk.h). Disabled by default: about 5 minutes on llvmpipe; run with
+// CPU mirror of the walk (city/ray_walk.h). Disabled by default: 2.5 minutes on llvmpipe (2 cores); run with
 //   build/tests/runtime/far_field_residual_test --gtest_also_run_disabled_tests
 #include "city/bake.h"
 #include "city/camera_paths.h"

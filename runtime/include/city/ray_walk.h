@@ -85,9 +85,6 @@ template <typename Real> class RayWalker {
     // The thesis' ray of screen column `column` (column.trace.glsl columnRay, from the renderer's uniforms).
     glm::vec<2, Real> columnRay(const CameraPose& pose, int column) const;
 
-    // Rows of the exact projection's NDC y of the point (x, y, z), the shader's rowAt.
-    int rowOf(glm::vec<3, Real> point) const;
-
     bool hasTerrain() const { return hasTerrain_; }
 
   private:
