@@ -5,6 +5,7 @@
 
 #include "city/error.h"
 #include "city/gpu_layout.h"
+#include "city/wedge_fan.h"
 #include "gl_debug.h"
 #include "shader_program.h"
 
@@ -147,84 +148,6 @@ int ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum interna
 // (2,000 passed, 3,000 did not). A quarter of the lowest, checked between cells.
 constexpr int kLlvmpipeIterationBudget = 1024;
 constexpr int kMaxPasses = 100000;
-
-// The exact projection's fan of wedges (see shaders/column.geom.glsl): screen lines x = V.x + D(y) t
-// through the vertical vanishing point V, D(y) = |y - V.y| in pixels.
-struct WedgeFan {
-    int wedges = 0; // 0: draw screen columns instead
-    float vanishX = 0, vanishY = 0, side = 1;
-    int fixedRows = 64;
-    int fixedAnchor = 0; // the screen row nearest to V
-    float fixedGrid = 0.25f, vertexBias = 0;
-    std::vector<float> table; // per boundary k: (t_k, 0, t of wedge k's middle line, 0)
-    int fixedCount = 0;       // fixed vertices per boundary
-    float phiMax = 0, dPhi = 0; // wedge k spans the angles [-phiMax + k dPhi, -phiMax + (k + 1) dPhi] of atan(t)
-    std::vector<float> fixed; // boundary k's fixed vertex j: x at row anchor -+ j * fixedRows, on the grid
-};
-
-constexpr double kExactPitchLimit = 60.0;   // degrees: V is on the screen's edge there
-constexpr double kParallelPitch = 1e-4;     // degrees: below, V is treated as infinitely far (columns)
-
-WedgeFan makeWedgeFan(const CameraPose& pose, const Viewport& viewport, int subpixelBits, double wedgeWidth)
-{
-    WedgeFan fan;
-    const double pitch = pose.pitchDegrees;
-    if (std::abs(pitch) < kParallelPitch || std::abs(pitch) > kExactPitchLimit + 1e-9) {
-        return fan;
-    }
-    const double w = viewport.width, h = viewport.height;
-    const double p = glm::radians(pitch);
-    const double tanY = std::tan(glm::radians(kVerticalFovDegrees) / 2.0);
-    // World up seen from the camera: (0, cos p, sin p) in (right, up, forward), so V's NDC y is
-    // cot(p) / tan(fovY / 2): above the screen when looking up, below when looking down.
-    const double side = pitch > 0 ? 1.0 : -1.0;
-    double vanishY = 0.5 * h * (1.0 + std::cos(p) / (std::sin(p) * tanY));
-    vanishY = side > 0 ? std::max(vanishY, h) : std::min(vanishY, 0.0); // never inside the screen (|pitch| <= 60)
-    const double nearest = std::max(side > 0 ? vanishY - h : -vanishY, 0.0); // V to the nearest screen edge
-    const double halfWidth = 0.5 * w;
-    // Every pixel centre is within |x - V.x| <= W/2 - 1/2 and D >= nearest + 1/2.
-    const double tMax = halfWidth / (nearest + 0.5);
-    const double farthest = std::hypot(halfWidth, nearest + h); // V to the far corners
-    const double step = wedgeWidth / farthest; // wedgeWidth pixels across at the far corners, less elsewhere
-    const double phiMax = std::atan(tMax); // beyond every pixel centre, short of 90 degrees
-    const int wedges = int(std::ceil(2.0 * phiMax / step));
-    const double dPhi = 2.0 * phiMax / wedges;
-    fan.wedges = wedges;
-    fan.phiMax = float(phiMax);
-    fan.dPhi = float(dPhi);
-    fan.vanishX = float(halfWidth);
-    fan.vanishY = float(vanishY);
-    fan.side = float(side);
-    fan.fixedAnchor = side > 0 ? viewport.height : 0;
-    // Vertices stay within ~32768 px of V so that every multiple of 1/256 px is a float.
-    while (fan.fixedRows > 1 && tMax * fan.fixedRows > 32768.0) {
-        fan.fixedRows /= 2;
-    }
-    const double subpixel = std::ldexp(1.0, -subpixelBits);
-    fan.fixedGrid = float(fan.fixedRows * subpixel);
-    fan.vertexBias = float(subpixel / 4);
-    fan.table.assign(size_t(wedges + 1) * 4, 0.0f);
-    for (int k = 0; k <= wedges; ++k) {
-        const double phi = -phiMax + k * dPhi;
-        fan.table[size_t(k) * 4] = float(std::tan(phi));
-        fan.table[size_t(k) * 4 + 2] = float(std::tan(phi + 0.5 * dPhi));
-    }
-    // Fixed vertices: the exact lines (with the float t the shader uses) rounded to the grid, in double;
-    // for every row they are non-decreasing in k, so boundaries never cross.
-    fan.fixedCount = (viewport.height + fan.fixedRows - 1) / fan.fixedRows + 1;
-    fan.fixed.assign(size_t(wedges + 1) * size_t(fan.fixedCount), 0.0f);
-    const double grid = fan.fixedGrid;
-    for (int k = 0; k <= wedges; ++k) {
-        const double t = fan.table[size_t(k) * 4];
-        for (int j = 0; j < fan.fixedCount; ++j) {
-            const double row = fan.fixedAnchor - side * j * fan.fixedRows;
-            const double x = halfWidth + side * (double(fan.vanishY) - row) * t;
-            const double snapped = std::floor(std::clamp(x, -65536.0, 65536.0) / grid + 0.5) * grid;
-            fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j)] = float(snapped);
-        }
-    }
-    return fan;
-}
 
 } // namespace
 
@@ -513,15 +436,16 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     const GLint passLocation = s.location("uPass");
 
     // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
-    const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.subpixelBits, std::clamp(double(s.options.wedgeWidth), 0.05, 4.0)) : WedgeFan{};
+    const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.options.wedgeWidth, s.subpixelBits) : WedgeFan{};
     const int rays = fan.wedges > 0 ? fan.wedges : viewport.width;
     if (fan.wedges > 0) {
-        const size_t bytes = fan.table.size() * sizeof(float);
+        const std::vector<float> table = fan.shaderTable();
+        const size_t bytes = table.size() * sizeof(float);
         if (bytes > s.wedgeBufferBytes) {
             glNamedBufferData(s.wedgeBuffer, GLsizeiptr(bytes), nullptr, GL_DYNAMIC_DRAW);
             s.wedgeBufferBytes = bytes;
         }
-        glNamedBufferSubData(s.wedgeBuffer, 0, GLsizeiptr(bytes), fan.table.data());
+        glNamedBufferSubData(s.wedgeBuffer, 0, GLsizeiptr(bytes), table.data());
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_WEDGES, s.wedgeBuffer);
         std::vector<float> fixed = fan.fixed; // whole rows of the linear texture
         const int rows = int((fixed.size() + CITY_LINEAR_ROW_TEXELS - 1) / CITY_LINEAR_ROW_TEXELS);
@@ -553,8 +477,8 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glProgramUniform1i(q, at("uFixedAnchor"), fan.fixedAnchor);
         glProgramUniform1f(q, at("uFixedGrid"), fan.fixedGrid);
         glProgramUniform1f(q, at("uVertexBias"), fan.vertexBias);
-        glProgramUniform1f(q, at("uOffscreenMargin"), 2.0f);
-        glProgramUniform2f(q, at("uWedgeAngles"), fan.phiMax, fan.dPhi);
+        glProgramUniform1f(q, at("uOffscreenMargin"), kWedgeOffscreenMargin);
+        glProgramUniform2f(q, at("uWedgeAngles"), float(fan.phiMax), float(fan.dPhi));
     }
     // Wedges reach beyond the screen's sides. Triangles crossing the clip volume would be clipped, and
     // clipping moves their vertices off the boundary lines (llvmpipe): so the viewport is widened by a

@@ -479,117 +479,6 @@ glm::vec<2, Real> RayWalker<Real>::columnRay(const CameraPose& pose, int column)
 template class RayWalker<float>;
 template class RayWalker<double>;
 
-// --- The exact projection's wedges (column_renderer.cpp makeWedgeFan and the shaders' use of it). ---
-
-namespace {
-constexpr double kExactPitchLimit = 60.0;
-constexpr double kParallelPitch = 1e-4;
-} // namespace
-
-WedgeFanMirror makeWedgeFanMirror(const CameraPose& rawPose, const Viewport& viewport, double wedgeWidth,
-                                  int subpixelBits) {
-    const CameraPose pose = clampedPose(rawPose);
-    wedgeWidth = std::clamp(wedgeWidth, 0.05, 4.0);
-    WedgeFanMirror fan;
-    const double pitch = pose.pitchDegrees;
-    if (std::abs(pitch) < kParallelPitch || std::abs(pitch) > kExactPitchLimit + 1e-9) {
-        return fan;
-    }
-    const double w = viewport.width, h = viewport.height;
-    const double p = glm::radians(pitch);
-    const double tanY = std::tan(glm::radians(kVerticalFovDegrees) / 2.0);
-    const double side = pitch > 0 ? 1.0 : -1.0;
-    double vanishY = 0.5 * h * (1.0 + std::cos(p) / (std::sin(p) * tanY));
-    vanishY = side > 0 ? std::max(vanishY, h) : std::min(vanishY, 0.0);
-    const double nearest = std::max(side > 0 ? vanishY - h : -vanishY, 0.0);
-    const double halfWidth = 0.5 * w;
-    const double tMax = halfWidth / (nearest + 0.5);
-    const double farthest = std::hypot(halfWidth, nearest + h);
-    const double step = wedgeWidth / farthest;
-    const double phiMax = std::atan(tMax);
-    const int wedges = int(std::ceil(2.0 * phiMax / step));
-    const double dPhi = 2.0 * phiMax / wedges;
-    fan.wedges = wedges;
-    fan.phiMax = phiMax;
-    fan.dPhi = dPhi;
-    fan.vanishX = float(halfWidth);
-    fan.vanishY = float(vanishY);
-    fan.side = float(side);
-    fan.fixedAnchor = side > 0 ? viewport.height : 0;
-    while (fan.fixedRows > 1 && tMax * fan.fixedRows > 32768.0) {
-        fan.fixedRows /= 2;
-    }
-    const double grid = fan.fixedRows * std::ldexp(1.0, -subpixelBits);
-    fan.boundaryT.resize(size_t(wedges) + 1);
-    fan.middleT.resize(size_t(wedges) + 1);
-    for (int k = 0; k <= wedges; ++k) {
-        const double phi = -phiMax + k * dPhi;
-        fan.boundaryT[size_t(k)] = float(std::tan(phi));
-        fan.middleT[size_t(k)] = float(std::tan(phi + 0.5 * dPhi));
-    }
-    fan.fixedCount = (viewport.height + fan.fixedRows - 1) / fan.fixedRows + 1;
-    fan.fixed.assign(size_t(wedges + 1) * size_t(fan.fixedCount), 0.0f);
-    for (int k = 0; k <= wedges; ++k) {
-        const double t = fan.boundaryT[size_t(k)];
-        for (int j = 0; j < fan.fixedCount; ++j) {
-            const double row = fan.fixedAnchor - side * j * fan.fixedRows;
-            const double x = halfWidth + side * (double(fan.vanishY) - row) * t;
-            const double snapped = std::floor(std::clamp(x, -65536.0, 65536.0) / grid + 0.5) * grid;
-            fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j)] = float(snapped);
-        }
-    }
-    return fan;
-}
-
-double WedgeFanMirror::exactMiddleT(int wedge) const {
-    return std::tan(-phiMax + (wedge + 0.5) * dPhi);
-}
-
-float WedgeFanMirror::boundaryX(int k, int row) const {
-    const int sideSign = side > 0.0f ? 1 : -1;
-    const int u = sideSign * (fixedAnchor - row);
-    const int j = std::clamp(u / fixedRows, 0, fixedCount - 2);
-    const int u0 = j * fixedRows;
-    const float f0 = fixed[size_t(k) * size_t(fixedCount) + size_t(j)];
-    const float f1 = fixed[size_t(k) * size_t(fixedCount) + size_t(j) + 1];
-    return f0 + float(u - u0) * ((f1 - f0) / float(fixedRows));
-}
-
-std::pair<int, int> WedgeFanMirror::ownedPixels(int wedge, int row, int width) const {
-    const float left = 0.5f * (boundaryX(wedge, row) + boundaryX(wedge, row + 1));
-    const float right = 0.5f * (boundaryX(wedge + 1, row) + boundaryX(wedge + 1, row + 1));
-    const int x0 = int(std::clamp(std::ceil(left - 0.5f), 0.0f, float(width)));
-    const int x1 = int(std::clamp(std::ceil(right - 0.5f), 0.0f, float(width)));
-    return {x0, x1};
-}
-
-std::pair<int, int> WedgeFanMirror::drawnRows(int wedge, const Viewport& viewport) const {
-    int lo = 0, hi = viewport.height;
-    const float tL = boundaryT[size_t(wedge)], tR = boundaryT[size_t(wedge) + 1];
-    const float tOut = tL > 0.0f ? tL : (tR < 0.0f ? -tR : 0.0f);
-    if (tOut > 0.0f) {
-        const float margin = 2.0f; // column_renderer.cpp uOffscreenMargin
-        const float reach = std::min((0.5f * float(viewport.width) + margin) / tOut, 1e7f);
-        const float h = float(viewport.height);
-        if (side > 0.0f) {
-            lo = int(std::clamp(std::floor(vanishY - reach), 0.0f, h));
-        } else {
-            hi = int(std::clamp(std::ceil(vanishY + reach), 0.0f, h));
-        }
-    }
-    return {lo, hi};
-}
-
-glm::vec2 WedgeFanMirror::ray(const CameraPose& rawPose, const Viewport& viewport, int wedge) const {
-    const CameraPose pose = clampedPose(rawPose);
-    const LocalCamera camera = makeLocalCamera(pose, {0, 0, 0}, viewport); // only the axes are used
-    const double yaw = glm::radians(pose.yawDegrees);
-    const glm::vec2 right = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
-    const glm::vec2 ahead = float(std::abs(std::sin(glm::radians(pose.pitchDegrees)))) *
-                            glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
-    return ahead + right * middleT[size_t(wedge)];
-}
-
 ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, const Viewport& viewport,
                              bool exactProjection, RayWalkCounters* counters, double wedgeWidth) {
     return rayWalkClassImage(city, pose, rayWalkView(pose, city.manifest.origin, viewport), exactProjection,
@@ -620,8 +509,8 @@ ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, cons
         }
     };
     const RayWalker<float> walker(city, view);
-    const WedgeFanMirror fan =
-        exactProjection ? makeWedgeFanMirror(pose, viewport, wedgeWidth) : WedgeFanMirror{};
+    const WedgeFan fan =
+        exactProjection ? makeWedgeFan(pose, viewport, wedgeWidth) : WedgeFan{};
     if (fan.wedges == 0) {
         for (int column = 0; column < viewport.width; ++column) {
             const RayWalkResult r = walker.walk(walker.columnRay(pose, column));

@@ -92,7 +92,7 @@ TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
     const RayWalker<double> exact(city, exactView);
     const RayWalker<float> renderers(city, rayWalkView(pose, city.manifest.origin, view)),
         rounded(city, roundedOnce);
-    const WedgeFanMirror fan = makeWedgeFanMirror(pose, view);
+    const WedgeFan fan = makeWedgeFan(pose, view, 0.5);
     const double yaw = glm::radians(pose.yawDegrees), pitch = glm::radians(pose.pitchDegrees);
     const double vanishY =
         0.5 * view.height * (1.0 + std::cos(pitch) / (std::sin(pitch) * std::tan(glm::radians(30.0))));

@@ -13,6 +13,7 @@
 
 #include "city/baked_city.h"
 #include "city/camera.h"
+#include "city/wedge_fan.h"
 #include "city/image.h"
 
 #include <glm/mat4x4.hpp>
@@ -93,33 +94,6 @@ template <typename Real> class RayWalker {
     bool hasTerrain_ = false;
     Real tallestWall_ = 0;
 };
-
-// The exact projection's fan of wedges (column_renderer.cpp makeWedgeFan, mirrored: change both together;
-// ray_walk_test compares the images), for `subpixelBits` of the rasterizer (8 on Mesa).
-struct WedgeFanMirror {
-    int wedges = 0; // 0: the renderer draws screen columns at this pitch
-    float vanishX = 0, vanishY = 0, side = 1;
-    double phiMax = 0, dPhi = 0; // boundary k at angle -phiMax + k * dPhi from the view direction
-    int fixedRows = 64;
-    int fixedAnchor = 0;
-    std::vector<float> boundaryT; // t_k of boundary k, wedges + 1 of them
-    std::vector<float> middleT;   // t of wedge k's middle line (its ray)
-    int fixedCount = 0;
-    std::vector<float> fixed; // boundary k's vertex j at row anchor -+ j * fixedRows
-    double
-    exactMiddleT(int wedge) const; // tan of the middle angle in double (the ray without float rounding)
-
-    float boundaryX(int k, int row) const; // the shader's boundaryX
-    // Pixels [x0, x1) of `row` that wedge `wedge` owns (column.comp.glsl's rule: centres in [left, right)).
-    std::pair<int, int> ownedPixels(int wedge, int row, int width) const;
-    // The rows [lo, hi) the wedge draws (column.trace.glsl traceWedge), for viewport height `height`.
-    std::pair<int, int> drawnRows(int wedge, const Viewport& viewport) const;
-    // The wedge's 2D ray (uWedgeBase + uWedgeStep * middle t), as the renderer's float uniforms give it.
-    glm::vec2 ray(const CameraPose& pose, const Viewport& viewport, int wedge) const;
-};
-
-WedgeFanMirror makeWedgeFanMirror(const CameraPose& pose, const Viewport& viewport, double wedgeWidth = 0.5,
-                                  int subpixelBits = 8);
 
 // The class view the column renderer draws (Shading::Classes: kClassColors, row 0 of the image at the
 // top), built from RayWalker<float> walks: screen columns for Projection::Thesis, wedges for
