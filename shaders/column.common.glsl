@@ -16,7 +16,6 @@ ivec2 segmentTexel(uint id, int k)
 
 // The ground: the baked height field (format v2) with CITY_TERRAIN, else the plane y = uGroundHeight.
 #ifdef CITY_TERRAIN
-uniform int uTerrainJump; // the longest empty-space jump (cells) that still samples every terrain cell
 layout(binding = CITY_TEX_TERRAIN) uniform usampler2D uTerrain; // R32UI float bits (gpu_layout.h "terrain")
 uniform vec2 uTerrainOrigin;
 uniform float uTerrainCell;

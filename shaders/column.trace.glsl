@@ -32,7 +32,10 @@
 //   CITY_SKIP_CELLS      a cell whose tallest wall cannot rise above lastPoint is not opened (thesis ch. 6)
 //   CITY_SKIP_SEGMENTS   a segment whose top cannot rise above lastPoint is not intersected
 //   CITY_EARLY_EXIT      the walk stops once the ray is above the tallest wall for good (thesis ch. 6)
-//   CITY_EMPTY_SPACE     the walk jumps over empty cells with the distance texture (see traverse())
+//   CITY_EMPTY_SPACE     the walk jumps over empty cells with the distance texture (see traverse());
+//                        not with terrain, where the height pyramid skips exactly instead
+//   CITY_HEIGHT_PYRAMID  the walk skips blocks of 2^L x 2^L cells in which nothing can rise above
+//                        lastPoint (maximum mipmaps over the grid, terrain included; see traverse())
 //   CITY_COUNTERS        per-frame work counters (CITY_SSBO_COUNTERS)
 //   CITY_TERRAIN         the ground is the baked height field, not the plane y = uGroundHeight: as the
 //                        ray walks, the ground between consecutive steps rises to the terrain height at
@@ -363,7 +366,7 @@ float nextCrossing(int axis, ivec2 cell, ivec2 stepDir)
     return (line - gEye[axis]) / gDir[axis];
 }
 
-#ifdef CITY_EMPTY_SPACE
+#if defined(CITY_EMPTY_SPACE) || defined(CITY_HEIGHT_PYRAMID)
 // Does the cell walk, in the cell whose axis-`axis` index is k, step along that axis before it crosses
 // the other axis' line at tOther? The walk's own tie rule: at equal distances it steps x first.
 bool stepsFirst(int axis, int k, ivec2 cell, ivec2 stepDir, float tOther)
@@ -374,21 +377,19 @@ bool stepsFirst(int axis, int k, ivec2 cell, ivec2 stepDir, float tOther)
     return axis == 0 ? t <= tOther : t < tOther;
 }
 
-// Empty-space skipping. The cell is empty and every cell within Chebyshev distance d - 1 of it is empty
-// (d = its distance-texture value): the ray cannot meet a segment before it leaves that (2d-1)-cell
-// square. Returns the cell the walk would be in right after leaving the square, and the distance at
-// which it enters it; the result is exactly what the cell-by-cell walk reaches (the same grid lines,
+// Jumps over the cells from `cell` to `far` (the region's last cell along the ray on each axis, at
+// most `d` cells away): the cell the walk would be in right after leaving the region, and the distance
+// at which it enters it. The result is exactly what the cell-by-cell walk reaches (the same grid lines,
 // the same crossing distances, the same tie rule), so the image cannot change.
-void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
+void jumpPast(inout ivec2 cell, inout float tEnter, ivec2 stepDir, ivec2 far, int d)
 {
-    ivec2 far = cell + stepDir * (d - 1); // the square's last cell along the ray on each axis
     float tx = nextCrossing(0, far, stepDir);
     float tz = nextCrossing(1, far, stepDir);
     int a = tx <= tz ? 0 : 1; // the axis through which the walk leaves the square (ties: x)
     int b = 1 - a;
     float tLeave = a == 0 ? tx : tz;
     ivec2 next = cell;
-    next[a] = cell[a] + stepDir[a] * d;
+    next[a] = far[a] + stepDir[a];
     if (stepDir[b] != 0) {
         // The walk's index along b when it crosses the a-line at tLeave: the first k (from cell[b], in
         // the step direction) where it does not step b first. Start from the point's own cell and
@@ -410,6 +411,35 @@ void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
     }
     cell = next;
     tEnter = max(tEnter, tLeave);
+}
+#endif
+
+#ifdef CITY_EMPTY_SPACE
+// Empty-space skipping. The cell is empty and every cell within Chebyshev distance d - 1 of it is empty
+// (d = its distance-texture value): the ray cannot meet a segment before it leaves that (2d-1)-cell
+// square.
+void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
+{
+    jumpPast(cell, tEnter, stepDir, cell + stepDir * (d - 1), d);
+}
+#endif
+
+#ifdef CITY_HEIGHT_PYRAMID
+// The height hierarchy (runtime/include/city/height_pyramid.h): level L, texel (i, j) is the highest
+// wall or terrain a ray can meet in the block of cells [i, i + 1) * 2^L x [j, j + 1) * 2^L.
+layout(binding = CITY_TEX_HEIGHT_PYRAMID) uniform sampler2D uHeightPyramid;
+uniform int uPyramidTop; // the coarsest level
+
+// Can anything in `cell`'s block of level L rise above lastPoint while the ray crosses it (from tEnter
+// to where it leaves the block, or the grid at t1)? `far`: the block's last cell along the ray.
+bool blockCanRise(int L, ivec2 cell, ivec2 stepDir, float tEnter, float t1, out ivec2 far)
+{
+    ivec2 lo = (cell >> L) << L;
+    ivec2 hi = min(lo + (1 << L), uCells) - 1;
+    far = ivec2(stepDir.x > 0 ? hi.x : (stepDir.x < 0 ? lo.x : cell.x), stepDir.y > 0 ? hi.y : (stepDir.y < 0 ? lo.y : cell.y));
+    float tLeave = min(min(nextCrossing(0, far, stepDir), nextCrossing(1, far, stepDir)), t1);
+    CITY_COUNT(gCountCells);
+    return canRise(texelFetch(uHeightPyramid, cell >> L, L).r, tEnter, tLeave);
 }
 #endif
 
@@ -540,6 +570,11 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         tEnter = resumeT;
     }
     int maxSteps = uCells.x + uCells.y + 4;
+#ifdef CITY_HEIGHT_PYRAMID
+    int level = uPyramidTop; // the block size tried first at the next cell
+    ivec2 failedPair = ivec2(-1); // the level-1 block that could rise when last tried
+    int quiet = 0;                // cells walked in a row that drew nothing
+#endif
     CITY_ITERATE;
     for (int k = 0; k < maxSteps; ++k) {
         CITY_ITERATE;
@@ -558,14 +593,38 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
             return;
         }
 #endif
+#ifdef CITY_HEIGHT_PYRAMID
+        // Skip the largest block around the cell in which nothing can rise above the filled rows: every
+        // span the walk would generate in it stays below lastPoint, so skipping changes no pixel. After
+        // a skip the next block tried is one level coarser; after cells walked, the finest once two in a
+        // row drew nothing, else none (where cells keep drawing, as seen from above, blocks rarely skip
+        // and would only cost fetches).
+        ivec2 far;
+        if (level == 1 && cell >> 1 == failedPair) {
+            level = 0; // tried from a cell before; it can only succeed when the walk enters another
+        }
+        CITY_ITERATE;
+        while (level > 0 && blockCanRise(level, cell, stepDir, tEnter, t1, far)) {
+            CITY_ITERATE;
+            if (level == 1) {
+                failedPair = cell >> 1;
+            }
+            --level;
+        }
+        if (level > 0) {
+            jumpPast(cell, tEnter, stepDir, far, 1 << level);
+            level = (cell[0] & ((2 << level) - 1)) == 0 || (cell[1] & ((2 << level) - 1)) == 0 ? min(level + 1, uPyramidTop) : level;
+            if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+                return;
+            }
+            continue;
+        }
+#endif
         uvec2 g = texelFetch(uGrid, cell, 0).rg;
         CITY_COUNT(gCountCells);
 #ifdef CITY_EMPTY_SPACE
         if ((g.r >> CITY_CELL_OFFSET_BITS) == 0u) {
             int d = int(texelFetch(uEmptyDistance, cell, 0).r);
-#ifdef CITY_TERRAIN
-            d = min(d, uTerrainJump); // the ground is sampled at least once per terrain cell
-#endif
             if (d >= 2) {
                 jumpEmptySquare(cell, tEnter, stepDir, d);
                 if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
@@ -583,6 +642,10 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         // Voxel Space: the ground up to the step's end rises to the terrain there.
         float groundAt = terrainAt(gEye + gDir * tExit);
         span(rowAt(tExit, groundAt), uint(CITY_CLASS_GROUND), 0u, vec2(groundAt, 0.0));
+#endif
+#ifdef CITY_HEIGHT_PYRAMID
+        quiet = gLast == startLast ? quiet + 1 : 0;
+        level = quiet >= 2 ? min(1, uPyramidTop) : 0;
 #endif
         if (outputFull()) {
             saveRay(kPhaseWalk, cell, startT, startLast, startClass, startCount, outputNextBegin(true));

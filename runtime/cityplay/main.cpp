@@ -131,7 +131,7 @@ int main(int argc, char** argv)
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
-            ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty (all are on by default)",
+            ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty, pyramid (all are on by default)",
              cxxopts::value<std::string>(), "LIST")
             ("version", "print the version")
             ("h,help", "show this help");
@@ -241,8 +241,10 @@ int main(int argc, char** argv)
                     settings.renderer.earlyExit = false;
                 } else if (item == "empty") {
                     settings.renderer.emptySpaceSkipping = false;
+                } else if (item == "pyramid") {
+                    settings.renderer.heightPyramid = false;
                 } else {
-                    usage("--disable '" + item + "': expected cells, segments, exit or empty");
+                    usage("--disable '" + item + "': expected cells, segments, exit, empty or pyramid");
                 }
             }
         }

@@ -5,6 +5,7 @@
 
 #include "city/error.h"
 #include "city/gpu_layout.h"
+#include "city/height_pyramid.h"
 #include "city/wedge_fan.h"
 #include "gl_debug.h"
 #include "shader_program.h"
@@ -206,7 +207,8 @@ struct ColumnRenderer::Impl {
     int spanCapacity = kInitialSpanCapacity; // texels per ray in spanTexture; grows when a ray needs more
     GLint maxTextureSize = 0;
     int iterationBudget = 0;
-    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0;
+    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0, heightPyramid = 0;
+    int pyramidTop = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
     GLuint facades = 0, shops = 0, ground = 0, sky = 0;
@@ -274,6 +276,21 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
             }
         }
     }
+    if (options.heightPyramid) {
+        const HeightPyramid pyramid = makeHeightPyramid(city, s.hasTerrain, 9, uint32_t(maxTexture));
+        if (pyramid.levels > 1) {
+            glCreateTextures(GL_TEXTURE_2D, 1, &s.heightPyramid);
+            glTextureStorage2D(s.heightPyramid, pyramid.levels, GL_R32F, GLsizei(pyramid.width), GLsizei(pyramid.height));
+            glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+            for (int l = 0; l < pyramid.levels; ++l) {
+                glTextureSubImage2D(s.heightPyramid, l, 0, 0, GLsizei(pyramid.width >> l), GLsizei(pyramid.height >> l), GL_RED,
+                                    GL_FLOAT, pyramid.level[size_t(l)].data());
+            }
+            glTextureParameteri(s.heightPyramid, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
+            glTextureParameteri(s.heightPyramid, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            s.pyramidTop = pyramid.levels - 1;
+        }
+    }
     s.listWidth = int(std::max(city.lists.width, 1u));
     s.rowSegments = int(std::max(city.segments.width / CITY_SEGMENT_TEXELS, 1u));
 
@@ -291,7 +308,10 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     const std::pair<bool, const char*> flags[] = {
         {options.gpuCounters, "CITY_COUNTERS"},      {options.skipLowCells, "CITY_SKIP_CELLS"},
         {options.skipLowSegments, "CITY_SKIP_SEGMENTS"}, {options.earlyExit, "CITY_EARLY_EXIT"},
-        {options.emptySpaceSkipping, "CITY_EMPTY_SPACE"}, {s.hasTerrain, "CITY_TERRAIN"},
+        // Over terrain a jump over empty cells would sample the ground at its end only, which changes the
+        // ground's silhouette; the height pyramid skips there exactly (only where the ground cannot rise).
+        {options.emptySpaceSkipping && !s.hasTerrain, "CITY_EMPTY_SPACE"}, {s.hasTerrain, "CITY_TERRAIN"},
+        {s.heightPyramid != 0, "CITY_HEIGHT_PYRAMID"},
     };
     for (const auto& [on, name] : flags) {
         if (on) {
@@ -350,7 +370,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain};
+    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain, s.heightPyramid};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
@@ -424,7 +444,6 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             glProgramUniform2f(q, glGetUniformLocation(q, "uTerrainOrigin"), t.originX, t.originZ);
             glProgramUniform1f(q, glGetUniformLocation(q, "uTerrainCell"), t.cellSize);
             glProgramUniform2i(q, glGetUniformLocation(q, "uTerrainSamples"), GLint(t.samplesX), GLint(t.samplesZ));
-            glProgramUniform1i(q, glGetUniformLocation(q, "uTerrainJump"), 1 + int(std::floor(t.cellSize / grid.cellSize)));
         }
         glProgramUniform1f(q, glGetUniformLocation(q, "uGroundTile"), kGroundTileMetres);
         glProgramUniform1f(q, glGetUniformLocation(q, "uFarDistance"), kFarPlane * 0.99f);
@@ -509,6 +528,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_EMPTY_DISTANCE] = s.emptyDistance;
     units[CITY_TEX_TERRAIN] = s.terrain;
     units[CITY_TEX_WEDGE_FIXED] = s.fixedTexture;
+    units[CITY_TEX_HEIGHT_PYRAMID] = s.heightPyramid;
     glBindTextures(0, CITY_TEX_UNITS, units);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PASSES, s.passBuffer);
     if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {
@@ -517,6 +537,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_RAY_STATES, s.rayStateBuffer);
     glProgramUniform1i(p, s.location("uIterationBudget"), s.iterationBudget);
+    glProgramUniform1i(p, s.location("uPyramidTop"), s.pyramidTop);
     if (s.counterBuffer != 0) {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_COUNTERS, s.counterBuffer);
     }

@@ -228,6 +228,7 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
             {"traversal",
              {{"skip_low_cells", settings.renderer.skipLowCells},
               {"skip_low_segments", settings.renderer.skipLowSegments},
+              {"height_pyramid", settings.renderer.heightPyramid},
               {"early_exit", settings.renderer.earlyExit},
               {"empty_space_skipping", settings.renderer.emptySpaceSkipping}}},
         };

@@ -68,6 +68,9 @@ struct ColumnRendererOptions {
     bool skipLowSegments = true; // a segment whose top cannot rise above the filled rows is not intersected
     bool earlyExit = true;       // the walk stops once the ray is above the tallest wall (manifest tallestWall) for good
     bool emptySpaceSkipping = true; // the walk jumps over empty cells (distance texture derived at upload)
+    // The walk skips whole blocks of 2^L x 2^L cells in which nothing can rise above the filled rows
+    // (a maximum-height pyramid over the grid, terrain included, derived at upload): long rays from above.
+    bool heightPyramid = true;
     // Loop iterations a ray's walk may spend in one pass before it pauses at a cell boundary and the next
     // pass resumes it: 0 = automatic (Mesa llvmpipe ends every loop of an invocation for good after 65535
     // iterations in all, so a budget that keeps it below that there; no limit elsewhere), < 0 = no limit.
