@@ -42,6 +42,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(cxxopts REQUIRED)
+find_package(simdjson REQUIRED)
+# libcitygml: Debian's CMake config and pkg-config file both demand GDAL's development files (libgdal.so),
+# which the reader never uses; link the shared library directly (its own dependencies come with it).
+find_path(CITYGML_INCLUDE_DIR citygml/citygml.h REQUIRED)
+find_library(CITYGML_LIBRARY citygml REQUIRED)
 
 add_subdirectory(formats)
 add_subdirectory(tools)

@@ -162,6 +162,8 @@ void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFo
     staging.commit();
 }
 
+std::vector<fs::path> removeStaleStagingFolders(const fs::path& parent) { return detail::removeStaleStagingFolders(parent); }
+
 BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
     struct stat st {};
     if (::stat(folder.c_str(), &st) != 0)

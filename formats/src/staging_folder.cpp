@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <csignal>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -49,6 +50,31 @@ void removeQuietly(const fs::path& path) {
 }
 
 } // namespace
+
+std::vector<fs::path> removeStaleStagingFolders(const fs::path& parent) {
+    std::vector<fs::path> removed;
+    std::error_code ec;
+    for (const fs::directory_entry& entry : fs::directory_iterator(parent.empty() ? fs::path(".") : parent, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name.size() < 2 || name[0] != '.') continue;
+        std::size_t dash = name.rfind('-');
+        if (dash == std::string::npos || dash + 1 >= name.size()) continue;
+        const std::string_view pidText = std::string_view(name).substr(dash + 1);
+        if (!std::all_of(pidText.begin(), pidText.end(), [](char c) { return c >= '0' && c <= '9'; }) || pidText.size() > 9)
+            continue;
+        const std::string_view stem = std::string_view(name).substr(0, dash + 1);
+        if (!(stem.size() > 6 && (stem.substr(stem.size() - 5) == ".tmp-" || stem.substr(stem.size() - 5) == ".old-"))) continue;
+        const pid_t pid = pid_t(std::stol(std::string(pidText)));
+        std::error_code typeError;
+        if (pid <= 0 || pid == ::getpid() || !entry.is_directory(typeError) || entry.is_symlink(typeError)) continue;
+        if (::kill(pid, 0) == 0 || errno != ESRCH) continue; // alive, or not ours to ask: keep it
+        std::error_code removeError;
+        fs::remove_all(entry.path(), removeError);
+        if (!removeError) removed.push_back(entry.path());
+    }
+    std::sort(removed.begin(), removed.end());
+    return removed;
+}
 
 StagingFolder::StagingFolder(const fs::path& destination, std::vector<std::string> replaceable)
     : destination_(normalDestination(destination)), replaceable_(std::move(replaceable)) {

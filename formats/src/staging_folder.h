@@ -9,6 +9,11 @@
 
 namespace city::detail {
 
+// Removes the hidden staging folders (".<name>.tmp-<pid>", and ".<name>.old-<pid>" set aside by a commit)
+// in `parent` whose process no longer runs: what a bake killed mid-write leaves behind. A folder whose pid
+// is alive (or not ours to signal) is kept. Returns the folders removed. Never throws.
+std::vector<std::filesystem::path> removeStaleStagingFolders(const std::filesystem::path& parent);
+
 class StagingFolder {
 public:
     // Creates the staging folder beside `destination`, whose parent must exist. If `destination`

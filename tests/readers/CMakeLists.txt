@@ -1,1 +1,2 @@
 city_add_test(readers_test SOURCES readers_test.cpp LIBS city_bake city_scenegen)
+city_add_test(city_model_readers_test SOURCES city_model_readers_test.cpp LIBS city_bake)

@@ -1,9 +1,10 @@
-// citybake: bakes building files (Barcelona-style .bcn or .obj) into baked-city folders for cityplay.
+// citybake: bakes building files (Barcelona-style .bcn, .obj, CityJSON, CityJSONSeq, CityGML) into baked-city folders for cityplay.
 #include "city/batch_bake.h"
 #include "city/error.h"
 
 #include <cxxopts.hpp>
 
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -38,9 +39,14 @@ int main(int argc, char** argv) {
     city::BatchOptions o;
     // clang-format off
     cli.add_options()
-        ("inputs", "input files: .obj (Wavefront, through OpenMesh) or .bcn/.txt (Barcelona-style text)",
+        ("inputs", "input files: .obj (Wavefront, through OpenMesh), .bcn/.txt (Barcelona-style text), .json/.city.json "
+            "(CityJSON 1.1/2.0), .city.jsonl (CityJSONSeq, read a feature at a time), .gml/.citygml (CityGML 2.0, "
+            "through libcitygml). City models are z up and become y up: file (x, y, z) -> (x, z, y); their "
+            "WallSurface/ClosureSurface, RoofSurface and GroundSurface semantics classify the faces",
             cxxopts::value<std::vector<std::string>>())
         ("o,output", "output folder (created; its parent must exist)", cxxopts::value<std::string>())
+        ("lod", "city models: the level of detail to read (e.g. 1.2, 2.2; CityGML 0-4); default: per building the "
+            "highest it has up to 2.2 (the report lists the LODs used)", cxxopts::value<std::string>())
         ("cell-size", "grid cell size in metres; 0 picks one from wall density and refines it when a cell would "
             "hold more than 255 segments", cxxopts::value<double>()->default_value("0"))
         ("shop-height", "walls starting less than this many metres above the ground get a shop texture",
@@ -89,6 +95,14 @@ int main(int argc, char** argv) {
         for (const std::string& input : args["inputs"].as<std::vector<std::string>>())
             o.inputs.emplace_back(input);
         o.output = args["output"].as<std::string>();
+        if (args.count("lod")) {
+            o.cityModel.lod = args["lod"].as<std::string>();
+            char* end = nullptr;
+            const double lod = std::strtod(o.cityModel.lod.c_str(), &end);
+            if (o.cityModel.lod.empty() || end != o.cityModel.lod.c_str() + o.cityModel.lod.size() || !(lod >= 0) || lod > 4)
+                throw city::Error(city::ExitCode::Usage, "--lod must be a number from 0 to 4 such as 2 or 2.2, not '" +
+                                                             o.cityModel.lod + "'");
+        }
         o.bake.cellSize = args["cell-size"].as<double>();
         o.bake.shopHeight = args["shop-height"].as<double>();
         o.bake.seed = args["seed"].as<uint64_t>();

@@ -5,6 +5,7 @@
 #include "city/baked_city.h"
 
 #include <filesystem>
+#include <vector>
 #include <string>
 
 namespace city {
@@ -34,6 +35,10 @@ void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, 
 // read-back verification run in parallel. The files are the same whatever the thread count.
 void writeBakedCity(const BakedCity& city, const std::filesystem::path& folder, TextureFileFormat format,
                     unsigned threads);
+
+// Removes the staging folders a killed bake left in `parent` (".<name>.tmp-<pid>" whose process is gone;
+// writeBakedCity stages every folder that way) and returns their paths, for the caller to report.
+std::vector<std::filesystem::path> removeStaleStagingFolders(const std::filesystem::path& parent);
 
 // Reads and fully validates a baked folder: format version, texture sizes and channel layouts against
 // the manifest, checksums, every cell's offset+count inside the list texture, every list entry inside

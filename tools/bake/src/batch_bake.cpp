@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <ostream>
@@ -82,6 +83,8 @@ std::string humanBytes(uint64_t bytes) {
 struct Outcome {
     BakeReport report;
     ObjReadReport objReport;         // OBJ inputs: the pre-pass counts and OpenMesh's cross-check
+    bool cityModelRead = false;      // CityJSON, CityJSONSeq or CityGML input
+    CityModelReadReport cityModel;
     double secondsOpenMeshWait = 0;  // time the bake waited for OpenMesh after it was done
     bool openMeshParallel = false;
     fs::path destination;
@@ -111,15 +114,19 @@ Outcome bakeOne(const fs::path& input, const fs::path& destination, const BatchO
         progress("reading");
         // OBJ: OpenMesh's cross-check reads the file on a thread of its own while the pre-pass and the bake
         // run (it is ~8x slower than the pre-pass); finished before writing. One thread: in line, as before.
-        std::string ext = input.extension().string();
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        const bool obj = ext == ".obj";
+        const bool obj = inputFormatOf(input) == InputFormat::Obj;
         std::optional<ObjOpenMeshCheck> openMesh;
         if (obj && options.openMeshCheck && threadsPerInput(options) >= 2)
             openMesh.emplace(input);
-        ObjReadOptions readOptions;
-        readOptions.openMeshCheck = options.openMeshCheck && !openMesh;
-        const InputScene scene = readInput(input, readOptions, &o.objReport);
+        InputReadOptions readOptions;
+        readOptions.obj.openMeshCheck = options.openMeshCheck && !openMesh;
+        readOptions.cityModel = options.cityModel;
+        InputReadReport readReport;
+        const InputScene scene = readInput(input, readOptions, readReport);
+        o.objReport = std::move(readReport.obj);
+        o.cityModelRead = readReport.format == InputFormat::CityJson || readReport.format == InputFormat::CityJsonSeq ||
+                          readReport.format == InputFormat::CityGml;
+        o.cityModel = std::move(readReport.cityModel);
         const double readSeconds = secondsSince(start);
         progress("read " + std::to_string(scene.faces.size()) + " faces; extracting walls and rasterizing");
         BakeOptions bake = options.bake;
@@ -172,6 +179,8 @@ void writeReportFile(const fs::path& file, const std::vector<Outcome>& outcomes)
                                    {"non_manifold_faces", o.objReport.openMeshNonManifoldFaces},
                                    {"duplicated_vertices", o.objReport.openMeshDuplicatedVertices},
                                    {"seconds_waited", o.secondsOpenMeshWait}};
+        if (o.cityModelRead && o.error.empty())
+            j["city_model"] = nlohmann::json::parse(cityModelReportJson(o.cityModel, o.report));
         j["ok"] = o.error.empty();
         if (!o.error.empty())
             j["error"] = o.error;
@@ -316,6 +325,63 @@ std::string reportJson(const BakeReport& r) {
     return j.dump();
 }
 
+namespace {
+
+// "2.2: 40, 2: 3" and "Bridge 2, TINRelief 1"
+std::string countsText(const std::map<std::string, uint64_t>& counts) {
+    std::string t;
+    for (const auto& [name, n] : counts)
+        t += (t.empty() ? "" : ", ") + name + " " + std::to_string(n);
+    return t.empty() ? "none" : t;
+}
+
+// Walls represented against the WallSurface area of the input (0 when the input has no WallSurface).
+double wallSurfaceShare(const CityModelReadReport& read, const BakeReport& bake) {
+    return read.wallSurfaceArea > 0 ? bake.coverage.coveredArea / read.wallSurfaceArea : 0.0;
+}
+
+} // namespace
+
+std::string formatCityModelSummary(const CityModelReadReport& r, const BakeReport& bake) {
+    std::ostringstream t;
+    t << std::fixed << std::setprecision(2);
+    t << "  " << r.format << ": " << r.buildings << " buildings (" << r.buildingParts << " parts";
+    if (r.features)
+        t << ", " << r.features << " features, longest " << humanBytes(r.largestRecordBytes);
+    t << "), LODs used: " << countsText(r.lodsUsed);
+    if (r.buildingsWithoutGeometry)
+        t << "; " << r.buildingsWithoutGeometry << " buildings without geometry at that LOD";
+    t << "\n  surfaces: wall " << r.surfaces[int(SurfaceKind::Wall)] << ", roof " << r.surfaces[int(SurfaceKind::Roof)]
+      << ", ground " << r.surfaces[int(SurfaceKind::Ground)] << ", unclassified " << r.surfaces[int(SurfaceKind::Unknown)]
+      << "; holes " << r.holes << " (outer rings kept)";
+    t << "\n  skipped: objects " << countsText(r.skippedTypes) << "; geometries " << countsText(r.skippedGeometries)
+      << " (" << r.templatesSkipped << " templates)";
+    if (r.wallSurfaceArea > 0)
+        t << "\n  WallSurface area " << r.wallSurfaceArea << " m2 in the input; the walls represent "
+          << bake.coverage.coveredArea << " m2 (" << 100.0 * wallSurfaceShare(r, bake) << "% of it)";
+    t << "\n";
+    return t.str();
+}
+
+std::string cityModelReportJson(const CityModelReadReport& r, const BakeReport& bake) {
+    nlohmann::json j = {{"format", r.format},
+                        {"buildings", r.buildings},
+                        {"building_parts", r.buildingParts},
+                        {"features", r.features},
+                        {"largest_record_bytes", r.largestRecordBytes},
+                        {"buildings_without_geometry", r.buildingsWithoutGeometry},
+                        {"lods_used", r.lodsUsed},
+                        {"skipped_object_types", r.skippedTypes},
+                        {"skipped_geometries", r.skippedGeometries},
+                        {"templates_skipped", r.templatesSkipped},
+                        {"holes", r.holes},
+                        {"surfaces",
+                         {{"unknown", r.surfaces[0]}, {"wall", r.surfaces[1]}, {"roof", r.surfaces[2]}, {"ground", r.surfaces[3]}}},
+                        {"wall_surface_area", r.wallSurfaceArea},
+                        {"wall_surface_share", wallSurfaceShare(r, bake)}};
+    return j.dump();
+}
+
 int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) {
     if (options.inputs.empty()) {
         err << "citybake: error: no input files (see --help)" << std::endl;
@@ -343,6 +409,16 @@ int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) 
         }
     }
 
+    // A bake killed mid-write leaves its hidden staging folder behind; clear those of dead processes.
+    std::set<fs::path> parents;
+    for (const fs::path& d : destinations) {
+        const fs::path parent = fs::absolute(d).lexically_normal().parent_path();
+        parents.insert(d.has_filename() ? parent : parent.parent_path());
+    }
+    for (const fs::path& parent : parents)
+        for (const fs::path& stale : removeStaleStagingFolders(parent))
+            err << "citybake: removed " << stale.string() << ", left by a bake that was killed mid-write" << std::endl;
+
     std::vector<Outcome> outcomes(options.inputs.size());
     std::mutex errMutex;
     std::atomic<size_t> next{0};
@@ -362,6 +438,8 @@ int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) 
     for (const Outcome& o : outcomes) {
         if (o.error.empty()) {
             out << formatSummary(o.report, o.destination);
+            if (o.cityModelRead)
+                out << formatCityModelSummary(o.cityModel, o.report);
             if (o.objReport.openMeshChecked)
                 out << "  OpenMesh cross-check: " << o.objReport.openMeshVertices << " vertices, "
                     << o.objReport.openMeshFaces << " faces; dropped " << o.objReport.openMeshDroppedFaces

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <string_view>
 
 namespace city {
 
@@ -37,29 +38,58 @@ std::string readWholeFile(const std::filesystem::path& file) {
     return data;
 }
 
-bool LineScanner::nextLine() {
-    if (next_ >= buffer_.size()) return false;
+std::string_view LineScanner::nextPhysicalLine() {
     const char* base = buffer_.data();
     std::size_t end = next_;
     const std::size_t size = buffer_.size();
+    ++physicalLine_;
     // One pass finds the line end and rejects control bytes (binary junk) with their column.
     while (end < size) {
         unsigned char c = static_cast<unsigned char>(base[end]);
         if (c == '\n') break;
         if (c < 0x20 && c != '\t' && c != '\r') {
-            ++lineNumber_;
             char hex[8];
             std::snprintf(hex, sizeof hex, "0x%02X", unsigned(c));
-            throwInputError(file_, lineNumber_,
+            throwInputError(file_, physicalLine_,
                             std::string("binary data: control byte ") + hex + " (column " + std::to_string(end - next_ + 1) +
                                 "); not a text file?");
         }
         ++end;
     }
-    line_ = buffer_.substr(next_, end - next_);
+    std::string_view line = buffer_.substr(next_, end - next_);
     next_ = end + 1;
+    return line;
+}
+
+namespace {
+
+// A line ending in a backslash (before an optional CR): it continues on the next line.
+bool continues(std::string_view line) {
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    return !line.empty() && line.back() == '\\';
+}
+
+} // namespace
+
+bool LineScanner::nextLine() {
+    if (next_ >= buffer_.size()) return false;
+    std::string_view piece = nextPhysicalLine();
+    lineNumber_ = physicalLine_;
+    if (continuations_ && continues(piece)) {
+        joined_.clear();
+        while (continues(piece)) {
+            if (piece.back() == '\r') piece.remove_suffix(1);
+            piece.remove_suffix(1);
+            joined_.append(piece);
+            joined_.push_back(' ');
+            piece = next_ < buffer_.size() ? nextPhysicalLine() : std::string_view();
+        }
+        joined_.append(piece);
+        line_ = joined_;
+    } else {
+        line_ = piece;
+    }
     pos_ = 0;
-    ++lineNumber_;
     return true;
 }
 
@@ -84,20 +114,47 @@ void LineScanner::failToken(std::string_view token, const std::string& what) con
 
 } // namespace input_detail
 
+InputFormat inputFormatOf(const std::filesystem::path& file) {
+    std::string name = file.filename().string();
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    auto endsWith = [&](std::string_view tail) {
+        return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    if (endsWith(".obj")) return InputFormat::Obj;
+    if (endsWith(".bcn") || endsWith(".txt")) return InputFormat::Barcelona;
+    if (endsWith(".jsonl")) return InputFormat::CityJsonSeq;
+    if (endsWith(".json")) return InputFormat::CityJson;
+    if (endsWith(".gml") || endsWith(".citygml")) return InputFormat::CityGml;
+    return InputFormat::Unknown;
+}
+
 InputScene readInput(const std::filesystem::path& file) { return readInput(file, ObjReadOptions{}); }
 
 InputScene readInput(const std::filesystem::path& file, const ObjReadOptions& objOptions, ObjReadReport* objReport) {
-    ObjReadReport unused;
-    ObjReadReport& report = objReport ? *objReport : unused;
-    report = ObjReadReport{};
-    std::string ext = file.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext == ".obj") return readObj(file, report, objOptions);
-    if (ext == ".bcn" || ext == ".txt") return readBarcelona(file);
+    InputReadOptions options;
+    options.obj = objOptions;
+    InputReadReport report;
+    InputScene scene = readInput(file, options, report);
+    if (objReport) *objReport = report.obj;
+    return scene;
+}
+
+InputScene readInput(const std::filesystem::path& file, const InputReadOptions& options, InputReadReport& report) {
+    report = InputReadReport{};
+    report.format = inputFormatOf(file);
+    switch (report.format) {
+    case InputFormat::Obj: return readObj(file, report.obj, options.obj);
+    case InputFormat::Barcelona: return readBarcelona(file);
+    case InputFormat::CityJson: return readCityJson(file, options.cityModel, report.cityModel);
+    case InputFormat::CityJsonSeq: return readCityJsonSeq(file, options.cityModel, report.cityModel);
+    case InputFormat::CityGml: return readCityGml(file, options.cityModel, report.cityModel);
+    case InputFormat::Unknown: break;
+    }
     std::error_code ec;
     if (!std::filesystem::exists(file, ec)) throw Error(ExitCode::NoInput, file.string() + ": " + std::strerror(ENOENT));
-    throw Error(ExitCode::Input, file.string() + ": unknown input format '" + ext +
-                                     "' (expected .obj for Wavefront OBJ, .bcn or .txt for the Barcelona-style format)");
+    throw Error(ExitCode::Input, file.string() + ": unknown input format '" + file.extension().string() +
+                                     "' (expected .obj (Wavefront OBJ), .bcn or .txt (Barcelona-style), .json or .city.json "
+                                     "(CityJSON), .city.jsonl (CityJSONSeq), .gml or .citygml (CityGML))");
 }
 
 } // namespace city

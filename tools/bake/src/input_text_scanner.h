@@ -26,6 +26,9 @@ class LineScanner {
 public:
     LineScanner(const std::string& fileName, std::string_view buffer) : file_(fileName), buffer_(buffer) {}
 
+    // Lines ending in `\` continue on the next line (OBJ); the joined line reports its first line's number.
+    void allowLineContinuations() { continuations_ = true; }
+
     // Advances to the next line; false at the end of the buffer.
     bool nextLine();
     std::size_t lineNumber() const { return lineNumber_; }
@@ -50,13 +53,17 @@ public:
 
 private:
     void skipBlanks();
+    std::string_view nextPhysicalLine(); // the next line of the buffer, control bytes rejected
 
     const std::string& file_;
     std::string_view buffer_;
     std::size_t next_ = 0;       // start of the next line in buffer_
     std::string_view line_;      // current line without its terminator
     std::size_t pos_ = 0;        // scan position in line_
-    std::size_t lineNumber_ = 0;
+    std::size_t lineNumber_ = 0;     // line the current (possibly joined) line starts on
+    std::size_t physicalLine_ = 0;   // lines of the buffer consumed
+    bool continuations_ = false;
+    std::string joined_;             // a line joined from continuation lines
 };
 
 inline void LineScanner::skipBlanks() {

@@ -106,11 +106,69 @@ void parseVertexNumbers(LineScanner& in, double* out, int minCount, int maxCount
                 std::to_string(count));
 }
 
+bool hasByteOrderMark(std::string_view data) {
+    return data.size() >= 3 && static_cast<unsigned char>(data[0]) == 0xEF && static_cast<unsigned char>(data[1]) == 0xBB &&
+           static_cast<unsigned char>(data[2]) == 0xBF;
+}
+
+// Does the file start with a byte-order mark or hold a `\` line continuation? OpenMesh's OBJ reader knows
+// neither (it would skip the first statement and split the continued one), so then it reads a normalised
+// copy. A streaming scan: far cheaper than either reading.
+bool needsNormalisingForOpenMesh(const std::string& name) {
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(name.c_str(), "rb"), &std::fclose);
+    if (!f) return false;
+    std::vector<char> buffer(1 << 20);
+    bool first = true;
+    char previous = 0, beforePrevious = 0; // the last two bytes of the previous chunk
+    std::size_t n;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), f.get())) > 0) {
+        if (first && hasByteOrderMark(std::string_view(buffer.data(), n))) return true;
+        first = false;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (buffer[i] != '\n') continue;
+            const char p1 = i >= 1 ? buffer[i - 1] : previous;
+            const char p2 = i >= 2 ? buffer[i - 2] : i == 1 ? previous : beforePrevious;
+            if (p1 == '\\' || (p1 == '\r' && p2 == '\\')) return true;
+        }
+        beforePrevious = n >= 2 ? buffer[n - 2] : previous;
+        previous = buffer[n - 1];
+    }
+    return false;
+}
+
+// The file as OpenMesh can read it: no byte-order mark, continuation lines joined (with a space).
+std::string normalisedForOpenMesh(const std::string& data) {
+    std::string_view text = data;
+    if (hasByteOrderMark(text)) text.remove_prefix(3);
+    std::string out;
+    out.reserve(text.size());
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '\\') {
+            if (i + 1 < text.size() && text[i + 1] == '\n') {
+                out.push_back(' ');
+                ++i;
+                continue;
+            }
+            if (i + 2 < text.size() && text[i + 1] == '\r' && text[i + 2] == '\n') {
+                out.push_back(' ');
+                i += 2;
+                continue;
+            }
+        }
+        out.push_back(text[i]);
+    }
+    return out;
+}
+
 PrePass prePass(const std::string& name, const std::string& data, ObjReadReport& report) {
     PrePass pp;
     InputScene& scene = pp.scene;
     scene.sourceName = name;
-    LineScanner in(name, data);
+    // Exporters (Windows tools) may start the file with a UTF-8 byte-order mark and break long lines with `\`.
+    std::string_view text = data;
+    if (hasByteOrderMark(text)) text.remove_prefix(3);
+    LineScanner in(name, text);
+    in.allowLineContinuations();
     NameTable objects, groups, materials;
     uint32_t currentObject = kNoIndex, currentGroup = kNoIndex;
     int32_t currentMaterial = -1;
@@ -321,7 +379,12 @@ void readWithOpenMesh(const std::string& name, bool texcoords, OpenMeshReading& 
         opt += OpenMesh::IO::Options::FaceTexCoord;
     }
     OpenMeshLogCapture capture;
-    out.ok = OpenMesh::IO::read_mesh(out.mesh, name, opt);
+    if (needsNormalisingForOpenMesh(name)) {
+        std::istringstream normalised(normalisedForOpenMesh(input_detail::readWholeFile(name)));
+        out.ok = OpenMesh::IO::read_mesh(out.mesh, normalised, ".obj", opt);
+    } else {
+        out.ok = OpenMesh::IO::read_mesh(out.mesh, name, opt);
+    }
     out.log = capture.text().substr(0, 4096);
 }
 

@@ -3,6 +3,7 @@
 // (invalid numbers and indices are errors); judging which faces are walls is WallExtractor's job.
 #pragma once
 
+#include "city/city_model_readers.h"
 #include "city/input_scene.h"
 
 #include <cstdint>
@@ -61,11 +62,29 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-// Picks the reader by extension: .obj -> readObj, .bcn / .txt -> readBarcelona; anything else is an error.
+// The input formats, told apart by file name: .obj; .bcn / .txt; .json / .city.json; .city.jsonl / .jsonl;
+// .gml / .citygml (case-insensitive).
+enum class InputFormat { Obj, Barcelona, CityJson, CityJsonSeq, CityGml, Unknown };
+InputFormat inputFormatOf(const std::filesystem::path& file);
+
+// Picks the reader by extension (inputFormatOf); an unknown extension is an error.
 InputScene readInput(const std::filesystem::path& file);
 
 // readInput with the OBJ reader's options; `objReport`, when given, receives readObj's report (it is
 // left default for a Barcelona-style file).
 InputScene readInput(const std::filesystem::path& file, const ObjReadOptions& objOptions, ObjReadReport* objReport = nullptr);
+
+struct InputReadOptions {
+    ObjReadOptions obj;
+    CityModelReadOptions cityModel; // CityJSON, CityJSONSeq, CityGML
+};
+struct InputReadReport {
+    InputFormat format = InputFormat::Unknown;
+    ObjReadReport obj;              // filled for OBJ
+    CityModelReadReport cityModel;  // filled for CityJSON, CityJSONSeq and CityGML
+};
+
+// readInput with every reader's options and reports.
+InputScene readInput(const std::filesystem::path& file, const InputReadOptions& options, InputReadReport& report);
 
 } // namespace city
