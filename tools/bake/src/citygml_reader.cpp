@@ -219,6 +219,32 @@ private:
     std::unordered_map<const citygml::Polygon*, std::size_t> polygonIndex_;
 };
 
+// Where libcitygml's parse got to before Xerces gave up: libcitygml's trace messages name the line and
+// column of every element it starts ("... at  line 4, column 16"). Read again only on the error path.
+class PlaceLogger : public citygml::CityGMLLogger {
+public:
+    PlaceLogger() : CityGMLLogger(LOGLEVEL::LL_TRACE) {}
+    void log(LOGLEVEL, const std::string& message, const char*, int) const override {
+        const std::size_t at = message.rfind(" line ");
+        if (at != std::string::npos) last_ = message.substr(at + 1);
+    }
+    std::string last() const { return last_; }
+
+private:
+    mutable std::string last_;
+};
+
+std::string lastGoodPlace(const std::filesystem::path& file, const citygml::ParserParams& params) {
+    std::ifstream in(file, std::ios::binary);
+    auto logger = std::make_shared<PlaceLogger>();
+    try {
+        (void)citygml::load(in, params, logger);
+    } catch (...) {
+    }
+    const std::string last = oneLine(logger->last());
+    return last.empty() ? std::string() : " after " + last;
+}
+
 } // namespace
 
 InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOptions& options, CityModelReadReport& report) {
@@ -241,9 +267,10 @@ InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOpt
         model = citygml::load(in, params, logger);
     } catch (const std::exception& e) {
         throw Error(ExitCode::Input, name + ": CityGML: " + e.what());
-    } catch (...) { // Xerces throws its own exception types, not std::exception
+    } catch (...) { // Xerces' SAXParseException (not a std::exception, and libcitygml does not log it)
         const std::string why = oneLine(logger->first());
-        throw Error(ExitCode::Input, name + ": malformed CityGML" + (why.empty() ? std::string() : ": " + why));
+        throw Error(ExitCode::Input, name + ": malformed XML" + lastGoodPlace(file, params) +
+                                         (why.empty() ? std::string() : ": " + why));
     }
     if (!model) {
         std::string why = oneLine(logger->first());
