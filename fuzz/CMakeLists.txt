@@ -36,4 +36,5 @@ endfunction()
 
 city_fuzz_target(fuzz_barcelona EXTENSION ".bcn" SOURCES fuzz_input.cpp LIBS city_bake)
 city_fuzz_target(fuzz_obj EXTENSION ".obj" SOURCES fuzz_input.cpp LIBS city_bake)
+city_fuzz_target(fuzz_cityjson SOURCES fuzz_cityjson.cpp LIBS city_bake)
 city_fuzz_target(fuzz_baked SOURCES fuzz_baked.cpp LIBS city_bake city_formats)

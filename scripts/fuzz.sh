@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes one target: scripts/fuzz.sh TARGET SECONDS [libFuzzer options...]
 # TARGET: fuzz_barcelona (Barcelona-style reader + bake), fuzz_obj (OBJ pre-pass + OpenMesh + bake),
-# fuzz_baked (the baked-folder reader cityplay uses). Builds with clang into BUILD_DIR (default
+# fuzz_cityjson (CityJSON / CityJSONSeq reader + bake), fuzz_baked (the baked-folder reader cityplay uses). Builds with clang into BUILD_DIR (default
 # build-fuzz/, -DCITY_FUZZ=ON: libFuzzer + ASan + UBSan), then fuzzes for SECONDS at low priority (NICE,
 # default 19). The working corpus is BUILD_DIR/corpus/TARGET (seeded from
 # fuzz/corpus/TARGET, kept between runs); crash inputs land in BUILD_DIR/crashes/TARGET/. Copy a crash
@@ -9,12 +9,12 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ $# -lt 2 ]; then
-  echo "usage: scripts/fuzz.sh fuzz_barcelona|fuzz_obj|fuzz_baked SECONDS [libFuzzer options...]" >&2
+  echo "usage: scripts/fuzz.sh fuzz_barcelona|fuzz_obj|fuzz_cityjson|fuzz_baked SECONDS [libFuzzer options...]" >&2
   exit 64
 fi
 target=$1 seconds=$2
 shift 2
-case "$target" in fuzz_barcelona | fuzz_obj | fuzz_baked) ;; *)
+case "$target" in fuzz_barcelona | fuzz_obj | fuzz_cityjson | fuzz_baked) ;; *)
   echo "fuzz.sh: unknown target '$target'" >&2
   exit 64
   ;;

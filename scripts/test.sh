@@ -50,7 +50,7 @@ run_fuzz() {
   echo "test.sh: libFuzzer build in $build, short fuzz runs" >&2
   CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCITY_FUZZ=ON \
     -DCITY_BUILD_PLAYER=OFF "$@" >/dev/null
-  cmake --build "$build" -j "$(nproc)" --target fuzz_barcelona fuzz_obj fuzz_baked
+  cmake --build "$build" -j "$(nproc)" --target fuzz_barcelona fuzz_obj fuzz_cityjson fuzz_baked
   ctest --test-dir "$build" --output-on-failure -j 2 --timeout 600 -L fuzz
 }
 

@@ -310,6 +310,7 @@ std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& 
     std::string md = report(rows, csv);
     if (options.scaleBlocks > 0)
         md += scaleCity(options, repeats, log);
+    md += parsingBenchmark(options, log);
     if (!options.out.empty()) {
         fs::create_directories(options.out);
         std::ofstream(options.out / "report.md") << md;

@@ -12,12 +12,15 @@ int main(int argc, char** argv) {
                                            "second and peak memory on the Linz tile and a generated city.\n");
     city::BakeBenchmarkOptions o;
     o.linz = CITY_LINZ_TILE;
+    o.cityjson = CITY_CITYJSON_SAMPLE;
     // clang-format off
     cli.add_options()
         ("linz", "the Linz tile OBJ (skipped when missing)", cxxopts::value<std::string>()->default_value(o.linz.string()))
         ("segments", "wall segments in the generated city (at least)", cxxopts::value<uint64_t>()->default_value("1000000"))
         ("scale-blocks", "blocks of the whole-city stand-in (2300: ~85,000 buildings, 2.5M triangles; 0 skips it)", cxxopts::value<uint32_t>()->default_value("2300"))
         ("repeats", "runs per scene; the report gives the fastest and the median", cxxopts::value<unsigned>()->default_value("3"))
+        ("cityjson", "CityJSON file for the parsing section (skipped when missing)", cxxopts::value<std::string>()->default_value(o.cityjson.string()))
+        ("parsing-only", "run only the parsing section (CityJSON, CityJSONSeq, OBJ pre-pass MB/s)")
         ("work", "scratch folder for baked output", cxxopts::value<std::string>()->default_value(o.work.string()))
         ("out", "write report.md and bake.csv into this folder", cxxopts::value<std::string>())
         ("h,help", "show this help");
@@ -33,9 +36,11 @@ int main(int argc, char** argv) {
         o.repeats = args["repeats"].as<unsigned>();
         o.scaleBlocks = args["scale-blocks"].as<uint32_t>();
         o.work = args["work"].as<std::string>();
+        o.cityjson = args["cityjson"].as<std::string>();
+        o.parsingOnly = args.count("parsing-only") > 0;
         if (args.count("out"))
             o.out = args["out"].as<std::string>();
-        std::cout << city::runBakeBenchmark(o, std::cerr);
+        std::cout << (o.parsingOnly ? city::parsingBenchmark(o, std::cerr) : city::runBakeBenchmark(o, std::cerr));
         return 0;
     } catch (const cxxopts::exceptions::exception& e) {
         std::cerr << "citybake-bench: error: " << e.what() << " (see --help)\n";

@@ -15,7 +15,14 @@ struct BakeBenchmarkOptions {
     unsigned repeats = 3;
     std::filesystem::path work = "/tmp/citybake-bench";
     std::filesystem::path out; // empty: report on stdout only
+    std::filesystem::path cityjson = "../shared/data/cityjson/zurich_subset_lod2.json"; // parsing section (skipped when missing)
+    bool parsingOnly = false;  // only the input-parsing section (CityJSON against nlohmann-json, CityJSONSeq, OBJ)
 };
+
+// The input-parsing section: MB/s of nlohmann-json's and simdjson's parsers on `cityjson` (the choice of
+// library for the CityJSON reader), of the whole CityJSON reader, of the CityJSONSeq reader on generated
+// features (and its working memory at two feature counts), and of the OBJ pre-pass on the Linz tile.
+std::string parsingBenchmark(const BakeBenchmarkOptions& options, std::ostream& log);
 
 // Runs the benchmark, logs progress on `log`, returns the Markdown report.
 std::string runBakeBenchmark(const BakeBenchmarkOptions& options, std::ostream& log);
