@@ -36,7 +36,7 @@ using COT = citygml::CityObject::CityObjectsType;
 using GT = citygml::Geometry::GeometryType;
 
 // Keeps the first error libcitygml logs (its messages name the line and column Xerces stopped at).
-class FirstErrorLogger : public citygml::CityGMLLogger {
+class FirstErrorLogger final : public citygml::CityGMLLogger {
 public:
     FirstErrorLogger() : CityGMLLogger(LOGLEVEL::LL_ERROR) {}
     void log(LOGLEVEL level, const std::string& message, const char*, int) const override {
@@ -221,7 +221,7 @@ private:
 
 // Where libcitygml's parse got to before Xerces gave up: libcitygml's trace messages name the line and
 // column of every element it starts ("... at  line 4, column 16"). Read again only on the error path.
-class PlaceLogger : public citygml::CityGMLLogger {
+class PlaceLogger final : public citygml::CityGMLLogger {
 public:
     PlaceLogger() : CityGMLLogger(LOGLEVEL::LL_TRACE) {}
     void log(LOGLEVEL, const std::string& message, const char*, int) const override {
