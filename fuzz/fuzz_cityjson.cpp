@@ -16,24 +16,28 @@ namespace {
 void readAndBake(const std::string& text, bool seq) {
     try {
         city::CityModelReadReport report;
-        const city::InputScene scene = city::readCityJsonBuffer(seq ? "fuzz.city.jsonl" : "fuzz.json", text, seq, {}, report);
+        const city::InputScene scene =
+            city::readCityJsonBuffer(seq ? "fuzz.city.jsonl" : "fuzz.json", text, seq, {}, report);
         city::BakeOptions options;
         options.maxTextureSize = 512; // as fuzz_input: keeps far-apart walls' grids small
         city::BakeReport bake;
         const city::BakedCity city = city::bakeScene(scene, options, bake);
         city::validateBakedCity(city, "fuzz");
     } catch (const city::Error& e) {
-        if (int(e.code()) == 0 || e.what()[0] == '\0') std::abort(); // an error must say what and exit non-zero
+        if (int(e.code()) == 0 || e.what()[0] == '\0')
+            std::abort(); // an error must say what and exit non-zero
     }
 }
 
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    if (size > (1u << 20)) return -1;
+    if (size > (1u << 20))
+        return -1;
     const std::string text(reinterpret_cast<const char*>(data), size);
     readAndBake(text, false);
     const std::size_t newline = text.find('\n');
-    if (newline != std::string::npos && newline + 1 < text.size()) readAndBake(text, true);
+    if (newline != std::string::npos && newline + 1 < text.size())
+        readAndBake(text, true);
     return 0;
 }

@@ -6,8 +6,8 @@
 #include "city/error.h"
 #include "city/input_readers.h"
 
-#include <gtest/gtest.h>
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -26,11 +26,11 @@ const fs::path kCityJson = fs::path(CITY_SHARED_DIR) / "data" / "cityjson";
 const fs::path kCityGml = fs::path(CITY_SHARED_DIR) / "data" / "citygml";
 
 class TempDir {
-public:
+  public:
     TempDir() {
         const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("city_models_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+        path_ = fs::temp_directory_path() / ("city_models_" + std::to_string(::getpid()) + "_" +
+                                             info->test_suite_name() + "_" + info->name());
         fs::remove_all(path_);
         fs::create_directories(path_);
     }
@@ -45,12 +45,11 @@ public:
     }
     const fs::path& path() const { return path_; }
 
-private:
+  private:
     fs::path path_;
 };
 
-template <class Read>
-std::string errorOf(Read read, ExitCode code = ExitCode::Input) {
+template <class Read> std::string errorOf(Read read, ExitCode code = ExitCode::Input) {
     try {
         read();
     } catch (const Error& e) {
@@ -76,42 +75,48 @@ BoxJson boxJson(long x0, long y0, long x1, long y1, long h, int base) {
         v << (k ? "," : "") << "[" << xs[k & 1] << "," << ys[(k >> 1) & 1] << "," << zs[k >> 2] << "]";
     b.vertices = v.str();
     auto i = [&](int x, int y, int z) { return std::to_string(base + (z * 2 + y) * 2 + x); };
-    auto quad = [&](std::string a, std::string bb, std::string c, std::string d) { return "[[" + a + "," + bb + "," + c + "," + d + "]]"; };
+    auto quad = [&](std::string a, std::string bb, std::string c, std::string d) {
+        return "[[" + a + "," + bb + "," + c + "," + d + "]]";
+    };
     b.surfaces = quad(i(0, 0, 0), i(0, 1, 0), i(1, 1, 0), i(1, 0, 0)) + "," + // ground, facing down
                  quad(i(0, 0, 1), i(1, 0, 1), i(1, 1, 1), i(0, 1, 1)) + "," + // roof, facing up
-                 quad(i(0, 0, 0), i(1, 0, 0), i(1, 0, 1), i(0, 0, 1)) + "," + // south wall (y = y0), facing -y
+                 quad(i(0, 0, 0), i(1, 0, 0), i(1, 0, 1), i(0, 0, 1)) +
+                 "," + // south wall (y = y0), facing -y
                  quad(i(1, 0, 0), i(1, 1, 0), i(1, 1, 1), i(1, 0, 1)) + "," + // east wall, facing +x
                  quad(i(1, 1, 0), i(0, 1, 0), i(0, 1, 1), i(1, 1, 1)) + "," + // north wall, facing +y
                  quad(i(0, 1, 0), i(0, 0, 0), i(0, 0, 1), i(0, 1, 1));        // west wall, facing -x
     return b;
 }
 
-const char* kBoxSemantics = R"("semantics":{"surfaces":[{"type":"GroundSurface"},{"type":"RoofSurface"},{"type":"WallSurface"}],"values":[0,1,2,2,2,2]})";
+const char* kBoxSemantics =
+    R"("semantics":{"surfaces":[{"type":"GroundSurface"},{"type":"RoofSurface"},{"type":"WallSurface"}],"values":[0,1,2,2,2,2]})";
 
 // Two box buildings: "A" at the origin corner, "B" north-east of it; metres with scale 0.001.
 std::string twoBoxesCityJson(double tx, double ty) {
     const BoxJson a = boxJson(0, 0, 10000, 8000, 12000, 0), b = boxJson(30000, 40000, 36000, 46000, 20000, 8);
     std::ostringstream s;
     s.precision(17);
-    s << R"({"type":"CityJSON","version":"2.0","transform":{"scale":[0.001,0.001,0.001],"translate":[)" << tx << ","
-      << ty << R"(,5.5]},"CityObjects":{)"
-      << R"("A":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2","boundaries":[)" << a.surfaces << "],"
-      << kBoxSemantics << "}]},"
-      << R"("B":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2","boundaries":[)" << b.surfaces << "],"
-      << kBoxSemantics << "}]}},"
+    s << R"({"type":"CityJSON","version":"2.0","transform":{"scale":[0.001,0.001,0.001],"translate":[)" << tx
+      << "," << ty << R"(,5.5]},"CityObjects":{)"
+      << R"("A":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2","boundaries":[)"
+      << a.surfaces << "]," << kBoxSemantics << "}]},"
+      << R"("B":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2.2","boundaries":[)"
+      << b.surfaces << "]," << kBoxSemantics << "}]}},"
       << R"("vertices":[)" << a.vertices << "," << b.vertices << "]}";
     return s.str();
 }
 
 glm::dvec3 faceNormal(const InputScene& s, const InputFace& f) {
     glm::dvec3 n(0);
-    for (uint32_t k = 0; k < f.cornerCount; ++k) n += glm::cross(s.corner(f, k), s.corner(f, (k + 1) % f.cornerCount));
+    for (uint32_t k = 0; k < f.cornerCount; ++k)
+        n += glm::cross(s.corner(f, k), s.corner(f, (k + 1) % f.cornerCount));
     return n;
 }
 
 glm::dvec3 faceCentre(const InputScene& s, const InputFace& f) {
     glm::dvec3 c(0);
-    for (uint32_t k = 0; k < f.cornerCount; ++k) c += s.corner(f, k);
+    for (uint32_t k = 0; k < f.cornerCount; ++k)
+        c += s.corner(f, k);
     return c / double(f.cornerCount);
 }
 
@@ -119,14 +124,16 @@ glm::dvec3 buildingCentre(const InputScene& s, uint32_t building) {
     glm::dvec3 c(0);
     double n = 0;
     for (const InputFace& f : s.faces)
-        if (f.building == building) c += faceCentre(s, f), n += 1;
+        if (f.building == building)
+            c += faceCentre(s, f), n += 1;
     return c / n;
 }
 
-InputScene readJsonText(const TempDir& dir, const std::string& name, const std::string& text, CityModelReadReport& report,
-                        const CityModelReadOptions& options = {}) {
+InputScene readJsonText(const TempDir& dir, const std::string& name, const std::string& text,
+                        CityModelReadReport& report, const CityModelReadOptions& options = {}) {
     const fs::path p = dir.write(name, text);
-    return name.find(".jsonl") != std::string::npos ? readCityJsonSeq(p, options, report) : readCityJson(p, options, report);
+    return name.find(".jsonl") != std::string::npos ? readCityJsonSeq(p, options, report)
+                                                    : readCityJson(p, options, report);
 }
 
 } // namespace
@@ -141,7 +148,8 @@ TEST(CityJson, FileZUpBecomesSceneYUpWithTheTransformApplied) {
     EXPECT_EQ(s.buildingCount, 2u);
     EXPECT_EQ(report.format, "CityJSON 2.0");
     ASSERT_EQ(report.buildingIds, (std::vector<std::string>{"A", "B"}));
-    // The file's (x, y, z) = (36, 46, 20) m of B's top corner (before the translation) is the scene's (x, z, y).
+    // The file's (x, y, z) = (36, 46, 20) m of B's top corner (before the translation) is the scene's (x, z,
+    // y).
     bool found = false;
     for (const glm::dvec3& v : s.vertices)
         found |= v.x == 36.0 + 100.25 && v.y == 20.0 + 5.5 && v.z == 46.0 + 200.5;
@@ -198,15 +206,20 @@ TEST(CityJson, SwissCoordinatesBakeAsPreciselyAsAtTheOrigin) {
 TEST(CityJson, SolidsMultiSolidsCompositeSurfacesHolesTemplatesAndSkippedTypes) {
     TempDir dir;
     const BoxJson a = boxJson(0, 0, 10, 10, 10, 0);
-    const std::string text = std::string(R"({"type":"CityJSON","version":"1.1","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
-                             R"("CityObjects":{)"
-                             R"("s":{"type":"Building","geometry":[{"type":"Solid","lod":"2.2","boundaries":[[)" + a.surfaces +
-                             R"(]],"semantics":{"surfaces":[{"type":"WallSurface"}],"values":[[null,null,0,0,0,0]]}}]},)"
-                             R"("m":{"type":"Building","geometry":[{"type":"MultiSolid","lod":"2","boundaries":[[[)" + a.surfaces +
-                             R"(]]]},{"type":"GeometryInstance","template":0,"boundaries":[0],"transformationMatrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]},)"
-                             R"("c":{"type":"Building","geometry":[{"type":"CompositeSurface","lod":"1","boundaries":[[[0,1,5,4],[0,1,5]]]}]},)"
-                             R"("t":{"type":"SolitaryVegetationObject"},"r":{"type":"Road"},"r2":{"type":"Road"}},)"
-                             R"("vertices":[)" + a.vertices + "]}";
+    const std::string text =
+        std::string(
+            R"({"type":"CityJSON","version":"1.1","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
+        R"("CityObjects":{)"
+        R"("s":{"type":"Building","geometry":[{"type":"Solid","lod":"2.2","boundaries":[[)" +
+        a.surfaces +
+        R"(]],"semantics":{"surfaces":[{"type":"WallSurface"}],"values":[[null,null,0,0,0,0]]}}]},)"
+        R"("m":{"type":"Building","geometry":[{"type":"MultiSolid","lod":"2","boundaries":[[[)" +
+        a.surfaces +
+        R"(]]]},{"type":"GeometryInstance","template":0,"boundaries":[0],"transformationMatrix":[1,0,0,0,0,1,0,0,0,0,1,0,0,0,0,1]}]},)"
+        R"("c":{"type":"Building","geometry":[{"type":"CompositeSurface","lod":"1","boundaries":[[[0,1,5,4],[0,1,5]]]}]},)"
+        R"("t":{"type":"SolitaryVegetationObject"},"r":{"type":"Road"},"r2":{"type":"Road"}},)"
+        R"("vertices":[)" +
+        a.vertices + "]}";
     CityModelReadReport report;
     const InputScene s = readJsonText(dir, "forms.json", text, report);
     EXPECT_EQ(s.buildingCount, 3u);
@@ -227,20 +240,27 @@ TEST(CityJson, PartsJoinTheirBuildingAndTheLodIsChosenPerBuilding) {
     TempDir dir;
     const BoxJson a = boxJson(0, 0, 10, 10, 10, 0);
     auto multi = [&](const char* lod) {
-        return std::string(R"({"type":"MultiSurface","lod":")") + lod + R"(","boundaries":[)" + a.surfaces + "]}";
+        return std::string(R"({"type":"MultiSurface","lod":")") + lod + R"(","boundaries":[)" + a.surfaces +
+               "]}";
     };
-    const std::string text = std::string(R"({"type":"CityJSON","version":"2.0","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
-                             R"("CityObjects":{)"
-                             R"("p1":{"type":"BuildingPart","parents":["b"],"geometry":[)" + multi("2.2") + "," + multi("1.2") + "]}," +
-                             R"("b":{"type":"Building","children":["p1","p2"],"geometry":[)" + multi("1.2") + "," + multi("3.0") + "]}," +
-                             R"("p2":{"type":"BuildingPart","parents":["b"],"geometry":[)" + multi("2.2") + "]}},"
-                             R"("vertices":[)" + a.vertices + "]}";
+    const std::string text =
+        std::string(
+            R"({"type":"CityJSON","version":"2.0","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
+        R"("CityObjects":{)"
+        R"("p1":{"type":"BuildingPart","parents":["b"],"geometry":[)" +
+        multi("2.2") + "," + multi("1.2") + "]}," +
+        R"("b":{"type":"Building","children":["p1","p2"],"geometry":[)" + multi("1.2") + "," + multi("3.0") +
+        "]}," + R"("p2":{"type":"BuildingPart","parents":["b"],"geometry":[)" + multi("2.2") +
+        "]}},"
+        R"("vertices":[)" +
+        a.vertices + "]}";
     CityModelReadReport report;
     InputScene s = readJsonText(dir, "parts.json", text, report);
     EXPECT_EQ(s.buildingCount, 1u);
     EXPECT_EQ(report.buildingParts, 2u);
     EXPECT_EQ(report.buildingIds, std::vector<std::string>{"b"});
-    EXPECT_EQ(s.faces.size(), 12u) << "the two parts at LOD 2.2; not LOD 3.0, not the building's LOD 1.2 block";
+    EXPECT_EQ(s.faces.size(), 12u)
+        << "the two parts at LOD 2.2; not LOD 3.0, not the building's LOD 1.2 block";
     EXPECT_EQ(report.lodsUsed.at("2.2"), 1u);
     CityModelReadOptions lod12;
     lod12.lod = "1.2";
@@ -270,8 +290,8 @@ std::string seqText(int features) {
         s << R"({"type":"CityJSONFeature","id":"f)" << i << R"(","CityObjects":{"f)" << i
           << R"(":{"type":"Building","children":["f)" << i << R"(-0"]},"f)" << i
           << R"(-0":{"type":"BuildingPart","parents":["f)" << i
-          << R"("],"geometry":[{"type":"Solid","lod":"2.2","boundaries":[[)" << b.surfaces << "]]," << kBoxSemantics
-          << R"(}]}},"vertices":[)" << b.vertices << "]}\n";
+          << R"("],"geometry":[{"type":"Solid","lod":"2.2","boundaries":[[)" << b.surfaces << "]],"
+          << kBoxSemantics << R"(}]}},"vertices":[)" << b.vertices << "]}\n";
     }
     return s.str();
 }
@@ -297,7 +317,8 @@ TEST(CityJsonSeq, FeaturesReadLineByLineWithTheirLinesAndLocalVertices) {
     EXPECT_EQ(s.vertices.size(), 24u);
     const double x = 85000 + 40.0, z = 446000;
     bool found = false;
-    for (const glm::dvec3& v : s.vertices) found |= std::fabs(v.x - (x + 10)) < 1e-9 && v.y == 0 && std::fabs(v.z - z) < 1e-9;
+    for (const glm::dvec3& v : s.vertices)
+        found |= std::fabs(v.x - (x + 10)) < 1e-9 && v.y == 0 && std::fabs(v.z - z) < 1e-9;
     EXPECT_TRUE(found);
 }
 
@@ -323,26 +344,36 @@ TEST(CityJsonMalformed, OneLineErrorsNamingFileAndPlace) {
     const BoxJson a = boxJson(0, 0, 10, 10, 10, 0);
     auto file = [&](const std::string& objects, const std::string& vertices = "", bool transform = true) {
         return std::string(R"({"type":"CityJSON","version":"2.0",)") +
-               (transform ? R"("transform":{"scale":[1,1,1],"translate":[0,0,0]},)" : "") + R"("CityObjects":{)" + objects +
-               R"(},"vertices":[)" + (vertices.empty() ? a.vertices : vertices) + "]}";
+               (transform ? R"("transform":{"scale":[1,1,1],"translate":[0,0,0]},)" : "") +
+               R"("CityObjects":{)" + objects + R"(},"vertices":[)" +
+               (vertices.empty() ? a.vertices : vertices) + "]}";
     };
     CityModelReadReport r;
     struct Case {
         std::string name, text, expected;
     };
     const Case cases[] = {
-        {"syntax.json", "{\"type\":\"CityJSON\",\n\"version\":\"2.0\",\n\"CityObjects\":{]\n}", "syntax.json:3: column"},
-        {"index.json", file(R"("id":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[[[0,1,2]],[[0,1,2]],[[0,1,99]]]}]})"),
+        {"syntax.json", "{\"type\":\"CityJSON\",\n\"version\":\"2.0\",\n\"CityObjects\":{]\n}",
+         "syntax.json:3: column"},
+        {"index.json",
+         file(
+             R"("id":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[[[0,1,2]],[[0,1,2]],[[0,1,99]]]}]})"),
          R"(index.json: CityObjects["id"].geometry[0].boundaries[2][0]: vertex index 99 past the vertex list (8 vertices))"},
-        {"ring.json", file(R"("id":{"type":"Building","geometry":[{"type":"Solid","lod":"2","boundaries":[[[[0,1,2]],[[0,1]]]]}]})"),
+        {"ring.json",
+         file(
+             R"("id":{"type":"Building","geometry":[{"type":"Solid","lod":"2","boundaries":[[[[0,1,2]],[[0,1]]]]}]})"),
          R"(ring.json: CityObjects["id"].geometry[0].boundaries[0][1][0]: a ring needs at least 3 vertices, this one has 2)"},
-        {"type.json", file(R"("id":{"type":"Building","geometry":[{"type":"Polyhedron","lod":"2","boundaries":[]}]})"),
+        {"type.json",
+         file(R"("id":{"type":"Building","geometry":[{"type":"Polyhedron","lod":"2","boundaries":[]}]})"),
          R"(type.json: CityObjects["id"].geometry[0].type: unknown geometry type 'Polyhedron')"},
         {"notransform.json", file(R"("id":{"type":"Building"})", "", false),
          "notransform.json: vertices[0]: vertices are integers but the file has no \"transform\""},
-        {"negative.json", file(R"("id":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[[[0,1,-2]]]}]})"),
+        {"negative.json",
+         file(
+             R"("id":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[[[0,1,-2]]]}]})"),
          R"(CityObjects["id"].geometry[0].boundaries[0][0]: a vertex index is not a non-negative integer)"},
-        {"notcity.json", R"({"type":"FeatureCollection","features":[]})", "notcity.json: not a CityJSON file"},
+        {"notcity.json", R"({"type":"FeatureCollection","features":[]})",
+         "notcity.json: not a CityJSON file"},
         {"bom.json", "\xEF\xBB\xBF{}", "bom.json:1: a UTF-8 byte-order mark"},
     };
     for (const Case& c : cases) {
@@ -351,14 +382,20 @@ TEST(CityJsonMalformed, OneLineErrorsNamingFileAndPlace) {
         EXPECT_EQ(e.find('\n'), std::string::npos) << e;
     }
     // Real (non-integer) vertices without a transform are accepted (CityJSON 1.0 style).
-    EXPECT_NO_THROW(readJsonText(dir, "floats.json", file(R"("id":{"type":"Building"})", "[0.5,1.5,2.5]", false), r));
+    EXPECT_NO_THROW(
+        readJsonText(dir, "floats.json", file(R"("id":{"type":"Building"})", "[0.5,1.5,2.5]", false), r));
 }
 
 TEST(CityJsonMalformed, SeqLinesThatAreNotFeaturesOrNotJson) {
     TempDir dir;
     CityModelReadReport r;
     const std::string header = seqText(1);
-    std::string e = errorOf([&] { readJsonText(dir, "x.city.jsonl", header + R"({"type":"CityJSON","CityObjects":{}})" "\n", r); });
+    std::string e = errorOf([&] {
+        readJsonText(dir, "x.city.jsonl",
+                     header + R"({"type":"CityJSON","CityObjects":{}})"
+                              "\n",
+                     r);
+    });
     EXPECT_NE(e.find("x.city.jsonl:3: not a CityJSONFeature"), std::string::npos) << e;
     e = errorOf([&] { readJsonText(dir, "y.city.jsonl", header + "{\"type\":\"CityJSONFeature\",,}\n", r); });
     EXPECT_NE(e.find("y.city.jsonl:3: column 27: malformed JSON"), std::string::npos) << e;
@@ -380,7 +417,8 @@ class SharedSample : public ::testing::TestWithParam<Sample> {};
 // Every shared sample reads with semantics and bakes; the walls represent >= 95 % of its WallSurface area.
 TEST_P(SharedSample, BakesWithItsWallSurfacesRepresented) {
     const Sample sample = GetParam();
-    const fs::path file = (std::string(sample.file).find("gml") != std::string::npos ? kCityGml : kCityJson) / sample.file;
+    const fs::path file =
+        (std::string(sample.file).find("gml") != std::string::npos ? kCityGml : kCityJson) / sample.file;
     InputReadReport read;
     const InputScene scene = readInput(file, InputReadOptions{}, read);
     const CityModelReadReport& r = read.cityModel;
@@ -391,30 +429,34 @@ TEST_P(SharedSample, BakesWithItsWallSurfacesRepresented) {
     BakeReport bake;
     const BakedCity city = bakeScene(scene, BakeOptions{}, bake);
     const double share = bake.coverage.coveredArea / r.wallSurfaceArea;
-    std::printf("%s: %s, %llu buildings, %zu faces, walls %llu, WallSurface %.1f m2, represented %.1f m2 (%.2f %%)\n",
-                sample.file, r.format.c_str(), (unsigned long long)r.buildings, scene.faces.size(),
-                (unsigned long long)bake.wallsKept, r.wallSurfaceArea, bake.coverage.coveredArea, 100 * share);
+    std::printf(
+        "%s: %s, %llu buildings, %zu faces, walls %llu, WallSurface %.1f m2, represented %.1f m2 (%.2f %%)\n",
+        sample.file, r.format.c_str(), (unsigned long long)r.buildings, scene.faces.size(),
+        (unsigned long long)bake.wallsKept, r.wallSurfaceArea, bake.coverage.coveredArea, 100 * share);
     // No upper bound: b1's gable ends are vertical RoofSurfaces, which the extractor (judging by normals
     // until it honours InputFace::surface) makes walls too, so its share is 112 %.
     EXPECT_GE(share, 0.95);
 }
 
-INSTANTIATE_TEST_SUITE_P(Samples, SharedSample,
-                         ::testing::Values(Sample{"zurich_subset_lod2.json", 49}, Sample{"rotterdam_subset.json", 16},
-                                           Sample{"DH_01_subs.city.json", 4}, Sample{"3dbag_small.city.jsonl", 3},
-                                           Sample{"berlin_open_data_sample_data.citygml", 61}, Sample{"b1_lod2_cs_w_sem.gml", 1}),
-                         [](const auto& p) {
-                             std::string n = p.param.file;
-                             for (char& c : n)
-                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                             return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Samples, SharedSample,
+    ::testing::Values(Sample{"zurich_subset_lod2.json", 49}, Sample{"rotterdam_subset.json", 16},
+                      Sample{"DH_01_subs.city.json", 4}, Sample{"3dbag_small.city.jsonl", 3},
+                      Sample{"berlin_open_data_sample_data.citygml", 61}, Sample{"b1_lod2_cs_w_sem.gml", 1}),
+    [](const auto& p) {
+        std::string n = p.param.file;
+        for (char& c : n)
+            if (!std::isalnum(static_cast<unsigned char>(c)))
+                c = '_';
+        return n;
+    });
 
 TEST(CityGml, BerlinKeepsGmlIdsAndSurfaceKinds) {
     CityModelReadReport r;
     const InputScene s = readCityGml(kCityGml / "berlin_open_data_sample_data.citygml", {}, r);
     ASSERT_EQ(r.buildingIds.size(), 61u);
-    for (const std::string& id : r.buildingIds) EXPECT_FALSE(id.empty());
+    for (const std::string& id : r.buildingIds)
+        EXPECT_FALSE(id.empty());
     EXPECT_GT(r.surfaces[int(SurfaceKind::Ground)], 0u);
     // Berlin is EPSG:25833: x ~ 390 km east, z (north) ~ 5.82 Mm, heights (y) a few tens of metres.
     for (const glm::dvec3& v : s.vertices) {
@@ -429,7 +471,8 @@ TEST(CityGml, BerlinKeepsGmlIdsAndSurfaceKinds) {
 TEST(CityGml, MalformedXmlIsAnInputError) {
     TempDir dir;
     CityModelReadReport r;
-    const fs::path p = dir.write("bad.gml", "<?xml version=\"1.0\"?>\n<core:CityModel xmlns:core=\"http://www.opengis.net/citygml/2.0\">\n<oops>\n");
+    const fs::path p = dir.write("bad.gml", "<?xml version=\"1.0\"?>\n<core:CityModel "
+                                            "xmlns:core=\"http://www.opengis.net/citygml/2.0\">\n<oops>\n");
     const std::string e = errorOf([&] { readCityGml(p, {}, r); });
     EXPECT_NE(e.find("bad.gml"), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
@@ -440,9 +483,11 @@ TEST(CityGml, MalformedXmlIsAnInputError) {
 TEST(ObjExporters, ByteOrderMarkAndLineContinuationsReadLikeThePlainFile) {
     TempDir dir;
     const std::string plain = "v 0 0 0\nv 4 0 0\nv 4 3 0\nv 0 3 0\no wall\nf 1 2 3 4\n";
-    const std::string quirky = "\xEF\xBB\xBFv 0 0 0\nv 4 \\\n 0 0\r\nv 4 3 0\nv 0 3 0\no wall\nf 1 2 \\\r\n3 4\n";
+    const std::string quirky =
+        "\xEF\xBB\xBFv 0 0 0\nv 4 \\\n 0 0\r\nv 4 3 0\nv 0 3 0\no wall\nf 1 2 \\\r\n3 4\n";
     ObjReadReport a, b;
-    const InputScene sa = readObj(dir.write("plain.obj", plain), a), sb = readObj(dir.write("quirky.obj", quirky), b);
+    const InputScene sa = readObj(dir.write("plain.obj", plain), a),
+                     sb = readObj(dir.write("quirky.obj", quirky), b);
     ASSERT_EQ(sb.faces.size(), 1u);
     EXPECT_EQ(sa.vertices, sb.vertices);
     EXPECT_EQ(sa.cornerVertex, sb.cornerVertex);
@@ -462,7 +507,8 @@ TEST(ObjExporters, ByteOrderMarkAndLineContinuationsReadLikeThePlainFile) {
 TEST(StagingFolders, ABakeRemovesTheStagingFoldersOfKilledBakes) {
     TempDir dir;
     const pid_t child = ::fork();
-    if (child == 0) ::_exit(0);
+    if (child == 0)
+        ::_exit(0);
     ASSERT_GT(child, 0);
     ::waitpid(child, nullptr, 0); // now a pid no process has
     const fs::path stale = dir.path() / (".old_city.tmp-" + std::to_string(child));
@@ -471,9 +517,12 @@ TEST(StagingFolders, ABakeRemovesTheStagingFoldersOfKilledBakes) {
     std::ofstream(stale / "grid.bin") << "half written";
     fs::create_directories(alive);
     const BoxJson a = boxJson(0, 0, 10, 10, 10, 0);
-    const fs::path input = dir.write("box.json", std::string(R"({"type":"CityJSON","version":"2.0","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
-                                                     R"("CityObjects":{"b":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[)" +
-                                                     a.surfaces + "]," + kBoxSemantics + R"(}]}},"vertices":[)" + a.vertices + "]}");
+    const fs::path input = dir.write(
+        "box.json",
+        std::string(
+            R"({"type":"CityJSON","version":"2.0","transform":{"scale":[1,1,1],"translate":[0,0,0]},)") +
+            R"("CityObjects":{"b":{"type":"Building","geometry":[{"type":"MultiSurface","lod":"2","boundaries":[)" +
+            a.surfaces + "]," + kBoxSemantics + R"(}]}},"vertices":[)" + a.vertices + "]}");
     BatchOptions o;
     o.inputs = {input};
     o.output = dir.path() / "out";
@@ -482,7 +531,8 @@ TEST(StagingFolders, ABakeRemovesTheStagingFoldersOfKilledBakes) {
     EXPECT_EQ(runBatch(o, out, err), 0) << err.str();
     EXPECT_FALSE(fs::exists(stale));
     EXPECT_TRUE(fs::exists(alive)) << "a staging folder whose process runs is not touched";
-    EXPECT_NE(err.str().find("removed " + stale.string() + ", left by a bake that was killed mid-write"), std::string::npos)
+    EXPECT_NE(err.str().find("removed " + stale.string() + ", left by a bake that was killed mid-write"),
+              std::string::npos)
         << err.str();
     EXPECT_NE(out.str().find("CityJSON 2.0: 1 buildings"), std::string::npos) << out.str();
     EXPECT_NE(out.str().find("WallSurface area 400.00 m2"), std::string::npos) << out.str();

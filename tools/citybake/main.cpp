@@ -10,6 +10,21 @@
 
 namespace {
 
+const char* kInputFormats = R"(
+Input formats (by file name, case-insensitive):
+  .obj                 Wavefront OBJ, through OpenMesh after a strict pre-pass (a UTF-8 byte-order mark
+                       and backslash line continuations are accepted); a building per `o` (else `g`)
+  .bcn, .txt           Barcelona-style text (formats/BARCELONA.md)
+  .json, .city.json    CityJSON 1.1 / 2.0
+  .city.jsonl, .jsonl  CityJSONSeq (a header line, then one CityJSONFeature per line, read one at a time)
+  .gml, .citygml       CityGML 2.0, through libcitygml
+City models: a Building with its BuildingParts is one building; MultiSurface, CompositeSurface, Solid,
+MultiSolid and CompositeSolid are read (outer rings; holes counted), geometry templates and non-building
+objects are skipped and counted. WallSurface/ClosureSurface, RoofSurface and GroundSurface classify
+faces. Files are z up: a file point (x, y, z) = (east, north, up) becomes (x, z, y), y up, in double
+precision. --lod picks the level of detail (default: per building the highest up to 2.2).
+)";
+
 const char* kExitCodes = R"(
 Exit codes:
   0   success
@@ -81,7 +96,7 @@ int main(int argc, char** argv) {
     try {
         const auto args = cli.parse(argc, argv);
         if (args.count("help")) {
-            std::cout << cli.help() << kExitCodes;
+            std::cout << cli.help() << kInputFormats << kExitCodes;
             return 0;
         }
         if (args.count("version")) {

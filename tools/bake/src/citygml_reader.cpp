@@ -37,59 +37,73 @@ using GT = citygml::Geometry::GeometryType;
 
 // Keeps the first error libcitygml logs (its messages name the line and column Xerces stopped at).
 class FirstErrorLogger final : public citygml::CityGMLLogger {
-public:
+  public:
     FirstErrorLogger() : CityGMLLogger(LOGLEVEL::LL_ERROR) {}
     void log(LOGLEVEL level, const std::string& message, const char*, int) const override {
         std::lock_guard lock(mutex_);
-        if (level == LOGLEVEL::LL_ERROR && first_.empty()) first_ = message;
+        if (level == LOGLEVEL::LL_ERROR && first_.empty())
+            first_ = message;
     }
     std::string first() const {
         std::lock_guard lock(mutex_);
         return first_;
     }
 
-private:
+  private:
     mutable std::mutex mutex_;
     mutable std::string first_;
 };
 
 std::string oneLine(std::string s) {
     for (char& c : s)
-        if (c == '\n' || c == '\r' || c == '\t') c = ' ';
-    while (!s.empty() && s.back() == ' ') s.pop_back();
+        if (c == '\n' || c == '\r' || c == '\t')
+            c = ' ';
+    while (!s.empty() && s.back() == ' ')
+        s.pop_back();
     return s.size() > 300 ? s.substr(0, 300) + "..." : s;
 }
 
 std::optional<SurfaceKind> kindOfObject(COT type) {
     switch (type) {
     case COT::COT_WallSurface:
-    case COT::COT_ClosureSurface: return SurfaceKind::Wall;
-    case COT::COT_RoofSurface: return SurfaceKind::Roof;
-    case COT::COT_GroundSurface: return SurfaceKind::Ground;
-    default: return std::nullopt;
+    case COT::COT_ClosureSurface:
+        return SurfaceKind::Wall;
+    case COT::COT_RoofSurface:
+        return SurfaceKind::Roof;
+    case COT::COT_GroundSurface:
+        return SurfaceKind::Ground;
+    default:
+        return std::nullopt;
     }
 }
 
 SurfaceKind kindOfGeometry(GT type) {
     switch (type) {
     case GT::GT_Wall:
-    case GT::GT_Closure: return SurfaceKind::Wall;
-    case GT::GT_Roof: return SurfaceKind::Roof;
-    case GT::GT_Ground: return SurfaceKind::Ground;
-    default: return SurfaceKind::Unknown;
+    case GT::GT_Closure:
+        return SurfaceKind::Wall;
+    case GT::GT_Roof:
+        return SurfaceKind::Roof;
+    case GT::GT_Ground:
+        return SurfaceKind::Ground;
+    default:
+        return SurfaceKind::Unknown;
     }
 }
 
 class CityGmlSceneBuilder {
-public:
-    CityGmlSceneBuilder(const std::string& file, const CityModelReadOptions& options, CityModelReadReport& report)
+  public:
+    CityGmlSceneBuilder(const std::string& file, const CityModelReadOptions& options,
+                        CityModelReadReport& report)
         : file_(file), report_(report) {
         scene_.sourceName = file;
         if (!options.lod.empty()) {
             char* end = nullptr;
             const double lod = std::strtod(options.lod.c_str(), &end);
-            if (end != options.lod.c_str() + options.lod.size() || !(lod >= 0) || lod != std::floor(lod) || lod > 4)
-                throw Error(ExitCode::Usage, "--lod for CityGML must be a whole number 0 to 4, not '" + options.lod + "'");
+            if (end != options.lod.c_str() + options.lod.size() || !(lod >= 0) || lod != std::floor(lod) ||
+                lod > 4)
+                throw Error(ExitCode::Usage,
+                            "--lod for CityGML must be a whole number 0 to 4, not '" + options.lod + "'");
             requested_ = int(lod);
         }
     }
@@ -99,7 +113,8 @@ public:
         collectLods(building, lods);
         std::optional<unsigned> chosen;
         for (unsigned lod : lods)
-            if (requested_ ? int(lod) == *requested_ : lod <= 2) chosen = lod; // the set is ordered: keep the highest
+            if (requested_ ? int(lod) == *requested_ : lod <= 2)
+                chosen = lod; // the set is ordered: keep the highest
         const uint32_t index = uint32_t(report_.buildingIds.size());
         report_.buildingIds.push_back(building.getId());
         if (!chosen) {
@@ -110,7 +125,8 @@ public:
         polygons_.clear();
         polygonIndex_.clear();
         readObject(building, std::nullopt, *chosen);
-        for (const BuildingPolygon& p : polygons_) readPolygon(*p.polygon, p.kind, index, p.geometryId);
+        for (const BuildingPolygon& p : polygons_)
+            readPolygon(*p.polygon, p.kind, index, p.geometryId);
     }
 
     InputScene finish() {
@@ -119,14 +135,18 @@ public:
         return std::move(scene_);
     }
 
-private:
+  private:
     static void collectLods(const citygml::Geometry& g, std::set<unsigned>& lods) {
-        if (g.getPolygonsCount() > 0) lods.insert(g.getLOD());
-        for (unsigned i = 0; i < g.getGeometriesCount(); ++i) collectLods(g.getGeometry(i), lods);
+        if (g.getPolygonsCount() > 0)
+            lods.insert(g.getLOD());
+        for (unsigned i = 0; i < g.getGeometriesCount(); ++i)
+            collectLods(g.getGeometry(i), lods);
     }
     static void collectLods(const CityObject& o, std::set<unsigned>& lods) {
-        for (unsigned i = 0; i < o.getGeometriesCount(); ++i) collectLods(o.getGeometry(i), lods);
-        for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i) collectLods(o.getChildCityObject(i), lods);
+        for (unsigned i = 0; i < o.getGeometriesCount(); ++i)
+            collectLods(o.getGeometry(i), lods);
+        for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i)
+            collectLods(o.getChildCityObject(i), lods);
     }
 
     // A polygon of the building at the chosen LOD, once: an xlink:href (a solid made of the boundedBy
@@ -139,14 +159,18 @@ private:
     };
 
     void readObject(const CityObject& o, std::optional<SurfaceKind> enclosing, unsigned lod) {
-        if (o.getType() == COT::COT_BuildingPart) ++report_.buildingParts;
-        if (const auto own = kindOfObject(o.getType())) enclosing = own;
+        if (o.getType() == COT::COT_BuildingPart)
+            ++report_.buildingParts;
+        if (const auto own = kindOfObject(o.getType()))
+            enclosing = own;
         if (o.getImplicitGeometryCount() > 0) {
             report_.templatesSkipped += o.getImplicitGeometryCount();
             report_.skippedGeometries["ImplicitGeometry"] += o.getImplicitGeometryCount();
         }
-        for (unsigned i = 0; i < o.getGeometriesCount(); ++i) readGeometry(o.getGeometry(i), enclosing, lod);
-        for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i) readObject(o.getChildCityObject(i), enclosing, lod);
+        for (unsigned i = 0; i < o.getGeometriesCount(); ++i)
+            readGeometry(o.getGeometry(i), enclosing, lod);
+        for (unsigned i = 0; i < o.getChildCityObjectsCount(); ++i)
+            readObject(o.getChildCityObject(i), enclosing, lod);
     }
 
     void readGeometry(const citygml::Geometry& g, std::optional<SurfaceKind> enclosing, unsigned lod) {
@@ -160,21 +184,28 @@ private:
                     continue;
                 }
                 ++report_.skippedGeometries["repeated polygon (xlink)"];
-                if (polygons_[it->second].kind == SurfaceKind::Unknown) polygons_[it->second].kind = kind;
+                if (polygons_[it->second].kind == SurfaceKind::Unknown)
+                    polygons_[it->second].kind = kind;
             }
-        for (unsigned i = 0; i < g.getGeometriesCount(); ++i) readGeometry(g.getGeometry(i), enclosing, lod);
+        for (unsigned i = 0; i < g.getGeometriesCount(); ++i)
+            readGeometry(g.getGeometry(i), enclosing, lod);
     }
 
-    void readPolygon(const citygml::Polygon& polygon, SurfaceKind kind, uint32_t building, const std::string& geometryId) {
+    void readPolygon(const citygml::Polygon& polygon, SurfaceKind kind, uint32_t building,
+                     const std::string& geometryId) {
         const auto outer = polygon.exteriorRing();
         auto fail = [&](const std::string& what) {
-            throw Error(ExitCode::Input, file_ + ": building '" + report_.buildingIds[building] + "', polygon '" +
-                                             (polygon.getId().empty() ? geometryId : polygon.getId()) + "': " + what);
+            throw Error(ExitCode::Input,
+                        file_ + ": building '" + report_.buildingIds[building] + "', polygon '" +
+                            (polygon.getId().empty() ? geometryId : polygon.getId()) + "': " + what);
         };
-        if (!outer) fail("a polygon without an exterior ring");
+        if (!outer)
+            fail("a polygon without an exterior ring");
         std::vector<TVec3d> ring = outer->getVertices();
-        if (ring.size() >= 2 && ring.front() == ring.back()) ring.pop_back(); // gml:LinearRing repeats its first point
-        if (ring.size() < 3) fail("a ring needs at least 3 vertices, this one has " + std::to_string(ring.size()));
+        if (ring.size() >= 2 && ring.front() == ring.back())
+            ring.pop_back(); // gml:LinearRing repeats its first point
+        if (ring.size() < 3)
+            fail("a ring needs at least 3 vertices, this one has " + std::to_string(ring.size()));
         InputFace face;
         face.firstCorner = uint32_t(scene_.cornerVertex.size());
         face.cornerCount = uint32_t(ring.size());
@@ -184,8 +215,10 @@ private:
         for (std::size_t k = ring.size(); k-- > 0;) {
             const TVec3d& p = ring[k];
             for (double c : {p.x, p.y, p.z})
-                if (!std::isfinite(c) || std::fabs(c) > 1e9) fail("a coordinate is not a finite number within 1e9 m");
-            if (scene_.vertices.size() >= std::numeric_limits<uint32_t>::max() - 1) fail("too many vertices (more than 2^32)");
+                if (!std::isfinite(c) || std::fabs(c) > 1e9)
+                    fail("a coordinate is not a finite number within 1e9 m");
+            if (scene_.vertices.size() >= std::numeric_limits<uint32_t>::max() - 1)
+                fail("too many vertices (more than 2^32)");
             scene_.cornerVertex.push_back(uint32_t(scene_.vertices.size()));
             scene_.vertices.emplace_back(p.x, p.z, p.y); // (east, north, up) -> (east, up, north)
         }
@@ -194,14 +227,17 @@ private:
         double holeArea = 0;
         for (const auto& inner : polygon.interiorRings()) {
             ++report_.holes;
-            if (kind == SurfaceKind::Wall) holeArea += ringArea(inner->getVertices());
+            if (kind == SurfaceKind::Wall)
+                holeArea += ringArea(inner->getVertices());
         }
         if (kind == SurfaceKind::Wall)
-            report_.wallSurfaceArea += std::max(0.0, polygonArea(scene_, face.firstCorner, face.cornerCount) - holeArea);
+            report_.wallSurfaceArea +=
+                std::max(0.0, polygonArea(scene_, face.firstCorner, face.cornerCount) - holeArea);
     }
 
     static double ringArea(const std::vector<TVec3d>& ring) {
-        if (ring.size() < 3) return 0;
+        if (ring.size() < 3)
+            return 0;
         double nx = 0, ny = 0, nz = 0;
         const TVec3d o = ring[0];
         for (std::size_t k = 0; k < ring.size(); ++k) {
@@ -222,15 +258,16 @@ private:
 // Where libcitygml's parse got to before Xerces gave up: libcitygml's trace messages name the line and
 // column of every element it starts ("... at  line 4, column 16"). Read again only on the error path.
 class PlaceLogger final : public citygml::CityGMLLogger {
-public:
+  public:
     PlaceLogger() : CityGMLLogger(LOGLEVEL::LL_TRACE) {}
     void log(LOGLEVEL, const std::string& message, const char*, int) const override {
         const std::size_t at = message.rfind(" line ");
-        if (at != std::string::npos) last_ = message.substr(at + 1);
+        if (at != std::string::npos)
+            last_ = message.substr(at + 1);
     }
     std::string last() const { return last_; }
 
-private:
+  private:
     mutable std::string last_;
 };
 
@@ -247,18 +284,21 @@ std::string lastGoodPlace(const std::filesystem::path& file, const citygml::Pars
 
 } // namespace
 
-InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOptions& options, CityModelReadReport& report) {
+InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOptions& options,
+                       CityModelReadReport& report) {
     report = CityModelReadReport{};
     const std::string name = file.string();
     std::error_code ec;
-    if (std::filesystem::is_directory(file, ec)) throw Error(ExitCode::NoInput, name + ": " + std::strerror(EISDIR));
+    if (std::filesystem::is_directory(file, ec))
+        throw Error(ExitCode::NoInput, name + ": " + std::strerror(EISDIR));
     std::ifstream in(file, std::ios::binary);
-    if (!in) throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : ENOENT));
+    if (!in)
+        throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : ENOENT));
     CityGmlSceneBuilder builder(name, options, report);
 
     citygml::ParserParams params;
-    params.tesselate = false;    // keep polygons as the file has them (the extractor wants whole wall faces)
-    params.keepVertices = true;  // and their rings
+    params.tesselate = false;   // keep polygons as the file has them (the extractor wants whole wall faces)
+    params.keepVertices = true; // and their rings
     params.optimize = false;
     params.pruneEmptyObjects = false;
     auto logger = std::make_shared<FirstErrorLogger>();
@@ -274,13 +314,16 @@ InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOpt
     }
     if (!model) {
         std::string why = oneLine(logger->first());
-        if (why.empty()) why = "not a CityGML file (libcitygml read no city model)";
+        if (why.empty())
+            why = "not a CityGML file (libcitygml read no city model)";
         throw Error(ExitCode::Input, name + ": " + why);
     }
     report.format = "CityGML";
     for (const CityObject* o : model->getRootCityObjects()) {
-        if (o->getType() == COT::COT_Building || o->getType() == COT::COT_BuildingPart) builder.readBuilding(*o);
-        else ++report.skippedTypes[o->getTypeAsString()];
+        if (o->getType() == COT::COT_Building || o->getType() == COT::COT_BuildingPart)
+            builder.readBuilding(*o);
+        else
+            ++report.skippedTypes[o->getTypeAsString()];
     }
     return builder.finish();
 }

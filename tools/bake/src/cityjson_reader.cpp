@@ -36,7 +36,7 @@ constexpr double kMaxLod = 2.2; // the default picks the highest LOD up to this
 
 // Where in the input an element is, for error messages: file, line (CityJSONSeq), and a JSON path.
 class JsonPlace {
-public:
+  public:
     JsonPlace(const std::string& file, std::size_t line) : file_(file), line_(line) {}
 
     void setObject(std::string_view id) {
@@ -67,7 +67,8 @@ public:
             path.append("CityObjects[\"").append(printable(object_)).append("\"]");
             if (geometry_ >= 0) {
                 path.append(".geometry[").append(std::to_string(geometry_)).append("]");
-                if (field && *field) path.append(".").append(field);
+                if (field && *field)
+                    path.append(".").append(field);
             }
             indices();
         } else if (field && *field) {
@@ -84,12 +85,14 @@ public:
     static std::string printable(std::string_view s) {
         std::string out(s.substr(0, 60));
         for (char& c : out)
-            if (static_cast<unsigned char>(c) < 0x20 || c == '"' || c == '\\') c = '?';
-        if (s.size() > 60) out += "...";
+            if (static_cast<unsigned char>(c) < 0x20 || c == '"' || c == '\\')
+                c = '?';
+        if (s.size() > 60)
+            out += "...";
         return out;
     }
 
-private:
+  private:
     const std::string& file_;
     std::size_t line_;
     std::string_view object_;
@@ -107,15 +110,20 @@ std::string syntaxErrorPlace(std::string_view text, std::size_t lineOffset, std:
         std::size_t byte = std::min<std::size_t>(e.byte ? e.byte - 1 : 0, text.size());
         std::size_t line = 1, column = 1;
         for (std::size_t i = 0; i < byte; ++i) {
-            if (text[i] == '\n') ++line, column = 1;
-            else ++column;
+            if (text[i] == '\n')
+                ++line, column = 1;
+            else
+                ++column;
         }
         *lineOut = lineOffset ? lineOffset : line;
         std::string what = e.what();
-        // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error while parsing value - ..."
+        // "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error while parsing value
+        // - ..."
         const std::size_t dash = what.find(" - ");
-        if (dash != std::string::npos) what = what.substr(dash + 3);
-        if (what.size() > 120) what = what.substr(0, 120) + "...";
+        if (dash != std::string::npos)
+            what = what.substr(dash + 3);
+        if (what.size() > 120)
+            what = what.substr(0, 120) + "...";
         return "column " + std::to_string(column) + ": malformed JSON: " + what;
     } catch (const std::exception&) {
     }
@@ -143,30 +151,36 @@ bool parseLodText(std::string_view s, double& value) {
 }
 
 SurfaceKind surfaceKindOf(std::string_view type) {
-    if (type == "WallSurface" || type == "ClosureSurface") return SurfaceKind::Wall;
-    if (type == "RoofSurface") return SurfaceKind::Roof;
-    if (type == "GroundSurface") return SurfaceKind::Ground;
+    if (type == "WallSurface" || type == "ClosureSurface")
+        return SurfaceKind::Wall;
+    if (type == "RoofSurface")
+        return SurfaceKind::Roof;
+    if (type == "GroundSurface")
+        return SurfaceKind::Ground;
     return SurfaceKind::Unknown;
 }
 
 // Builds the scene from CityJSON objects: the whole file's CityObjects at once, or one CityJSONFeature at a
 // time with its own vertex list.
 class CityJsonSceneBuilder {
-public:
-    CityJsonSceneBuilder(const std::string& file, const CityModelReadOptions& options, CityModelReadReport& report)
+  public:
+    CityJsonSceneBuilder(const std::string& file, const CityModelReadOptions& options,
+                         CityModelReadReport& report)
         : file_(file), report_(report) {
         scene_.sourceName = file;
         if (!options.lod.empty()) {
             requested_.text = options.lod;
             if (!parseLodText(options.lod, requested_.value))
-                throw Error(ExitCode::Usage, "--lod must be a number such as 2 or 2.2, not '" + options.lod + "'");
+                throw Error(ExitCode::Usage,
+                            "--lod must be a number such as 2 or 2.2, not '" + options.lod + "'");
         }
     }
 
     // The top-level object of a CityJSON file or of a CityJSONSeq's first line: type, version, transform.
     void readHeader(dom::element root, const JsonPlace& place, bool seq) {
         dom::object top;
-        if (root.get_object().get(top)) place.failAt("not a CityJSON object (the top level is not a JSON object)");
+        if (root.get_object().get(top))
+            place.failAt("not a CityJSON object (the top level is not a JSON object)");
         std::string_view type, version;
         if (top["type"].get_string().get(type) || type != "CityJSON")
             place.failAt(seq ? "the first line is not a CityJSON header (\"type\": \"CityJSON\")"
@@ -174,7 +188,8 @@ public:
         if (top["version"].get_string().get(version))
             place.failAt("no \"version\" string");
         if (!(version.substr(0, 2) == "1." || version.substr(0, 2) == "2."))
-            place.failAt("unsupported CityJSON version '" + JsonPlace::printable(version) + "' (1.x and 2.0 are read)");
+            place.failAt("unsupported CityJSON version '" + JsonPlace::printable(version) +
+                         "' (1.x and 2.0 are read)");
         report_.format = std::string(seq ? "CityJSONSeq " : "CityJSON ") + std::string(version);
         dom::element t;
         if (!top["transform"].get(t)) {
@@ -182,20 +197,25 @@ public:
             readVec3(t["scale"], transform_.scale, p, "transform.scale");
             readVec3(t["translate"], transform_.translate, p, "transform.translate");
             for (double s : transform_.scale)
-                if (!(s > 0)) place.failAt("transform.scale: not a positive number");
+                if (!(s > 0))
+                    place.failAt("transform.scale: not a positive number");
             transform_.present = true;
         }
-        if (seq && !transform_.present) place.failAt("the CityJSONSeq header has no \"transform\" (required by CityJSON 2.0)");
+        if (seq && !transform_.present)
+            place.failAt("the CityJSONSeq header has no \"transform\" (required by CityJSON 2.0)");
     }
 
     // One set of city objects over one vertex list (the file's, or a feature's).
     void readObjects(dom::element root, JsonPlace& place) {
         dom::object top;
-        if (root.get_object().get(top)) place.failAt("not a JSON object");
+        if (root.get_object().get(top))
+            place.failAt("not a JSON object");
         dom::object objects;
-        if (top["CityObjects"].get_object().get(objects)) place.failAt("no \"CityObjects\" object");
+        if (top["CityObjects"].get_object().get(objects))
+            place.failAt("no \"CityObjects\" object");
         dom::array vertexArray;
-        if (top["vertices"].get_array().get(vertexArray)) place.failAt("no \"vertices\" array");
+        if (top["vertices"].get_array().get(vertexArray))
+            place.failAt("no \"vertices\" array");
         readVertices(vertexArray, place);
 
         // Group the objects into buildings: a Building and the BuildingParts below it, in file order.
@@ -205,14 +225,17 @@ public:
         objectById_.clear();
         for (dom::key_value_pair kv : objects) {
             dom::object object;
-            if (!kv.value.get_object().get(object)) objectById_.emplace(kv.key, object);
+            if (!kv.value.get_object().get(object))
+                objectById_.emplace(kv.key, object);
         }
         for (dom::key_value_pair kv : objects) {
             place.setObject(kv.key);
             dom::object object;
-            if (kv.value.get_object().get(object)) place.fail("not a JSON object", "");
+            if (kv.value.get_object().get(object))
+                place.fail("not a JSON object", "");
             std::string_view type;
-            if (object["type"].get_string().get(type)) place.fail("no \"type\" string", "");
+            if (object["type"].get_string().get(type))
+                place.fail("no \"type\" string", "");
             std::string_view rootId;
             if (type == "Building") {
                 rootId = kv.key;
@@ -230,7 +253,8 @@ public:
             }
             groups[it->second].emplace_back(kv.key, object);
         }
-        for (std::size_t g = 0; g < groups.size(); ++g) readBuilding(groupIds[g], groups[g], place);
+        for (std::size_t g = 0; g < groups.size(); ++g)
+            readBuilding(groupIds[g], groups[g], place);
     }
 
     InputScene finish() {
@@ -239,13 +263,16 @@ public:
         return std::move(scene_);
     }
 
-private:
-    static void readVec3(simdjson::simdjson_result<dom::element> e, double* out, JsonPlace& place, const char* what) {
+  private:
+    static void readVec3(simdjson::simdjson_result<dom::element> e, double* out, JsonPlace& place,
+                         const char* what) {
         dom::array a;
-        if (e.get_array().get(a) || a.size() != 3) place.failAt(std::string(what) + ": not an array of 3 numbers");
+        if (e.get_array().get(a) || a.size() != 3)
+            place.failAt(std::string(what) + ": not an array of 3 numbers");
         int k = 0;
         for (dom::element x : a) {
-            if (x.get_double().get(out[k]) || !std::isfinite(out[k]) || std::fabs(out[k]) > input_detail::kMaxCoordinate)
+            if (x.get_double().get(out[k]) || !std::isfinite(out[k]) ||
+                std::fabs(out[k]) > input_detail::kMaxCoordinate)
                 place.failAt(std::string(what) + ": not an array of 3 finite numbers");
             ++k;
         }
@@ -271,7 +298,8 @@ private:
                 if (integer && !transform_.present) {
                     place.setObject({});
                     place.push(i);
-                    place.fail("vertices are integers but the file has no \"transform\" to scale them", "vertices");
+                    place.fail("vertices are integers but the file has no \"transform\" to scale them",
+                               "vertices");
                 }
                 double value = 0;
                 if (x.get_double().get(value) || !std::isfinite(value)) {
@@ -298,16 +326,21 @@ private:
         std::string_view current = id;
         for (int depth = 0; depth < 32; ++depth) {
             const auto found = objectById_.find(current);
-            if (found == objectById_.end()) return current;
+            if (found == objectById_.end())
+                return current;
             dom::object object = found->second;
             std::string_view type;
-            if (object["type"].get_string().get(type)) return current;
-            if (type == "Building") return current;
+            if (object["type"].get_string().get(type))
+                return current;
+            if (type == "Building")
+                return current;
             dom::array parents;
             std::string_view parent;
-            if (object["parents"].get_array().get(parents) || parents.size() == 0 || parents.at(0).get_string().get(parent))
+            if (object["parents"].get_array().get(parents) || parents.size() == 0 ||
+                parents.at(0).get_string().get(parent))
                 return current;
-            if (!objectById_.count(parent)) return current;
+            if (!objectById_.count(parent))
+                return current;
             current = parent;
         }
         place.fail("BuildingPart parents form a cycle", "parents");
@@ -315,7 +348,8 @@ private:
 
     static bool geometryLod(dom::object geometry, Lod& lod) {
         dom::element l;
-        if (geometry["lod"].get(l)) return false;
+        if (geometry["lod"].get(l))
+            return false;
         std::string_view s;
         if (!l.get_string().get(s)) {
             lod.text = std::string(s);
@@ -333,18 +367,20 @@ private:
     }
 
     static bool isSurfaceGeometry(std::string_view type) {
-        return type == "MultiSurface" || type == "CompositeSurface" || type == "Solid" || type == "MultiSolid" ||
-               type == "CompositeSolid";
+        return type == "MultiSurface" || type == "CompositeSurface" || type == "Solid" ||
+               type == "MultiSolid" || type == "CompositeSolid";
     }
 
-    void readBuilding(std::string_view id, const std::vector<std::pair<std::string_view, dom::object>>& members,
+    void readBuilding(std::string_view id,
+                      const std::vector<std::pair<std::string_view, dom::object>>& members,
                       JsonPlace& place) {
         // Pass 1: validate geometry types, count what is skipped, find the LOD.
         std::optional<Lod> chosen;
         for (const auto& [memberId, object] : members) {
             place.setObject(memberId);
             dom::array geometries;
-            if (object["geometry"].get_array().get(geometries)) continue;
+            if (object["geometry"].get_array().get(geometries))
+                continue;
             int g = 0;
             for (dom::element ge : geometries) {
                 place.setGeometry(g++);
@@ -352,39 +388,49 @@ private:
                 std::string_view type;
                 if (ge.get_object().get(geometry) || geometry["type"].get_string().get(type))
                     place.fail("a geometry is an object with a \"type\"", "");
-                if (type == "GeometryInstance") continue;
-                if (type == "MultiPoint" || type == "MultiLineString") continue;
+                if (type == "GeometryInstance")
+                    continue;
+                if (type == "MultiPoint" || type == "MultiLineString")
+                    continue;
                 if (!isSurfaceGeometry(type))
                     place.fail("unknown geometry type '" + JsonPlace::printable(type) + "'", "type");
                 Lod lod;
-                if (!geometryLod(geometry, lod)) place.fail("no \"lod\" (a string such as \"2.2\", or a number)", "lod");
-                const bool wanted = requested_.value >= 0 ? lod.value == requested_.value : lod.value <= kMaxLod + 1e-9;
-                if (wanted && (!chosen || lod.value > chosen->value)) chosen = lod;
+                if (!geometryLod(geometry, lod))
+                    place.fail("no \"lod\" (a string such as \"2.2\", or a number)", "lod");
+                const bool wanted =
+                    requested_.value >= 0 ? lod.value == requested_.value : lod.value <= kMaxLod + 1e-9;
+                if (wanted && (!chosen || lod.value > chosen->value))
+                    chosen = lod;
             }
         }
         const uint32_t building = uint32_t(report_.buildingIds.size());
         report_.buildingIds.emplace_back(id);
-        if (!chosen) ++report_.buildingsWithoutGeometry;
-        else ++report_.lodsUsed[chosen->text];
+        if (!chosen)
+            ++report_.buildingsWithoutGeometry;
+        else
+            ++report_.lodsUsed[chosen->text];
 
         // Pass 2: the faces of the chosen LOD; templates and points/lines are counted.
         for (const auto& [memberId, object] : members) {
             place.setObject(memberId);
             dom::array geometries;
-            if (object["geometry"].get_array().get(geometries)) continue;
+            if (object["geometry"].get_array().get(geometries))
+                continue;
             int g = 0;
             for (dom::element ge : geometries) {
                 place.setGeometry(g++);
                 dom::object geometry = ge.get_object().value_unsafe();
                 std::string_view type = geometry["type"].get_string().value_unsafe();
                 if (!isSurfaceGeometry(type)) {
-                    if (type == "GeometryInstance") ++report_.templatesSkipped;
+                    if (type == "GeometryInstance")
+                        ++report_.templatesSkipped;
                     ++report_.skippedGeometries[std::string(type)];
                     continue;
                 }
                 Lod lod;
                 geometryLod(geometry, lod);
-                if (!chosen || lod.value != chosen->value) continue;
+                if (!chosen || lod.value != chosen->value)
+                    continue;
                 readGeometry(geometry, type, building, place);
             }
         }
@@ -392,9 +438,12 @@ private:
 
     void readGeometry(dom::object geometry, std::string_view type, uint32_t building, JsonPlace& place) {
         dom::array boundaries;
-        if (geometry["boundaries"].get_array().get(boundaries)) place.fail("no \"boundaries\" array", "boundaries");
+        if (geometry["boundaries"].get_array().get(boundaries))
+            place.fail("no \"boundaries\" array", "boundaries");
         // Nesting depth above the surfaces: MultiSurface 0, Solid 1 (shells), MultiSolid 2 (solids, shells).
-        const int depth = (type == "MultiSurface" || type == "CompositeSurface") ? 0 : type == "Solid" ? 1 : 2;
+        const int depth = (type == "MultiSurface" || type == "CompositeSurface") ? 0
+                          : type == "Solid"                                      ? 1
+                                                                                 : 2;
         semanticTypes_.clear();
         dom::element values;
         bool hasValues = false;
@@ -404,26 +453,31 @@ private:
             if (!semantics["surfaces"].get_array().get(surfaces))
                 for (dom::element s : surfaces) {
                     std::string_view t;
-                    semanticTypes_.push_back(s["type"].get_string().get(t) ? SurfaceKind::Unknown : surfaceKindOf(t));
+                    semanticTypes_.push_back(s["type"].get_string().get(t) ? SurfaceKind::Unknown
+                                                                           : surfaceKindOf(t));
                 }
             hasValues = !semantics["values"].get(values) && !values.is_null();
         }
         place.push(0);
-        readLevel(boundaries, depth, hasValues ? std::optional<dom::element>(values) : std::nullopt, building, place);
+        readLevel(boundaries, depth, hasValues ? std::optional<dom::element>(values) : std::nullopt, building,
+                  place);
         place.pop();
     }
 
     // One nesting level of boundaries (and the matching level of semantics.values).
-    void readLevel(dom::array level, int depth, std::optional<dom::element> values, uint32_t building, JsonPlace& place) {
+    void readLevel(dom::array level, int depth, std::optional<dom::element> values, uint32_t building,
+                   JsonPlace& place) {
         dom::array valueArray;
         const bool haveValueArray = values && !values->get_array().get(valueArray);
         std::size_t i = 0;
         for (dom::element e : level) {
             place.setTop(i);
             dom::array a;
-            if (e.get_array().get(a)) place.fail(depth > 0 ? "a shell or solid is an array" : "a surface is an array of rings");
+            if (e.get_array().get(a))
+                place.fail(depth > 0 ? "a shell or solid is an array" : "a surface is an array of rings");
             std::optional<dom::element> v;
-            if (haveValueArray && i < valueArray.size()) v = valueArray.at(i).value_unsafe();
+            if (haveValueArray && i < valueArray.size())
+                v = valueArray.at(i).value_unsafe();
             if (depth > 0) {
                 place.push(0);
                 readLevel(a, depth - 1, v, building, place);
@@ -431,7 +485,8 @@ private:
             } else {
                 SurfaceKind kind = SurfaceKind::Unknown;
                 int64_t s;
-                if (v && !v->get_int64().get(s) && s >= 0 && uint64_t(s) < semanticTypes_.size()) kind = semanticTypes_[std::size_t(s)];
+                if (v && !v->get_int64().get(s) && s >= 0 && uint64_t(s) < semanticTypes_.size())
+                    kind = semanticTypes_[std::size_t(s)];
                 readSurface(a, kind, building, place);
             }
             ++i;
@@ -439,7 +494,8 @@ private:
     }
 
     void readSurface(dom::array rings, SurfaceKind kind, uint32_t building, JsonPlace& place) {
-        if (rings.size() == 0) place.fail("a surface has no rings");
+        if (rings.size() == 0)
+            place.fail("a surface has no rings");
         InputFace face;
         face.firstCorner = uint32_t(scene_.cornerVertex.size());
         face.building = building;
@@ -451,12 +507,15 @@ private:
         for (dom::element ringElement : rings) {
             place.setTop(r);
             dom::array ring;
-            if (ringElement.get_array().get(ring)) place.fail("a ring is an array of vertex indices");
-            if (ring.size() < 3) place.fail("a ring needs at least 3 vertices, this one has " + std::to_string(ring.size()));
+            if (ringElement.get_array().get(ring))
+                place.fail("a ring is an array of vertex indices");
+            if (ring.size() < 3)
+                place.fail("a ring needs at least 3 vertices, this one has " + std::to_string(ring.size()));
             ringIndices_.clear();
             for (dom::element x : ring) {
                 uint64_t index;
-                if (x.get_uint64().get(index)) place.fail("a vertex index is not a non-negative integer");
+                if (x.get_uint64().get(index))
+                    place.fail("a vertex index is not a non-negative integer");
                 if (index >= vertices_.size())
                     place.fail("vertex index " + std::to_string(index) + " past the vertex list (" +
                                std::to_string(vertices_.size()) + " vertices)");
@@ -464,7 +523,8 @@ private:
             }
             if (r == 0) {
                 // Reversed: the axis swap is a reflection (see city_model_readers.h).
-                for (std::size_t k = ringIndices_.size(); k-- > 0;) scene_.cornerVertex.push_back(sceneVertex(ringIndices_[k]));
+                for (std::size_t k = ringIndices_.size(); k-- > 0;)
+                    scene_.cornerVertex.push_back(sceneVertex(ringIndices_[k]));
             } else {
                 ++report_.holes;
                 holeArea += ringArea();
@@ -478,14 +538,16 @@ private:
         scene_.faces.push_back(face);
         ++report_.surfaces[int(kind)];
         if (kind == SurfaceKind::Wall)
-            report_.wallSurfaceArea += std::max(0.0, polygonArea(scene_, face.firstCorner, face.cornerCount) - holeArea);
+            report_.wallSurfaceArea +=
+                std::max(0.0, polygonArea(scene_, face.firstCorner, face.cornerCount) - holeArea);
     }
 
     double ringArea() const {
         glm::dvec3 n(0);
         const glm::dvec3 o = vertices_[ringIndices_[0]];
         for (std::size_t k = 0; k < ringIndices_.size(); ++k) {
-            const glm::dvec3 a = vertices_[ringIndices_[k]] - o, b = vertices_[ringIndices_[(k + 1) % ringIndices_.size()]] - o;
+            const glm::dvec3 a = vertices_[ringIndices_[k]] - o,
+                             b = vertices_[ringIndices_[(k + 1) % ringIndices_.size()]] - o;
             n += glm::cross(a, b);
         }
         return 0.5 * glm::length(n);
@@ -494,7 +556,8 @@ private:
     uint32_t sceneVertex(uint32_t local) {
         uint32_t& s = sceneIndex_[local];
         if (s == kUnused) {
-            if (scene_.vertices.size() >= kUnused - 1) throw Error(ExitCode::Input, file_ + ": too many vertices (more than 2^32)");
+            if (scene_.vertices.size() >= kUnused - 1)
+                throw Error(ExitCode::Input, file_ + ": too many vertices (more than 2^32)");
             s = uint32_t(scene_.vertices.size());
             scene_.vertices.push_back(vertices_[local]);
         }
@@ -507,16 +570,18 @@ private:
     Transform transform_;
     Lod requested_;
     std::unordered_map<std::string_view, dom::object> objectById_; // the current CityObjects
-    std::vector<glm::dvec3> vertices_;  // the current vertex list, scene axes
-    std::vector<uint32_t> sceneIndex_;  // per vertex of the current list: its scene index, kUnused until used
+    std::vector<glm::dvec3> vertices_;                             // the current vertex list, scene axes
+    std::vector<uint32_t> sceneIndex_; // per vertex of the current list: its scene index, kUnused until used
     std::vector<SurfaceKind> semanticTypes_;
     std::vector<uint32_t> ringIndices_;
 };
 
-[[noreturn]] void failSyntax(const std::string& file, std::string_view text, std::size_t line, simdjson::error_code code) {
+[[noreturn]] void failSyntax(const std::string& file, std::string_view text, std::size_t line,
+                             simdjson::error_code code) {
     std::size_t at = 0;
     std::string what = syntaxErrorPlace(text, line, &at);
-    if (what == "malformed JSON") what += std::string(": ") + simdjson::error_message(code);
+    if (what == "malformed JSON")
+        what += std::string(": ") + simdjson::error_message(code);
     throw Error(ExitCode::Input, (at ? where(file, at) : file) + ": " + what);
 }
 
@@ -525,7 +590,8 @@ InputScene readWhole(const std::string& file, const std::string& data, const Cit
     CityJsonSceneBuilder builder(file, options, report);
     dom::parser parser;
     dom::element root;
-    if (auto code = parser.parse(data.data(), data.size(), true).get(root)) failSyntax(file, data, 0, code);
+    if (auto code = parser.parse(data.data(), data.size(), true).get(root))
+        failSyntax(file, data, 0, code);
     JsonPlace place(file, 0);
     builder.readHeader(root, place, false);
     builder.readObjects(root, place);
@@ -534,17 +600,21 @@ InputScene readWhole(const std::string& file, const std::string& data, const Cit
 
 // Feeds CityJSONSeq lines to the builder: the first non-blank line is the header, every other one a feature.
 class SeqReader {
-public:
+  public:
     SeqReader(const std::string& file, const CityModelReadOptions& options, CityModelReadReport& report)
         : file_(file), report_(report), builder_(file, options, report) {}
 
     void line(std::string_view text, std::size_t lineNumber) {
-        while (!text.empty() && (text.back() == '\r' || text.back() == ' ' || text.back() == '\t')) text.remove_suffix(1);
-        if (text.empty()) return;
+        while (!text.empty() && (text.back() == '\r' || text.back() == ' ' || text.back() == '\t'))
+            text.remove_suffix(1);
+        if (text.empty())
+            return;
         report_.largestRecordBytes = std::max<uint64_t>(report_.largestRecordBytes, text.size());
         dom::element root;
-        if (auto code = parser_.parse(text.data(), text.size(), true).get(root)) failSyntax(file_, text, lineNumber, code);
-        report_.workingBytes = std::max<uint64_t>(report_.workingBytes, parser_.capacity() + lineBufferBytes_);
+        if (auto code = parser_.parse(text.data(), text.size(), true).get(root))
+            failSyntax(file_, text, lineNumber, code);
+        report_.workingBytes =
+            std::max<uint64_t>(report_.workingBytes, parser_.capacity() + lineBufferBytes_);
         JsonPlace place(file_, lineNumber);
         if (!haveHeader_) {
             builder_.readHeader(root, place, true);
@@ -553,7 +623,8 @@ public:
         }
         std::string_view type;
         if (root["type"].get_string().get(type) || type != "CityJSONFeature")
-            place.failAt("not a CityJSONFeature (every line after the header is one: \"type\": \"CityJSONFeature\")");
+            place.failAt(
+                "not a CityJSONFeature (every line after the header is one: \"type\": \"CityJSONFeature\")");
         ++report_.features;
         builder_.readObjects(root, place);
     }
@@ -561,11 +632,12 @@ public:
     void setLineBufferBytes(std::size_t bytes) { lineBufferBytes_ = bytes; }
 
     InputScene finish() {
-        if (!haveHeader_) throw Error(ExitCode::Input, file_ + ": empty CityJSONSeq file (no header line)");
+        if (!haveHeader_)
+            throw Error(ExitCode::Input, file_ + ": empty CityJSONSeq file (no header line)");
         return builder_.finish();
     }
 
-private:
+  private:
     const std::string& file_;
     CityModelReadReport& report_;
     CityJsonSceneBuilder builder_;
@@ -575,15 +647,17 @@ private:
 };
 
 void checkTextStart(const std::string& file, std::string_view data) {
-    if (data.size() >= 3 && static_cast<unsigned char>(data[0]) == 0xEF && static_cast<unsigned char>(data[1]) == 0xBB &&
-        static_cast<unsigned char>(data[2]) == 0xBF)
-        throw Error(ExitCode::Input, where(file, 1) + ": a UTF-8 byte-order mark (JSON text must not start with one)");
+    if (data.size() >= 3 && static_cast<unsigned char>(data[0]) == 0xEF &&
+        static_cast<unsigned char>(data[1]) == 0xBB && static_cast<unsigned char>(data[2]) == 0xBF)
+        throw Error(ExitCode::Input,
+                    where(file, 1) + ": a UTF-8 byte-order mark (JSON text must not start with one)");
 }
 
 } // namespace
 
 double polygonArea(const InputScene& scene, uint32_t firstCorner, uint32_t cornerCount) {
-    if (cornerCount < 3) return 0;
+    if (cornerCount < 3)
+        return 0;
     glm::dvec3 n(0);
     const glm::dvec3 o = scene.vertices[scene.cornerVertex[firstCorner]];
     for (uint32_t k = 0; k < cornerCount; ++k) {
@@ -598,19 +672,22 @@ InputScene readCityJsonBuffer(const std::string& fileName, const std::string& da
                               const CityModelReadOptions& options, CityModelReadReport& report) {
     report = CityModelReadReport{};
     checkTextStart(fileName, data);
-    if (!seq) return readWhole(fileName, data, options, report);
+    if (!seq)
+        return readWhole(fileName, data, options, report);
     SeqReader reader(fileName, options, report);
     std::size_t start = 0, lineNumber = 0;
     while (start < data.size()) {
         std::size_t end = data.find('\n', start);
-        if (end == std::string::npos) end = data.size();
+        if (end == std::string::npos)
+            end = data.size();
         reader.line(std::string_view(data).substr(start, end - start), ++lineNumber);
         start = end + 1;
     }
     return reader.finish();
 }
 
-InputScene readCityJson(const std::filesystem::path& file, const CityModelReadOptions& options, CityModelReadReport& report) {
+InputScene readCityJson(const std::filesystem::path& file, const CityModelReadOptions& options,
+                        CityModelReadReport& report) {
     const std::string data = input_detail::readWholeFile(file);
     return readCityJsonBuffer(file.string(), data, false, options, report);
 }
@@ -620,10 +697,12 @@ InputScene readCityJsonSeq(const std::filesystem::path& file, const CityModelRea
     report = CityModelReadReport{};
     const std::string name = file.string();
     std::error_code ec;
-    if (std::filesystem::is_directory(file, ec)) throw Error(ExitCode::NoInput, name + ": " + std::strerror(EISDIR));
+    if (std::filesystem::is_directory(file, ec))
+        throw Error(ExitCode::NoInput, name + ": " + std::strerror(EISDIR));
     errno = 0;
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(name.c_str(), "rb"), &std::fclose);
-    if (!f) throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : ENOENT));
+    if (!f)
+        throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : ENOENT));
     SeqReader reader(name, options, report);
     char* buffer = nullptr;
     std::size_t capacity = 0;
@@ -634,15 +713,19 @@ InputScene readCityJsonSeq(const std::filesystem::path& file, const CityModelRea
         const ssize_t n = ::getline(&buffer, &capacity, f.get());
         owned.release();
         owned.reset(buffer);
-        if (n < 0) break;
+        if (n < 0)
+            break;
         ++lineNumber;
         std::string_view text(buffer, std::size_t(n));
-        if (lineNumber == 1) checkTextStart(name, text);
-        if (!text.empty() && text.back() == '\n') text.remove_suffix(1);
+        if (lineNumber == 1)
+            checkTextStart(name, text);
+        if (!text.empty() && text.back() == '\n')
+            text.remove_suffix(1);
         reader.setLineBufferBytes(capacity);
         reader.line(text, lineNumber);
     }
-    if (std::ferror(f.get())) throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : EIO));
+    if (std::ferror(f.get()))
+        throw Error(ExitCode::NoInput, name + ": " + std::strerror(errno ? errno : EIO));
     return reader.finish();
 }
 

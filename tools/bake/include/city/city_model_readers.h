@@ -28,25 +28,27 @@ struct CityModelReadOptions {
 
 // What a city-model reader read and what it left out.
 struct CityModelReadReport {
-    std::string format;                  // e.g. "CityJSON 2.0", "CityJSONSeq 2.0", "CityGML"
-    uint64_t buildings = 0;              // scene buildings (a Building with its parts)
-    uint64_t buildingParts = 0;          // BuildingParts read as part of their Building
-    uint64_t features = 0;               // CityJSONSeq: CityJSONFeature lines
-    uint64_t buildingsWithoutGeometry = 0; // no surfaces at the chosen (or requested) LOD
-    std::map<std::string, uint64_t> lodsUsed;       // LOD as the file spells it -> buildings read at it
-    std::map<std::string, uint64_t> skippedTypes;   // non-building city objects, by type
-    std::map<std::string, uint64_t> skippedGeometries; // geometries not read: "GeometryInstance" (templates), points, lines
+    std::string format;                           // e.g. "CityJSON 2.0", "CityJSONSeq 2.0", "CityGML"
+    uint64_t buildings = 0;                       // scene buildings (a Building with its parts)
+    uint64_t buildingParts = 0;                   // BuildingParts read as part of their Building
+    uint64_t features = 0;                        // CityJSONSeq: CityJSONFeature lines
+    uint64_t buildingsWithoutGeometry = 0;        // no surfaces at the chosen (or requested) LOD
+    std::map<std::string, uint64_t> lodsUsed;     // LOD as the file spells it -> buildings read at it
+    std::map<std::string, uint64_t> skippedTypes; // non-building city objects, by type
+    std::map<std::string, uint64_t>
+        skippedGeometries;               // geometries not read: "GeometryInstance" (templates), points, lines
     uint64_t templatesSkipped = 0;       // GeometryInstance geometries (templates are not read)
     uint64_t holes = 0;                  // inner rings: the outer ring is kept, the holes are not
     uint64_t surfaces[4] = {0, 0, 0, 0}; // faces per SurfaceKind (Unknown, Wall, Roof, Ground)
     double wallSurfaceArea = 0;          // m2 of WallSurface/ClosureSurface faces (outer ring less holes)
     uint64_t largestRecordBytes = 0;     // CityJSONSeq: the longest line
-    uint64_t workingBytes = 0;           // CityJSONSeq: the most the reader held besides the scene (line + parse)
+    uint64_t workingBytes = 0; // CityJSONSeq: the most the reader held besides the scene (line + parse)
     std::vector<std::string> buildingIds; // per scene building: the id as the input spells it
 };
 
 // CityJSON 1.1 / 2.0 (`.json`, `.city.json`), the whole file at once (simdjson).
-InputScene readCityJson(const std::filesystem::path& file, const CityModelReadOptions& options, CityModelReadReport& report);
+InputScene readCityJson(const std::filesystem::path& file, const CityModelReadOptions& options,
+                        CityModelReadReport& report);
 
 // CityJSONSeq (`.city.jsonl`): a CityJSON header line, then one CityJSONFeature per line, read one line at a
 // time (the reader's memory besides the scene is one line and its parse).
@@ -59,7 +61,8 @@ InputScene readCityJsonBuffer(const std::string& fileName, const std::string& da
                               const CityModelReadOptions& options, CityModelReadReport& report);
 
 // CityGML 2.0 (`.gml`, `.citygml`) through libcitygml.
-InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOptions& options, CityModelReadReport& report);
+InputScene readCityGml(const std::filesystem::path& file, const CityModelReadOptions& options,
+                       CityModelReadReport& report);
 
 // Unsigned polygon area (m2) of corners [first, first + count) of `scene` (Newell's method).
 double polygonArea(const InputScene& scene, uint32_t firstCorner, uint32_t cornerCount);
