@@ -348,7 +348,11 @@ std::string formatCityModelSummary(const CityModelReadReport& r, const BakeRepor
     t << "  " << r.format << ": " << r.buildings << " buildings (" << r.buildingParts << " parts";
     if (r.features)
         t << ", " << r.features << " features, longest " << humanBytes(r.largestRecordBytes);
-    t << "), LODs used: " << countsText(r.lodsUsed);
+    t << "), LODs used:";
+    for (const auto& [lod, n] : r.lodsUsed)
+        t << " " << lod << " (" << n << " buildings)";
+    if (r.lodsUsed.empty())
+        t << " none";
     if (r.buildingsWithoutGeometry)
         t << "; " << r.buildingsWithoutGeometry << " buildings without geometry at that LOD";
     t << "\n  surfaces: wall " << r.surfaces[int(SurfaceKind::Wall)] << ", roof " << r.surfaces[int(SurfaceKind::Roof)]
@@ -393,12 +397,16 @@ int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) 
     } else {
         std::set<std::string> stems;
         for (const fs::path& input : options.inputs) {
-            if (!stems.insert(input.stem().string()).second) {
-                err << "citybake: error: two inputs are named '" << input.stem().string()
-                    << "': their outputs would collide in " << options.output.string() << std::endl;
+            // "x.city.json" and "x.city.jsonl" bake into "x", as "x.obj" does
+            std::string stem = input.stem().string();
+            if (stem.size() > 5 && stem.compare(stem.size() - 5, 5, ".city") == 0)
+                stem.resize(stem.size() - 5);
+            if (!stems.insert(stem).second) {
+                err << "citybake: error: two inputs are named '" << stem << "': their outputs would collide in "
+                    << options.output.string() << std::endl;
                 return int(ExitCode::Usage);
             }
-            destinations.push_back(options.output / input.stem());
+            destinations.push_back(options.output / stem);
         }
         std::error_code ec;
         fs::create_directory(options.output, ec);

@@ -14,7 +14,8 @@ namespace city {
 
 struct BatchOptions {
     std::vector<std::filesystem::path> inputs;
-    // One input bakes into `output` itself; several bake into output/<input stem>/.
+    // One input bakes into `output` itself; several bake into output/<input stem>/ (".city" of
+    // ".city.json" / ".city.jsonl" dropped too).
     std::filesystem::path output;
     BakeOptions bake;
     TextureFileFormat format = TextureFileFormat::Both;
