@@ -4,6 +4,7 @@
 #include "city/batch_bake.h"
 #include "city/error.h"
 #include "city/input_readers.h"
+#include "city/scene_generator.h"
 
 #include <glm/geometric.hpp>
 
@@ -129,40 +130,147 @@ InputScene slopedBoxes(double ox, double oz, double baseY) {
     return s;
 }
 
-TEST(Terrain, SlopedSceneFollowsEveryBuildingsBaseWithinTheTolerance) {
+// The feet of the walls the bake keeps (extraction and hidden-wall removal, the terrain's input; a hidden
+// party wall has no foot anyone sees): points every metre along the bottom of each wall standing at its
+// building's lowest wall bottom, at that height.
+struct Foot {
+    double x, y, z;
+    uint32_t building;
+};
+std::vector<Foot> wallFeet(const InputScene& scene) {
+    std::vector<Wall> walls = extractWalls(scene).walls;
+    removeHiddenWalls(walls);
+    std::vector<double> lowest(scene.buildingCount, 1e300);
+    for (const Wall& w : walls)
+        lowest[w.building] = std::min(lowest[w.building], w.ymin);
+    std::vector<Foot> feet;
+    for (const Wall& w : walls) {
+        if (w.ymin > lowest[w.building] + 1e-6)
+            continue;
+        const int n = std::max(1, int(std::ceil(glm::length(w.p1 - w.p0))));
+        for (int t = 0; t <= n; ++t)
+            feet.push_back({w.p0.x + (w.p1.x - w.p0.x) * t / n, w.ymin, w.p0.y + (w.p1.y - w.p0.y) * t / n, w.building});
+    }
+    return feet;
+}
+
+// What the terrain promises at the feet: none floats (the ground under no wall foot lies lower than the
+// foot), and a foot with no other building's foot more than 0.1 m higher within three terrain steps has
+// the ground within 0.1 m above it. Returns how many feet were near such a higher neighbour.
+size_t expectTerrainFitsTheFeet(const InputScene& scene, const BakedCity& city) {
+    const Manifest& m = city.manifest;
+    const std::vector<Foot> feet = wallFeet(scene);
+    EXPECT_FALSE(feet.empty());
+    const double radius = 3.0 * m.terrain.cellSize;
+    size_t nearHigher = 0;
+    for (const Foot& f : feet) {
+        const double ground = terrainHeightAt(m.terrain, city.terrain, f.x - m.origin[0], f.z - m.origin[2]) + m.origin[1];
+        EXPECT_LE(f.y - ground, 0.1 + 1e-3) << "a foot floats at " << f.x << ", " << f.z; // 0 at the bake's samples
+        bool higherNear = false;
+        for (const Foot& g : feet)
+            higherNear = higherNear || (g.building != f.building && g.y > f.y + 0.1 && std::hypot(g.x - f.x, g.z - f.z) <= radius);
+        nearHigher += higherNear;
+        if (!higherNear) {
+            EXPECT_LE(ground - f.y, 0.1 + 1e-3) << "a foot buried at " << f.x << ", " << f.z;
+        }
+    }
+    return nearHigher;
+}
+
+// Beyond the fitted field the ground relaxes to one plain level: the outermost ring of samples is one value,
+// within the range of the bases, and far away the ground is that value.
+void expectPlainBeyondTheBorder(const BakedCity& city, double lo, double hi) {
+    const Manifest& m = city.manifest;
+    const Texture& t = city.terrain;
+    const float plain = bitsFloat(t.at(0, 0, 0));
+    for (uint32_t j = 0; j < t.height; ++j)
+        for (uint32_t i = 0; i < t.width; ++i)
+            if (i == 0 || j == 0 || i + 1 == t.width || j + 1 == t.height) {
+                ASSERT_EQ(bitsFloat(t.at(i, j, 0)), plain) << i << "," << j;
+            }
+    EXPECT_GE(plain + m.origin[1], lo - 1e-3);
+    EXPECT_LE(plain + m.origin[1], hi + 1e-3);
+    for (double far : {-1e5, 1e5})
+        EXPECT_EQ(terrainHeightAt(m.terrain, t, far, -far), plain);
+}
+
+TEST(Terrain, SlopedSceneNoFootFloatsAndFeetAwayFromHigherNeighboursFit) {
     BakeReport report;
     BakeOptions options;
-    const BakedCity city = bakeScene(slopedBoxes(0, 0, 200), options, report);
+    const InputScene scene = slopedBoxes(0, 0, 200);
+    const BakedCity city = bakeScene(scene, options, report);
     const Manifest& m = city.manifest;
     EXPECT_GT(m.terrain.samplesX * m.terrain.samplesZ, 1u);
-    EXPECT_LE(report.terrainMaxGap, options.terrain.tolerance);
     EXPECT_FLOAT_EQ(m.groundHeight, 200.0f); // still the lowest ground
-    for (int j = 0; j < 6; ++j)
-        for (int i = 0; i < 8; ++i) {
-            const double x = 12.0 * i, z = 12.0 * j, y = 200 + 0.08 * x + 0.03 * z;
-            for (double dx : {0.0, 8.0})
-                for (double dz : {0.0, 8.0}) {
-                    const double h = terrainHeightAt(m.terrain, city.terrain, x + dx - m.origin[0], z + dz - m.origin[2]);
-                    EXPECT_LE(y - h, options.terrain.tolerance + 1e-3) << i << "," << j; // no gap under a wall
-                    EXPECT_LE(h - y, options.terrain.tolerance / options.terrain.burialWeight + 1e-3) << i << "," << j;
-                }
-        }
-    // Coarse: far fewer samples than buildings' corners, and no finer than the wall grid.
-    EXPECT_LT(m.terrain.samplesX * m.terrain.samplesZ, 48u * 4u);
-    EXPECT_GE(m.terrain.cellSize, m.grid.cellSize);
+    expectTerrainFitsTheFeet(scene, city);
+    EXPECT_LE(report.terrainMaxGap, 1e-3);
+    EXPECT_LE(report.terrainMaxBurialOffStep, options.terrain.footTolerance + 1e-3);
+    EXPECT_GT(report.terrainFeet, 0u);
     // Between and beyond the buildings the ground stays within the bases' range.
-    for (float h = 0; uint32_t t : city.terrain.texels) {
-        h = bitsFloat(t);
-        EXPECT_GE(h, 200.0f);
+    for (uint32_t t : city.terrain.texels) {
+        const float h = bitsFloat(t);
+        EXPECT_GE(h, 200.0f - 1e-3f);
         EXPECT_LE(h, 200.0f + 0.08f * 92 + 0.03f * 68 + 1e-3f);
     }
+    expectPlainBeyondTheBorder(city, 200, 200 + 0.08 * 84 + 0.03 * 60);
     EXPECT_NO_THROW(validateBakedCity(city, "sloped"));
-    // A tighter tolerance refines the terrain.
-    BakeReport fine;
-    options.terrain.tolerance = 0.05;
-    const BakedCity refined = bakeScene(slopedBoxes(0, 0, 200), options, fine);
-    EXPECT_LE(fine.terrainMaxGap, 0.05);
-    EXPECT_GE(refined.manifest.terrain.samplesX, m.terrain.samplesX);
+}
+
+// citygen --terrain-slope: Eixample blocks and boxes on hilly ground, lots side by side at their own base.
+TEST(Terrain, GeneratedSlopedCityNoFootFloatsAndFeetAwayFromHigherNeighboursFit) {
+    SceneSpec spec;
+    spec.kind = SceneKind::City;
+    spec.blocks = 4;
+    spec.terrainSlope = 0.06;
+    spec.floors = true;
+    spec.offsetX = 447000;
+    spec.offsetZ = 5350000;
+    const InputScene scene = generateScene(spec);
+    BakeReport report;
+    const BakedCity city = bakeScene(scene, BakeOptions{}, report);
+    ASSERT_GT(city.manifest.terrain.samplesX * city.manifest.terrain.samplesZ, 1u);
+    const size_t nearHigher = expectTerrainFitsTheFeet(scene, city);
+    EXPECT_LT(nearHigher, wallFeet(scene).size()); // the check is not empty
+    EXPECT_LE(report.terrainMaxGap, 1e-3);
+    EXPECT_GT(report.terrainFeetWithin, report.terrainFeet / 2);
+}
+
+// The step is the coarsest whose field stays within the tolerance of the finest estimate: a larger
+// tolerance never refines, and the coarser field lies within it of the finest one at that one's samples.
+TEST(Terrain, TheStepIsTheCoarsestWithinTheToleranceOfTheFinestEstimate) {
+    const InputScene scene = slopedBoxes(0, 0, 200);
+    BakeOptions options;
+    options.terrain.borderSlope = 0; // compare the fitted fields alone
+    BakeReport fineReport;
+    const BakedCity fine = bakeScene(scene, options, fineReport);
+    ASSERT_FLOAT_EQ(fine.manifest.terrain.cellSize, float(fineReport.terrainFinestStep)); // the estimate itself
+    double previousStep = fine.manifest.terrain.cellSize;
+    for (double tolerance : {0.5, 2.0, 5.0}) {
+        options.terrain.tolerance = tolerance;
+        BakeReport report;
+        const BakedCity coarse = bakeScene(scene, options, report);
+        EXPECT_GE(coarse.manifest.terrain.cellSize, previousStep) << tolerance;
+        previousStep = coarse.manifest.terrain.cellSize;
+        const TerrainSpec& f = fine.manifest.terrain;
+        for (uint32_t j = 0; j < f.samplesZ; ++j)
+            for (uint32_t i = 0; i < f.samplesX; ++i) {
+                const double x = f.originX + double(i) * f.cellSize, z = f.originZ + double(j) * f.cellSize;
+                EXPECT_NEAR(terrainHeightAt(coarse.manifest.terrain, coarse.terrain, x, z), bitsFloat(fine.terrain.at(i, j, 0)),
+                            tolerance + 1e-3)
+                    << tolerance << ": " << i << "," << j;
+            }
+    }
+    EXPECT_GT(previousStep, fine.manifest.terrain.cellSize); // 5 m lets the field coarsen
+}
+
+TEST(Terrain, TheFieldStaysWithinTheSampleBudget) {
+    BakeOptions options;
+    options.terrain.maxSamples = 60;
+    BakeReport report;
+    const BakedCity city = bakeScene(slopedBoxes(0, 0, 200), options, report);
+    const uint64_t b = report.terrainBorderSamples;
+    EXPECT_LE((city.manifest.terrain.samplesX - 2 * b) * (city.manifest.terrain.samplesZ - 2 * b), 60u);
+    EXPECT_LE(report.terrainMaxGap, 1e-3); // coarse, but still no foot floats
 }
 
 TEST(Terrain, TheSameAtUtmCoordinates) {

@@ -63,6 +63,11 @@ int main(int argc, char** argv) {
             "differ by at most this form one wall face", cxxopts::value<double>()->default_value("6"))
         ("plane-tolerance", "metres: the faces of one wall face lie within a vertical slab this thick (default: "
             "the wall tolerance)", cxxopts::value<double>())
+        ("terrain-tolerance", "metres: the terrain's step is the largest whose field stays within this of the finest "
+            "ground estimate (coarse where the ground is smooth); a scene whose bases all lie within it is flat",
+            cxxopts::value<double>()->default_value("0.1"))
+        ("terrain-max-samples", "most samples the terrain's fitted field may hold (default: half the segment "
+            "texture's bytes, at least 65536)", cxxopts::value<uint64_t>())
         ("keep-inside-out", "do not flip closed buildings whose faces all point inwards")
         ("keep-hidden-walls", "keep back-to-back walls that no viewer can see")
         ("tolerance-sweep", "also report walls and represented wall area for wall tolerances 0.05, 0.1, 0.25, 0.5, 1 "
@@ -100,6 +105,11 @@ int main(int argc, char** argv) {
             o.bake.extract.uncoveredTolerance = args["uncovered-tolerance"].as<double>();
         if (args.count("plane-tolerance"))
             o.bake.extract.planeTolerance = args["plane-tolerance"].as<double>();
+        o.bake.terrain.tolerance = args["terrain-tolerance"].as<double>();
+        if (!(o.bake.terrain.tolerance >= 0))
+            throw city::Error(city::ExitCode::Usage, "--terrain-tolerance must not be negative");
+        if (args.count("terrain-max-samples"))
+            o.bake.terrain.maxSamples = std::max<uint64_t>(args["terrain-max-samples"].as<uint64_t>(), 4);
         o.bake.extract.fixInsideOut = args.count("keep-inside-out") == 0;
         o.bake.hidden.enabled = args.count("keep-hidden-walls") == 0;
         o.toleranceSweep = args.count("tolerance-sweep") > 0;

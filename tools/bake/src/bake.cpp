@@ -204,8 +204,14 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.secondsRasterize = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
-    const TerrainResult terrain = buildTerrain(terrainSamples(scene, extracted.walls, m.origin, options.terrain), grid,
-                                               options.maxTextureSize, options.terrain);
+    TerrainOptions terrainOptions = options.terrain;
+    if (terrainOptions.maxSamples == 0) {
+        // Half the segment texture's bytes (4 bytes a sample): the other half is left for roofs.
+        const auto [w, h] = segmentTextureSize(segments.size());
+        terrainOptions.maxSamples = std::max<uint64_t>(uint64_t(w) * h * 4 * 4 / 2 / 4, 65536);
+    }
+    const TerrainResult terrain = buildTerrain(terrainSamples(scene, extracted.walls, m.origin, terrainOptions), grid,
+                                               options.maxTextureSize, terrainOptions);
     m.terrain = terrain.spec;
     city.terrain = terrain.texture;
     for (uint32_t h : city.terrain.texels)
@@ -214,8 +220,16 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.terrainSamplesX = terrain.spec.samplesX;
     report.terrainSamplesZ = terrain.spec.samplesZ;
     report.terrainCellSize = terrain.spec.samplesX * terrain.spec.samplesZ > 1 ? double(terrain.spec.cellSize) : 0.0;
+    report.terrainTolerance = terrainOptions.tolerance;
+    report.terrainFinestStep = terrain.finestStep;
+    report.terrainLevelError = terrain.levelError;
+    report.terrainBorderSamples = terrain.borderSamples;
+    report.terrainFeet = terrain.feet;
+    report.terrainFeetWithin = terrain.feetWithin;
+    report.terrainStepFeet = terrain.stepFeet;
     report.terrainMaxGap = terrain.maxGap;
     report.terrainMaxBurial = terrain.maxBurial;
+    report.terrainMaxBurialOffStep = terrain.maxBurialOffStep;
     report.terrainBytes = city.terrain.bytes();
     report.secondsTerrain = secondsSince(start);
 

@@ -62,6 +62,7 @@ nlohmann::json optionsJson(const BakeOptions& o, TextureFileFormat format) {
             {"uncovered_tolerance", o.extract.uncoveredTolerance},
             {"fix_inside_out", o.extract.fixInsideOut},
             {"remove_hidden_walls", o.hidden.enabled},
+            {"terrain_tolerance", o.terrain.tolerance},
             {"format", formats[int(format)]}};
 }
 
@@ -241,8 +242,15 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
     t << "  terrain " << r.terrainSamplesX << " x " << r.terrainSamplesZ << " samples";
     if (r.terrainCellSize > 0)
         t << " every " << r.terrainCellSize << " m";
-    t << "; at building bases: worst gap under a wall " << r.terrainMaxGap << " m, worst buried foot "
-      << r.terrainMaxBurial << " m\n";
+    if (r.terrainBorderSamples)
+        t << " (" << r.terrainBorderSamples << " a side relax to a plain)";
+    if (r.terrainFinestStep > 0)
+        t << ", within " << r.terrainLevelError << " m of the " << r.terrainFinestStep << " m estimate (tolerance "
+          << r.terrainTolerance << " m)";
+    t << "; at " << r.terrainFeet << " wall feet: " << r.terrainFeetWithin << " within "
+      << TerrainOptions{}.footTolerance << " m, worst gap under a wall " << r.terrainMaxGap << " m, worst buried foot "
+      << r.terrainMaxBurial << " m (" << r.terrainMaxBurialOffStep << " m leaving out the " << r.terrainStepFeet
+      << " with a foot over " << TerrainOptions{}.footTolerance << " m higher within a terrain cell)\n";
     t << std::setprecision(3) << "  seconds: read " << r.secondsRead << ", extract " << r.secondsExtract
       << ", rasterize " << r.secondsRasterize << ", terrain " << r.secondsTerrain << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
     for (const std::string& note : r.notes)
@@ -270,8 +278,16 @@ std::string reportJson(const BakeReport& r) {
          {{"samples_x", r.terrainSamplesX},
           {"samples_z", r.terrainSamplesZ},
           {"cell_size", r.terrainCellSize},
+          {"tolerance", r.terrainTolerance},
+          {"finest_step", r.terrainFinestStep},
+          {"level_error", r.terrainLevelError},
+          {"border_samples", r.terrainBorderSamples},
+          {"feet", r.terrainFeet},
+          {"feet_within", r.terrainFeetWithin},
+          {"step_feet", r.terrainStepFeet},
           {"max_gap", r.terrainMaxGap},
-          {"max_burial", r.terrainMaxBurial}}},
+          {"max_burial", r.terrainMaxBurial},
+          {"max_burial_off_step", r.terrainMaxBurialOffStep}}},
         {"seconds",
          {{"read", r.secondsRead},
           {"extract", r.secondsExtract},

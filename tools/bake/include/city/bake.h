@@ -45,8 +45,13 @@ struct BakeReport {
     uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0, terrainBytes = 0;
     uint32_t terrainSamplesX = 1, terrainSamplesZ = 1;
     double terrainCellSize = 0;  // metres between terrain samples (0 for a flat 1x1 terrain)
-    double terrainMaxGap = 0;    // metres: worst terrain below a building base sample (TerrainResult::maxGap)
-    double terrainMaxBurial = 0; // metres: worst terrain above a building base sample
+    double terrainTolerance = 0; // the options' tolerance the step was chosen by
+    double terrainFinestStep = 0, terrainLevelError = 0; // the ground estimate's step; the field against it
+    uint32_t terrainBorderSamples = 0; // per side, relaxing to the plain level
+    uint64_t terrainFeet = 0, terrainFeetWithin = 0, terrainStepFeet = 0; // TerrainResult's foot counts
+    double terrainMaxGap = 0;    // metres: worst terrain below a wall foot (TerrainResult::maxGap)
+    double terrainMaxBurial = 0; // metres: worst terrain above a wall foot
+    double terrainMaxBurialOffStep = 0; // the same, feet below a higher neighbour's left out
     WallCoverage coverage;          // share of the input's wall area the segments represent, outside bound
     uint64_t flippedBuildings = 0;  // inside-out buildings turned right side out
     HiddenWallStats hidden;         // back-to-back walls removed (segments and bytes saved)
