@@ -21,6 +21,8 @@ const char* discardReasonName(DiscardReason reason) {
     case DiscardReason::Duplicate: return "duplicate";
     case DiscardReason::InvalidNumbers: return "invalid_numbers";
     case DiscardReason::Sliver: return "sliver";
+    case DiscardReason::RoofSurface: return "roof_surface";
+    case DiscardReason::GroundSurface: return "ground_surface";
     case DiscardReason::Count: break;
     }
     return "unknown";
@@ -190,7 +192,8 @@ FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const Extr
     const double len = glm::length(N), area = 0.5 * len;
     if (area < opt.degenerateArea || len / longest < opt.sliverAltitude) return FaceClass::Sliver;
     if (std::abs(N.y) > lim.sinLean * len) return FaceClass::NotVertical;
-    if (std::abs(N.y) > opt.verticalTolerance * len) return FaceClass::Candidate; // leaning: only as a group
+    // Leaning: only as a group, unless the input says it is a wall.
+    if (std::abs(N.y) > opt.verticalTolerance * len && face.surface != SurfaceKind::Wall) return FaceClass::Candidate;
 
     const Frame f = Frame::make(o, N);
     Box box;
@@ -422,8 +425,17 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         w.sourceFaceCount = faceCount;
         single.push_back({w, faceIndex});
     };
+    // The lean up to which a face counts as vertical: the vertical tolerance, or for a face the input calls
+    // a wall, the angle tolerance.
+    const auto verticalLimit = [&](const InputFace& face) {
+        return face.surface == SurfaceKind::Wall ? lim.sinLean : opt.verticalTolerance;
+    };
     for (uint32_t i = 0; i < scene.faces.size(); ++i) {
         const InputFace& face = scene.faces[i];
+        if (face.surface == SurfaceKind::Roof || face.surface == SurfaceKind::Ground) {
+            discard(face.surface == SurfaceKind::Roof ? DiscardReason::RoofSurface : DiscardReason::GroundSurface);
+            continue;
+        }
         const bool flipped = face.building < flip.size() && flip[face.building];
         const FaceClass cls = analyzeFace(scene, face, opt, lim, flipped, g);
         faceArea(g, cls);
@@ -437,13 +449,14 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         case FaceClass::Candidate:
             if (cls == FaceClass::Candidate && g.vertex.size() == 3 && i + 1 < scene.faces.size() &&
                 scene.faces[i + 1].building == face.building && scene.faces[i + 1].texture == face.texture &&
-                std::abs(g.normal.y) <= opt.verticalTolerance * glm::length(g.normal)) {
+                scene.faces[i + 1].surface == face.surface &&
+                std::abs(g.normal.y) <= verticalLimit(face) * glm::length(g.normal)) {
                 // Fast path: the next face completes a rectangle (the usual triangulated quad).
                 const InputFace& next = scene.faces[i + 1];
                 const bool nextFlipped = next.building < flip.size() && flip[next.building];
                 const FaceClass cls2 = analyzeFace(scene, next, opt, lim, nextFlipped, g2);
                 if (cls2 == FaceClass::Candidate && glm::dot(g.normal, g2.normal) > 0 && pairAsQuad(scene, g, g2, quad) &&
-                    std::abs(quad.normal.y) <= opt.verticalTolerance * glm::length(quad.normal) &&
+                    std::abs(quad.normal.y) <= verticalLimit(face) * glm::length(quad.normal) &&
                     loopIsRectangle(scene, quad.vertex.data(), 4, quad.normal, opt)) {
                     faceArea(g2, cls2);
                     emitSingle(quad, i, 2);

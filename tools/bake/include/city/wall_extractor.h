@@ -45,7 +45,19 @@ struct ExtractOptions {
 // Degenerate: fewer than 3 distinct corners. Sliver: 3 or more corners but (almost) no area: thinner than
 // sliverAltitude or smaller than degenerateArea (ear-clipping leftovers), and not absorbed into a wall.
 // NotRectangle: a near-vertical face that no rectangle covers (all its cover strips were too low).
-enum class DiscardReason : uint8_t { NotVertical, NotRectangle, Degenerate, NonPlanar, Duplicate, InvalidNumbers, Sliver, Count };
+// RoofSurface, GroundSurface: the input says the face is a roof or the ground (InputFace::surface), never a wall.
+enum class DiscardReason : uint8_t {
+    NotVertical,
+    NotRectangle,
+    Degenerate,
+    NonPlanar,
+    Duplicate,
+    InvalidNumbers,
+    Sliver,
+    RoofSurface,
+    GroundSurface,
+    Count
+};
 const char* discardReasonName(DiscardReason reason); // "not_vertical", "not_rectangle", ...
 
 // A kept wall in world coordinates (double): its bottom edge from p0 to p1 on the ground plane
@@ -105,6 +117,9 @@ struct ExtractResult {
 //   reversedCopyInBuildingIsDuplicate. Opposite-facing coincident walls of different buildings (party
 //   walls) are both kept.
 // - Walls come in the input order of their first face. Segment ends are input corners (exact doubles).
+// - The input's own surface kind (InputFace::surface) comes first: Roof and Ground faces are never walls
+//   (counted as roof_surface and ground_surface); a Wall face leaning at most angleTolerance is judged as
+//   if it were vertical (a rectangle on its own, a triangle pair's half); Unknown faces follow the normal.
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& options = {});
 //
 // With wall covering (the defaults since issue 5), everything above holds except the rectangle test for
