@@ -478,17 +478,17 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
     result.step = chosen.cell;
     result.finestStep = fine.cell;
 
-    // The border, relaxing to the mean of the edge.
-    double edgeSum = 0, edgeMax = 0;
-    uint64_t edgeCount = 0;
+    // The border, descending to the lowest edge height: a plain at the city's lowest ground, so that
+    // nothing beyond the edge rises above it (an eye standing just outside at the edge's height stays above
+    // the ground).
+    double plain = std::numeric_limits<double>::infinity(), edgeMax = 0;
     const auto forEdge = [&](auto&& f) {
         for (uint32_t j = 0; j < chosen.nz; ++j)
             for (uint32_t i = 0; i < chosen.nx; ++i)
                 if (i == 0 || j == 0 || i + 1 == chosen.nx || j + 1 == chosen.nz)
                     f(values[chosen.index(i, j)]);
     };
-    forEdge([&](double h) { edgeSum += h, ++edgeCount; });
-    const double plain = edgeSum / double(edgeCount);
+    forEdge([&](double h) { plain = std::min(plain, h); });
     forEdge([&](double h) { edgeMax = std::max(edgeMax, std::fabs(h - plain)); });
     uint32_t border = 0;
     if (options.borderSlope > 0 && edgeMax > options.footTolerance) {

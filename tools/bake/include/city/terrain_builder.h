@@ -25,9 +25,10 @@ struct TerrainOptions {
     // Samples the fitted field may hold (0: no limit). The bake gives half the segment texture's bytes (but
     // at least 2^16 samples), so that terrain and roofs together stay within the segment texture's bytes.
     uint64_t maxSamples = 0;
-    // Beyond the buildings the field relaxes, over a border at most this steep (rise over run), to one
-    // plain level (the mean of the fitted field's edge): clamped beyond the samples, the ground is a plain
-    // instead of the edge's heights continued for ever (a plateau ending in a cliff where the edge dips).
+    // Beyond the buildings the field descends (smoothstep), over a border of mean slope at most this (rise
+    // over run), to one plain level (the lowest height on the fitted field's edge): clamped beyond the
+    // samples, the ground is a plain instead of the edge's heights continued for ever (a plateau ending in
+    // a cliff where the edge dips).
     double borderSlope = 0.25;
 };
 
