@@ -312,8 +312,16 @@ std::vector<uint8_t> standingSamples(const std::vector<TerrainSample>& samples, 
     constexpr double kStacked = 0.25; // metres between a wall top and a base standing on it
     for (size_t a = 0; a < keys.size();) {
         size_t b = a;
-        while (b < keys.size() && keys[b] >> 32 == keys[a] >> 32)
+        double low = std::numeric_limits<double>::infinity(), high = -low;
+        while (b < keys.size() && keys[b] >> 32 == keys[a] >> 32) {
+            low = std::min(low, samples[size_t(keys[b] & 0xFFFFFFFFu)].y);
+            high = std::max(high, samples[size_t(keys[b] & 0xFFFFFFFFu)].y);
             ++b;
+        }
+        if (!(high - low > kStacked)) { // one foot height (the usual bucket): nothing stands on another
+            a = b;
+            continue;
+        }
         for (size_t t = a; t < b; ++t) {
             const TerrainSample& st = samples[size_t(keys[t] & 0xFFFFFFFFu)];
             for (size_t u = a; u < b; ++u) {
@@ -458,8 +466,12 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
     uint32_t tried = 1;
     NodeGrid chosen = fine;
     std::vector<double> values = estimate;
-    for (size_t k = 0; k + 1 < spacings.size(); ++k) {
-        const NodeGrid g = nodeGrid(spacings[k]);
+    // Binary search over the steps, coarsest first (a field follows the estimate more closely as its step
+    // shrinks): every fit costs about the same (each node visits the feet of its cells), so try few.
+    size_t coarse = 0, fineIndex = spacings.size() - 1; // the answer lies in [coarse, fineIndex]
+    while (coarse < fineIndex) {
+        const size_t mid = (coarse + fineIndex) / 2;
+        const NodeGrid g = nodeGrid(spacings[mid]);
         std::vector<double> v = fit(g);
         ++tried;
         double worst = 0;
@@ -472,7 +484,9 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
             chosen = g;
             values = std::move(v);
             result.levelError = worst;
-            break;
+            fineIndex = mid;
+        } else {
+            coarse = mid + 1;
         }
     }
     result.step = chosen.cell;

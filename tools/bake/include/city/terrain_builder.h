@@ -75,7 +75,7 @@ struct TerrainResult {
 // building of its own) drop out. Then a flat 1x1 terrain at the lowest sample if every sample lies within the
 // tolerance of it; otherwise node grids starting at the grid's origin: the finest (min(grid.cellSize,
 // finestCell), or coarser as maxSide and maxSamples demand) is the ground estimate, and of the steps
-// finest * 2^k the coarsest within the tolerance of it at all its nodes wins. On a node grid the feet
+// finest * 2^k the coarsest within the tolerance of it at all its nodes wins (binary search). On a node grid the feet
 // (points every half step along each) are constraints: each node under a foot starts at the highest foot in
 // its four cells, so that no foot lies above the field (no wall floats), and descentPasses lower the nodes as
 // far as that allows (a foot next to a higher neighbour's is buried, by less); nodes no foot reaches are
