@@ -121,6 +121,219 @@ bool triangulatePolygonXZ(const std::vector<glm::vec3>& polygon, std::vector<glm
 
 namespace {
 
+// triangulateTerrain's blocks. Positions are in sample units (i along x, j along z) until emitted.
+constexpr uint32_t kTerrainBlock = 32; // cells per block side
+constexpr int kBlockLevels = 6;        // level 0: every sample line (cells subdivided as needed); L: step 2^L
+constexpr uint32_t kMaxCellSubdivision = 16; // as the exact mesh: within 5 mm for twists up to 5 m a cell
+
+struct TerrainBlocks {
+    const TerrainSpec& spec;
+    const std::vector<float>& heights;
+    uint32_t cellsX = 0, cellsZ = 0, blocksX = 0, blocksZ = 0;
+    // Per block: an upper bound of the distance to the bilinear field at each level (level 0 unsubdivided).
+    std::vector<std::array<float, kBlockLevels>> error{};
+    // Per block, kTerrainBlock each: the largest |twist| over the cells of each column (x) and row (z).
+    std::vector<float> columnTwist{}, rowTwist{};
+
+    double h(uint32_t i, uint32_t j) const { return double(heights[size_t(j) * spec.samplesX + i]); }
+    // The bilinear field at (u, v) in sample units, inside the rectangle.
+    double field(double u, double v) const {
+        const uint32_t i = std::min(uint32_t(u), cellsX - 1), j = std::min(uint32_t(v), cellsZ - 1);
+        // Exact at samples (t = 0 or 1): blocks meeting at a sample line get bit-identical corners.
+        const auto lerp = [](double a, double b, double t) { return t == 1.0 ? b : a + t * (b - a); };
+        const double fu = u - double(i), fv = v - double(j);
+        return lerp(lerp(h(i, j), h(i + 1, j), fu), lerp(h(i, j + 1), h(i + 1, j + 1), fu), fv);
+    }
+    uint32_t begin(uint32_t block) const { return block * kTerrainBlock; }
+    uint32_t endX(uint32_t bx) const { return std::min(begin(bx) + kTerrainBlock, cellsX); }
+    uint32_t endZ(uint32_t bz) const { return std::min(begin(bz) + kTerrainBlock, cellsZ); }
+};
+
+// The interval [a, b] of lines first, first + step, ..., last (always a line) that holds sample k.
+std::pair<uint32_t, uint32_t> interval(uint32_t k, uint32_t first, uint32_t last, uint32_t step) {
+    uint32_t a = first + (k - first) / step * step;
+    if (a == last && last > first)
+        a = first + (last - first - 1) / step * step;
+    return {a, std::min(a + step, last)};
+}
+
+TerrainBlocks measureBlocks(const TerrainSpec& spec, const std::vector<float>& heights) {
+    TerrainBlocks b{spec, heights};
+    b.cellsX = spec.samplesX - 1;
+    b.cellsZ = spec.samplesZ - 1;
+    b.blocksX = (b.cellsX + kTerrainBlock - 1) / kTerrainBlock;
+    b.blocksZ = (b.cellsZ + kTerrainBlock - 1) / kTerrainBlock;
+    const size_t blocks = size_t(b.blocksX) * b.blocksZ;
+    b.error.assign(blocks, {});
+    b.columnTwist.assign(blocks * kTerrainBlock, 0.0f);
+    b.rowTwist.assign(blocks * kTerrainBlock, 0.0f);
+    for (uint32_t bz = 0; bz < b.blocksZ; ++bz)
+        for (uint32_t bx = 0; bx < b.blocksX; ++bx) {
+            const size_t id = size_t(bz) * b.blocksX + bx;
+            const uint32_t i0 = b.begin(bx), i1 = b.endX(bx), j0 = b.begin(bz), j1 = b.endZ(bz);
+            double maxTwist = 0;
+            for (uint32_t j = j0; j < j1; ++j)
+                for (uint32_t i = i0; i < i1; ++i) {
+                    const double twist =
+                        std::abs(b.h(i, j) - b.h(i + 1, j) - b.h(i, j + 1) + b.h(i + 1, j + 1));
+                    float& column = b.columnTwist[id * kTerrainBlock + (i - i0)];
+                    float& row = b.rowTwist[id * kTerrainBlock + (j - j0)];
+                    column = std::max(column, float(twist));
+                    row = std::max(row, float(twist));
+                    maxTwist = std::max(maxTwist, twist);
+                }
+            // A bilinear patch is farthest from its two triangles by |twist| / 4 (on the diagonal). At a
+            // coarser step the difference between the field and a coarse triangle is harmonic on each cell
+            // piece, so it peaks at samples or on the diagonal, where it exceeds the chord of its ends by at
+            // most |twist| / 4: the samples' distance plus that bounds it.
+            b.error[id][0] = float(maxTwist / 4.0);
+            for (int level = 1; level < kBlockLevels; ++level) {
+                const uint32_t step = 1u << level;
+                double worst = 0;
+                for (uint32_t j = j0; j <= j1; ++j) {
+                    const auto [za, zb] = interval(j, j0, j1, step);
+                    const double v = zb > za ? double(j - za) / double(zb - za) : 0.0;
+                    for (uint32_t i = i0; i <= i1; ++i) {
+                        const auto [xa, xb] = interval(i, i0, i1, step);
+                        const double u = xb > xa ? double(i - xa) / double(xb - xa) : 0.0;
+                        const double hp = b.h(xa, za), hq = b.h(xb, za), hr = b.h(xb, zb), hs = b.h(xa, zb);
+                        // The triangles p q r and p r s of the rectangle, split along p-r (u = v).
+                        const double coarse =
+                            u >= v ? hp + u * (hq - hp) + v * (hr - hq) : hp + v * (hs - hp) + u * (hr - hs);
+                        worst = std::max(worst, std::abs(b.h(i, j) - coarse));
+                    }
+                }
+                b.error[id][size_t(level)] = float(worst + maxTwist / 4.0);
+            }
+        }
+    return b;
+}
+
+uint32_t subdivisions(float twist, double tolerance) {
+    const double n = std::ceil(std::sqrt(double(twist) / (4.0 * tolerance)));
+    return uint32_t(std::clamp(n, 1.0, double(kMaxCellSubdivision)));
+}
+
+int blockLevel(const TerrainBlocks& b, size_t id, double tolerance) {
+    for (int level = kBlockLevels - 1; level >= 1; --level)
+        if (double(b.error[id][size_t(level)]) <= tolerance)
+            return level;
+    return 0;
+}
+
+// A block's lines along x (alongX) or z, in sample units.
+std::vector<double> blockLines(const TerrainBlocks& b, uint32_t bx, uint32_t bz, bool alongX,
+                               double tolerance) {
+    const size_t id = size_t(bz) * b.blocksX + bx;
+    const uint32_t first = alongX ? b.begin(bx) : b.begin(bz), last = alongX ? b.endX(bx) : b.endZ(bz);
+    const int level = blockLevel(b, id, tolerance);
+    std::vector<double> lines;
+    if (level > 0) {
+        for (uint32_t k = first; k < last; k += 1u << level)
+            lines.push_back(double(k));
+    } else {
+        const float* twist = (alongX ? b.columnTwist.data() : b.rowTwist.data()) + id * kTerrainBlock;
+        for (uint32_t k = first; k < last; ++k) {
+            const uint32_t n = subdivisions(twist[k - first], tolerance);
+            for (uint32_t s = 0; s < n; ++s)
+                lines.push_back(double(k) + double(s) / double(n));
+        }
+    }
+    lines.push_back(double(last));
+    return lines;
+}
+
+// Visits every block at `tolerance` with its lines and, per edge (-x, +x, -z, +z), whether it needs a skirt.
+template <class Visit> void forEachBlock(const TerrainBlocks& b, double tolerance, Visit visit) {
+    for (uint32_t bz = 0; bz < b.blocksZ; ++bz)
+        for (uint32_t bx = 0; bx < b.blocksX; ++bx) {
+            const std::vector<double> xs = blockLines(b, bx, bz, true, tolerance),
+                                      zs = blockLines(b, bx, bz, false, tolerance);
+            const std::array<bool, 4> skirt = {
+                bx == 0 || blockLines(b, bx - 1, bz, false, tolerance) != zs,
+                bx + 1 == b.blocksX || blockLines(b, bx + 1, bz, false, tolerance) != zs,
+                bz == 0 || blockLines(b, bx, bz - 1, true, tolerance) != xs,
+                bz + 1 == b.blocksZ || blockLines(b, bx, bz + 1, true, tolerance) != xs};
+            visit(xs, zs, skirt);
+        }
+}
+
+uint64_t blockTriangles(const std::vector<double>& xs, const std::vector<double>& zs,
+                        const std::array<bool, 4>& skirt) {
+    uint64_t n = 2 * uint64_t(xs.size() - 1) * uint64_t(zs.size() - 1);
+    n += 2 * uint64_t(zs.size() - 1) * (uint64_t(skirt[0]) + uint64_t(skirt[1]));
+    n += 2 * uint64_t(xs.size() - 1) * (uint64_t(skirt[2]) + uint64_t(skirt[3]));
+    return n;
+}
+
+} // namespace
+
+TerrainTriangles triangulateTerrain(const TerrainSpec& spec, const std::vector<float>& heights,
+                                    double tolerance, uint64_t maxTriangles) {
+    if (heights.size() != size_t(spec.samplesX) * size_t(spec.samplesZ) || !(spec.cellSize > 0) ||
+        !(tolerance > 0))
+        throw Error(ExitCode::Runtime, "triangulateTerrain: " + std::to_string(heights.size()) +
+                                           " heights for a " + std::to_string(spec.samplesX) + "x" +
+                                           std::to_string(spec.samplesZ) + " terrain");
+    TerrainTriangles out;
+    out.tolerance = tolerance;
+    if (spec.samplesX < 2 || spec.samplesZ < 2)
+        return out;
+    const TerrainBlocks b = measureBlocks(spec, heights);
+    for (;;) {
+        uint64_t count = 0;
+        forEachBlock(b, out.tolerance, [&](const auto& xs, const auto& zs, const auto& skirt) {
+            count += blockTriangles(xs, zs, skirt);
+        });
+        if (maxTriangles == 0 || count <= maxTriangles || out.tolerance > 1e6)
+            break;
+        out.tolerance *= 2.0;
+    }
+    const double cell = double(spec.cellSize), depth = 2.0 * out.tolerance;
+    const auto corner = [&](double u, double v, double drop = 0.0) {
+        return glm::vec3(float(double(spec.originX) + u * cell), float(b.field(u, v) - drop),
+                         float(double(spec.originZ) + v * cell));
+    };
+    const auto quad = [&](glm::vec3 p, glm::vec3 q, glm::vec3 r, glm::vec3 s) {
+        out.corners.insert(out.corners.end(), {p, q, r, p, r, s});
+    };
+    forEachBlock(
+        b, out.tolerance,
+        [&](const std::vector<double>& xs, const std::vector<double>& zs, const std::array<bool, 4>& skirt) {
+            std::vector<glm::vec3> row0, row1;
+            for (size_t a = 0; a < xs.size(); ++a)
+                row0.push_back(corner(xs[a], zs[0]));
+            for (size_t c = 0; c + 1 < zs.size(); ++c) {
+                row1.clear();
+                for (size_t a = 0; a < xs.size(); ++a)
+                    row1.push_back(corner(xs[a], zs[c + 1]));
+                for (size_t a = 0; a + 1 < xs.size(); ++a)
+                    quad(row0[a], row0[a + 1], row1[a + 1], row1[a]);
+                row0.swap(row1);
+            }
+            // Skirts: each edge's vertices and the same 2 * tolerance lower.
+            const auto edge = [&](bool alongX, double fixed, const std::vector<double>& lines) {
+                for (size_t k = 0; k + 1 < lines.size(); ++k) {
+                    const double a = lines[k], c = lines[k + 1];
+                    const glm::vec3 p = alongX ? corner(a, fixed) : corner(fixed, a),
+                                    q = alongX ? corner(c, fixed) : corner(fixed, c);
+                    quad(p, q, q - glm::vec3(0, float(depth), 0), p - glm::vec3(0, float(depth), 0));
+                }
+            };
+            if (skirt[0])
+                edge(false, xs.front(), zs);
+            if (skirt[1])
+                edge(false, xs.back(), zs);
+            if (skirt[2])
+                edge(true, zs.front(), xs);
+            if (skirt[3])
+                edge(true, zs.back(), xs);
+        });
+    return out;
+}
+
+namespace {
+
 constexpr const char* kVertexShader = R"(#version 450 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in uint surfaceClass;
@@ -220,7 +433,8 @@ std::vector<Vertex> groundRings(const glm::dvec3& eye, float y, float farPlane) 
 constexpr double kTerrainTolerance = 5e-3; // metres: 0.1 pixel at 10 m in a 181-row view
 constexpr uint32_t kMaxTerrainSubdivision = 16; // so within tolerance for twists up to 5 m a cell
 
-std::vector<Vertex> terrainMesh(const TerrainSpec& spec, const std::vector<float>& heights, float farPlane) {
+std::vector<Vertex> terrainMesh(const TerrainSpec& spec, const std::vector<float>& heights, float farPlane,
+                                uint64_t maxTriangles, double& tolerance) {
     if (spec.samplesX < 1 || spec.samplesZ < 1 || !(spec.cellSize > 0) ||
         heights.size() != size_t(spec.samplesX) * size_t(spec.samplesZ))
         throw Error(ExitCode::Runtime, "ReferenceScene: terrainHeights holds " + std::to_string(heights.size()) +
@@ -263,19 +477,50 @@ std::vector<Vertex> terrainMesh(const TerrainSpec& spec, const std::vector<float
             v.push_back(last + d);
         return v;
     };
-    const std::vector<double> xs = lines(double(spec.originX), nx, spec.samplesX);
-    const std::vector<double> zs = lines(double(spec.originZ), nz, spec.samplesZ);
+    std::vector<double> xs = lines(double(spec.originX), nx, spec.samplesX);
+    std::vector<double> zs = lines(double(spec.originZ), nz, spec.samplesZ);
+    tolerance = kTerrainTolerance;
+    // Too many for the exact mesh: triangulateTerrain's blocks inside the rectangle, and the skirt beyond
+    // it from the tensor grid of sample lines alone (outside, the clamped field is planar on each of its
+    // rectangles; the blocks' border skirts close the T-junctions where they meet).
+    TerrainTriangles inside;
+    const bool adaptive = maxTriangles > 0 &&
+                          double(xs.size() - 1) * double(zs.size() - 1) * 2.0 > double(maxTriangles) &&
+                          spec.samplesX > 1 && spec.samplesZ > 1;
+    size_t skirtLines = 0;
+    if (adaptive) {
+        std::fill(nx.begin(), nx.end(), 1u);
+        std::fill(nz.begin(), nz.end(), 1u);
+        xs = lines(double(spec.originX), nx, spec.samplesX);
+        zs = lines(double(spec.originZ), nz, spec.samplesZ);
+        skirtLines = (xs.size() - spec.samplesX) / 2;
+        const uint64_t outside =
+            2 * (uint64_t(xs.size() - 1) * (zs.size() - 1) - uint64_t(nx.size()) * nz.size());
+        inside = triangulateTerrain(spec, heights, kTerrainTolerance,
+                                    maxTriangles > outside ? maxTriangles - outside : 1);
+        tolerance = inside.tolerance;
+    }
 
     std::vector<float> y(xs.size() * zs.size());
     for (size_t b = 0; b < zs.size(); ++b)
         for (size_t a = 0; a < xs.size(); ++a)
             y[b * xs.size() + a] = terrainHeightAt(spec, texture, xs[a], zs[b]);
     std::vector<Vertex> v;
-    v.reserve((xs.size() - 1) * (zs.size() - 1) * 6);
     const uint32_t g = CITY_CLASS_GROUND;
-    const auto at = [&](size_t a, size_t b) { return Vertex{float(xs[a]), y[b * xs.size() + a], float(zs[b]), g}; };
+    v.reserve(adaptive ? inside.corners.size() + 12 * (xs.size() + zs.size()) * skirtLines
+                       : (xs.size() - 1) * (zs.size() - 1) * 6);
+    for (const glm::vec3& c : inside.corners)
+        v.push_back({c.x, c.y, c.z, g});
+    const auto inRectangle = [&](size_t a, size_t samples) {
+        return a >= skirtLines && a + 1 < skirtLines + samples;
+    };
+    const auto at = [&](size_t a, size_t b) {
+        return Vertex{float(xs[a]), y[b * xs.size() + a], float(zs[b]), g};
+    };
     for (size_t b = 0; b + 1 < zs.size(); ++b)
         for (size_t a = 0; a + 1 < xs.size(); ++a) {
+            if (adaptive && inRectangle(a, spec.samplesX) && inRectangle(b, spec.samplesZ))
+                continue; // the blocks'
             const Vertex p = at(a, b), q = at(a + 1, b), r = at(a + 1, b + 1), s = at(a, b + 1);
             v.insert(v.end(), {p, q, r, p, r, s});
         }
@@ -285,7 +530,9 @@ std::vector<Vertex> terrainMesh(const TerrainSpec& spec, const std::vector<float
 } // namespace
 
 struct ReferenceRenderer::Impl {
-    ReferenceScene scene;
+    std::array<double, 3> origin{0, 0,
+                                 0}; // the scene's (its walls and terrain live in the vertex buffer only)
+    double terrainTolerance = 0;
     ReferenceOptions options;
     GLuint program = 0, vao = 0, buffer = 0;
     GLsizei sceneVertices = 0;
@@ -298,7 +545,7 @@ struct ReferenceRenderer::Impl {
 
 ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const ReferenceOptions& options)
     : impl_(std::make_unique<Impl>()) {
-    impl_->scene = scene;
+    impl_->origin = scene.origin;
     impl_->options = options;
     std::vector<Vertex> v;
     v.reserve(scene.walls.size() * 6);
@@ -321,7 +568,8 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
     const bool oneSample = scene.terrainHeights.size() == 1 && scene.terrain.samplesX == 1 && scene.terrain.samplesZ == 1;
     impl_->ringHeight = oneSample ? scene.terrainHeights[0] : scene.groundHeight;
     if (!scene.terrainHeights.empty() && !oneSample) {
-        const std::vector<Vertex> ground = terrainMesh(scene.terrain, scene.terrainHeights, options.farPlane);
+        const std::vector<Vertex> ground = terrainMesh(scene.terrain, scene.terrainHeights, options.farPlane,
+                                                       options.maxTerrainTriangles, impl_->terrainTolerance);
         impl_->groundRings = false;
         impl_->groundVertices = GLsizei(ground.size());
         v.insert(v.end(), ground.begin(), ground.end());
@@ -359,18 +607,25 @@ ReferenceRenderer::~ReferenceRenderer() {
     glDeleteProgram(impl_->program);
 }
 
-uint64_t ReferenceRenderer::triangleCount() const { return (uint64_t(impl_->sceneVertices) + uint64_t(impl_->groundVertices)) / 3; }
-uint32_t ReferenceRenderer::badRoofPolygons() const { return impl_->badRoofs; }
+uint64_t ReferenceRenderer::triangleCount() const {
+    return (uint64_t(impl_->sceneVertices) + uint64_t(impl_->groundVertices)) / 3;
+}
+uint32_t ReferenceRenderer::badRoofPolygons() const {
+    return impl_->badRoofs;
+}
+double ReferenceRenderer::terrainTolerance() const {
+    return impl_->terrainTolerance;
+}
 
 void ReferenceRenderer::render(const CameraPose& pose, const Viewport& viewport) {
-    const ReferenceScene& scene = impl_->scene;
+    const std::array<double, 3>& origin = impl_->origin;
     if (impl_->groundRings) {
-        const glm::dvec3 eye = pose.position - glm::dvec3(scene.origin[0], scene.origin[1], scene.origin[2]);
+        const glm::dvec3 eye = pose.position - glm::dvec3(origin[0], origin[1], origin[2]);
         const std::vector<Vertex> ground = groundRings(eye, impl_->ringHeight, impl_->options.farPlane);
         glNamedBufferSubData(impl_->buffer, GLintptr(size_t(impl_->sceneVertices) * sizeof(Vertex)),
                              GLsizeiptr(ground.size() * sizeof(Vertex)), ground.data());
     }
-    const std::array<float, 16> vp = viewProjection(pose, scene.origin, viewport, impl_->options);
+    const std::array<float, 16> vp = viewProjection(pose, origin, viewport, impl_->options);
 
     GLint oldDepthFunc = GL_LESS, oldClipOrigin = GL_LOWER_LEFT, oldClipDepth = GL_NEGATIVE_ONE_TO_ONE;
     glGetIntegerv(GL_DEPTH_FUNC, &oldDepthFunc);

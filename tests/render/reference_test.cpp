@@ -367,6 +367,105 @@ TEST_F(ReferenceRender, FlatTerrainDrawsThePlane) {
     EXPECT_GT(mesh.triangleCount(), flat.triangleCount());
 }
 
+// A 2 m terrain of 97 x 81 samples: flat at 0 for x < 60 m, a tilted plane beyond x = 120 m, and a
+// curved hill between that meets both (fine blocks there, coarse ones on the planes).
+ReferenceScene hillAndPlains() {
+    ReferenceScene scene;
+    scene.terrain = TerrainSpec{-40, -80, 2, 97, 81};
+    for (uint32_t j = 0; j < 81; ++j)
+        for (uint32_t i = 0; i < 97; ++i) {
+            const double x = -40.0 + 2.0 * i, z = -80.0 + 2.0 * j;
+            const double hill = x < 60 ? 0.0
+                                : x > 120
+                                    ? 0.1 * (x - 120)
+                                    : 1.5 * std::sin(std::numbers::pi * (x - 60) / 60.0) * std::cos(z / 30.0);
+            scene.terrainHeights.push_back(float(hill));
+        }
+    return scene;
+}
+
+// Points of the triangles' XZ projection (vertical skirts have none) against the bilinear field: every
+// sampled point covered, and within `tolerance` of the field (float rounding aside).
+void expectWithinTolerance(const ReferenceScene& scene, const TerrainTriangles& t) {
+    Texture texture{scene.terrain.samplesX, scene.terrain.samplesZ, 1, {}};
+    for (float h : scene.terrainHeights)
+        texture.texels.push_back(floatBits(h));
+    const double x0 = scene.terrain.originX, z0 = scene.terrain.originZ;
+    const double sx = double(scene.terrain.samplesX - 1) * scene.terrain.cellSize,
+                 sz = double(scene.terrain.samplesZ - 1) * scene.terrain.cellSize;
+    double worst = 0;
+    int uncovered = 0;
+    for (int k = 0; k < 400; ++k) {
+        const double x = x0 + sx * std::fmod(0.6180339887 * (k + 0.5), 1.0),
+                     z = z0 + sz * std::fmod(0.7548776662 * (k + 0.5) + 0.13, 1.0);
+        bool covered = false;
+        for (size_t c = 0; c + 2 < t.corners.size(); c += 3) {
+            const glm::dvec3 a = t.corners[c], b = t.corners[c + 1], d = t.corners[c + 2];
+            const double area = (b.x - a.x) * (d.z - a.z) - (b.z - a.z) * (d.x - a.x);
+            if (std::abs(area) < 1e-9)
+                continue;
+            const double wb = ((x - a.x) * (d.z - a.z) - (z - a.z) * (d.x - a.x)) / area;
+            const double wd = ((b.x - a.x) * (z - a.z) - (b.z - a.z) * (x - a.x)) / area;
+            if (wb < -1e-9 || wd < -1e-9 || wb + wd > 1 + 1e-9)
+                continue;
+            covered = true;
+            const double y = a.y + wb * (b.y - a.y) + wd * (d.y - a.y);
+            worst = std::max(worst, std::abs(y - double(terrainHeightAt(scene.terrain, texture, x, z))));
+        }
+        uncovered += covered ? 0 : 1;
+    }
+    EXPECT_EQ(uncovered, 0);
+    EXPECT_LE(worst, t.tolerance + 1e-4);
+    std::printf("[ terrain  ] %llu triangles within %.4f m: worst %.4f m\n",
+                (unsigned long long)t.triangles(), t.tolerance, worst);
+}
+
+TEST(TriangulateTerrain, CoarsensPlanarGroundAndStaysWithinItsTolerance) {
+    const ReferenceScene scene = hillAndPlains();
+    const TerrainTriangles fine = triangulateTerrain(scene.terrain, scene.terrainHeights, 5e-3);
+    EXPECT_EQ(fine.tolerance, 5e-3);
+    // The plains (more than half the rectangle) take a few triangles a block, the hill is subdivided.
+    EXPECT_LT(fine.triangles(), 96u * 80u * 2u);
+    expectWithinTolerance(scene, fine);
+    // A budget: the tolerance doubles until the triangles fit, and the bound still holds.
+    const TerrainTriangles coarse = triangulateTerrain(scene.terrain, scene.terrainHeights, 5e-3, 2000);
+    EXPECT_LE(coarse.triangles(), 2000u);
+    EXPECT_GT(coarse.tolerance, 5e-3);
+    expectWithinTolerance(scene, coarse);
+    EXPECT_TRUE(
+        triangulateTerrain(TerrainSpec{0, 0, 1, 5, 1}, std::vector<float>(5, 1.0f), 5e-3).corners.empty());
+}
+
+// Over its triangle budget the reference switches from the exact tensor mesh to the adaptive blocks (and
+// their skirts): the same picture, no sky through cracks.
+TEST_F(ReferenceRender, AdaptiveTerrainDrawsTheExactMeshPicture) {
+    ReferenceScene scene = hillAndPlains();
+    scene.walls.push_back({70, -10, 70, 10, -8, 12});
+    ReferenceRenderer exact(scene);
+    ReferenceOptions limited;
+    limited.maxTerrainTriangles =
+        exact.triangleCount() - 3; // one less than the exact terrain's (+ 2 wall triangles)
+    ReferenceRenderer adaptive(scene, limited);
+    EXPECT_EQ(exact.terrainTolerance(), 5e-3);
+    EXPECT_EQ(adaptive.terrainTolerance(), 5e-3);
+    EXPECT_LT(adaptive.triangleCount(), exact.triangleCount());
+    const int w = 320, h = 180;
+    RenderTarget target(w, h);
+    for (const CameraPose& pose : {CameraPose{{30, 1.7, 3}, 0, 0}, CameraPose{{90, 8, -70}, 100, -10},
+                                   CameraPose{{-30, 80, -60}, 40, -45}, CameraPose{{150, 9, 60}, 200, -5}}) {
+        target.bind();
+        exact.render(pose, {w, h});
+        const ImageRGBA8 a = target.readColor();
+        target.bind();
+        adaptive.render(pose, {w, h});
+        const ImageRGBA8 b = target.readColor();
+        const ImageComparison d = compareClassImages(b, a);
+        EXPECT_EQ(d.confusion[CITY_CLASS_GROUND][CITY_CLASS_SKY], 0u) << describe(d);
+        EXPECT_LE(d.differing, 6u) << describe(d);
+        std::printf("[ terrain  ] adaptive vs exact terrain mesh: %s\n", describe(d).c_str());
+    }
+}
+
 TEST_F(ReferenceRender, MismatchedTerrainIsRefused) {
     ReferenceScene scene;
     scene.terrain = TerrainSpec{0, 0, 10, 3, 3};

@@ -1,7 +1,7 @@
 // The independent oracle (DESIGN "Measuring"): a conventional depth-buffered rasterization of walls,
-// flat roofs and the ground (a plane, or the baked terrain as triangles) in the class colours, with the same camera convention and frustum as
-// the column renderer. It shares no shader or traversal code with ColumnRenderer: plain triangles, a
-// vertex and a fragment shader, a depth test.
+// flat roofs and the ground (a plane, or the baked terrain as triangles) in the class colours, with the same
+// camera convention and frustum as the column renderer. It shares no shader or traversal code with
+// ColumnRenderer: plain triangles, a vertex and a fragment shader, a depth test.
 #pragma once
 
 #include "city/baked_city.h"
@@ -22,9 +22,11 @@ struct ReferenceScene {
     float groundHeight = 0;                // local y of the ground plane, drawn green out to the far plane
     // Optional terrain (gpu_layout.h "terrain"): terrainHeights holds terrain.samplesX * samplesZ local
     // heights, sample (i, j) at index j * samplesX + i. When it is not empty the ground is this height
-    // field instead of the plane: bilinear between samples (drawn as triangles within 5 mm of it), clamped
-    // outside the sampled rectangle, out to 2 * farPlane beyond the rectangle's edges. One sample draws
-    // exactly the plane at that height. Empty: the plane y = groundHeight.
+    // field instead of the plane: bilinear between samples (drawn as triangles within 5 mm of it, or within
+    // ReferenceRenderer::terrainTolerance() where that takes more than
+    // ReferenceOptions::maxTerrainTriangles), clamped outside the sampled rectangle, out to 2 * farPlane
+    // beyond the rectangle's edges. One sample draws exactly the plane at that height. Empty: the plane y =
+    // groundHeight.
     TerrainSpec terrain;
     std::vector<float> terrainHeights;
     std::vector<Segment> walls;            // vertical quads from (x0,ymin,z0) to (x1,ymax,z1); CITY_FLAG_SHOP: shop
@@ -42,6 +44,21 @@ ReferenceScene referenceSceneFromBaked(const BakedCity& city);
 // degenerate or not simple and no complete triangulation was found (what was found is still appended).
 bool triangulatePolygonXZ(const std::vector<glm::vec3>& polygon, std::vector<glm::vec3>& out);
 
+// The bilinear terrain (heights as ReferenceScene::terrainHeights) inside its sampled rectangle as triangles
+// within `tolerance` metres (vertically) of it, adaptively: blocks of 32 x 32 cells, each at the coarsest
+// sample step whose triangles stay within the tolerance (cells subdivided where their twist needs it), with
+// vertical skirts 2 * tolerance deep on every block edge whose vertices differ from its neighbour's (or on
+// the rectangle's border), which close the T-junction cracks. When that takes more than maxTriangles
+// (0: no limit), the tolerance is doubled until it fits; the result says which tolerance it met. A terrain
+// of one sample line or one sample has no area: no triangles.
+struct TerrainTriangles {
+    std::vector<glm::vec3> corners; // 3 per triangle, local coordinates
+    double tolerance = 0; // metres: every point of the triangles is this close to the bilinear field
+    uint64_t triangles() const { return corners.size() / 3; }
+};
+TerrainTriangles triangulateTerrain(const TerrainSpec& spec, const std::vector<float>& heights,
+                                    double tolerance, uint64_t maxTriangles = 0);
+
 struct ReferenceOptions {
     // The frustum's x and y are those of the column renderer (60 degrees vertical, aspect from the
     // viewport). Depth is reversed float Z, so a tiny near plane costs nothing: walls a few millimetres
@@ -56,6 +73,10 @@ struct ReferenceOptions {
     // The picture moved by this many pixels (x right, y up): citybench's sampling floor, the reference
     // against itself sampled a fraction of a pixel off (what an exact renderer's edge pixels may differ by).
     std::array<float, 2> pixelShift{0, 0};
+    // The terrain's triangles (skirt beyond the rectangle included): the exact tensor mesh (5 mm) when it
+    // fits, else triangulateTerrain's blocks at the tolerance that fits (a whole city's terrain of 45M
+    // samples would take ~100 GB as the tensor mesh). 0: no limit.
+    uint64_t maxTerrainTriangles = 4'000'000;
 };
 
 // Renders a ReferenceScene. Needs a current GL 4.5 core context.
@@ -72,6 +93,8 @@ public:
     void render(const CameraPose& pose, const Viewport& viewport);
 
     uint64_t triangleCount() const;
+    // Metres between the drawn terrain and its bilinear field, at most (0 without a terrain).
+    double terrainTolerance() const;
     // Roof polygons that ear clipping could not triangulate completely (drawn partially).
     uint32_t badRoofPolygons() const;
 
