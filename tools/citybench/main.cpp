@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
         ("shop-height", "metres above the ground below which walls are shops", cxxopts::value<double>()->default_value("4"))
         ("size", "frame size WxH", cxxopts::value<std::string>()->default_value("1280x720"))
         ("walk-frames", "frames of the street walk", cxxopts::value<int>()->default_value("16"))
-        ("fly-frames", "frames of the fly-over", cxxopts::value<int>()->default_value("8"))
+        ("fly-frames", "frames of the fly-over (pitch -25 at twice the tallest wall)", cxxopts::value<int>()->default_value("8"))
+        ("high-frames", "frames of the high fly-over (pitch -45 from 1,500 m)", cxxopts::value<int>()->default_value("4"))
         ("scene-seconds", "time budget per scene for walk + fly-over; frames are reduced to fit (0 = none)",
          cxxopts::value<double>()->default_value("0"))
         ("sweeps", "sweeps to run: cell,resolution,pitch,budget,flags,wedge or none (pitch compares both projections)",
@@ -97,7 +98,8 @@ int main(int argc, char** argv) {
         if (args.count("help")) {
             std::cout << cli.help()
                       << "\nExample:\n  citybench data/boxes.obj gen:city:400 --out bench-report\n"
-                         "\nExit status: 0 ok, 64 usage, 65 bad input, 66 missing input, 70 GL failure, 73 output not "
+                         "\nExit status: 0 ok, 64 usage, 65 bad input, 66 missing input, 70 GL failure, 73 "
+                         "output not "
                          "writable.\n";
             return 0;
         }
@@ -123,9 +125,11 @@ int main(int argc, char** argv) {
         o.viewport = parseSize(args["size"].as<std::string>());
         o.walkFrames = args["walk-frames"].as<int>();
         o.flyFrames = args["fly-frames"].as<int>();
+        o.highFrames = args["high-frames"].as<int>();
         o.sweepFrames = args["sweep-frames"].as<int>();
-        if (o.walkFrames < 1 || o.flyFrames < 1 || o.sweepFrames < 1)
-            throw city::Error(city::ExitCode::Usage, "--walk-frames, --fly-frames and --sweep-frames must be at least 1");
+        if (o.walkFrames < 1 || o.flyFrames < 1 || o.sweepFrames < 1 || o.highFrames < 0)
+            throw city::Error(city::ExitCode::Usage, "--walk-frames, --fly-frames and --sweep-frames must be "
+                                                     "at least 1, --high-frames at least 0");
         o.sceneSeconds = args["scene-seconds"].as<double>();
         o.sweeps = splitList(args["sweeps"].as<std::string>());
         for (const std::string& s : o.sweeps)

@@ -1,11 +1,11 @@
 // citybench's measurements and the report writer (report.md, CSV, gnuplot scripts and PNGs).
 #pragma once
 
+#include "calibration.h"
 #include "city/bake.h"
 #include "city/camera.h"
 #include "city/citybench.h"
 #include "city/image.h"
-#include "calibration.h"
 
 #include <cstdint>
 #include <filesystem>
@@ -18,7 +18,13 @@ namespace city {
 struct BenchFrame {
     CameraPose pose;
     int width = 0, height = 0;
-    double columnGpuMs = 0, columnWallMs = 0;       // column renderer: timer query, glFinish wall clock
+    double columnGpuMs = 0, columnWallMs = 0; // column renderer: timer query, glFinish wall clock
+    // The same renderer textured (wall ms), and the calibrated floor (TexturedFloor) timed beside it.
+    double texturedWallMs = 0, floorWallMs = 0;
+    double texturedOverFloor() const { return floorWallMs > 0 ? texturedWallMs / floorWallMs : 0.0; }
+    double texturedOverReference() const {
+        return referenceWallMs > 0 ? texturedWallMs / referenceWallMs : 0.0;
+    }
     double referenceGpuMs = 0, referenceWallMs = 0; // original-mesh rasterizer
     // The compute-shader pipeline of the same renderer (Pipeline::Compute), when compared.
     bool compute = false;
@@ -31,7 +37,8 @@ struct BenchFrame {
     double mismatchModelled = 0, interiorModelled = 0, seeThroughModelled = 0; // fractions of pixels
     double mismatchOriginal = 0, interiorOriginal = 0;
     // The sampling floor: the modelled scene's reference against itself shifted a quarter of the widest wedge
-    // sideways (a pixel's mean offset from its ray where wedges are widest); -1 = not measured (pitch sweep only).
+    // sideways (a pixel's mean offset from its ray where wedges are widest); -1 = not measured (pitch sweep
+    // only).
     double samplingFloor = -1;
     // Shader work counters (a second, counting render of the same frame; ColumnRendererOptions::gpuCounters).
     bool counters = false;
@@ -67,8 +74,11 @@ struct BenchSceneData {
     BakeReport report;
     int spansPerPass = 0;
     uint64_t meshTriangles = 0, meshWallTriangles = 0, meshBadPolygons = 0, modelledTriangles = 0;
+    double meshGroundTolerance = 0,
+           modelledGroundTolerance = 0; // metres: the terrain triangles' distance to the field
     std::string walkDescription;
-    std::vector<BenchFrame> walk, fly;
+    std::vector<BenchFrame> walk, fly,
+        high;                      // street places, fly-over (pitch -25), high fly-over (-45 from 1,500 m)
     BenchImages images, flyImages; // the walk's middle frame, the first fly-over frame
     std::vector<std::string> notes;
     // The walk's middle pose, column renderer only, median of 3: class view against textured shading.

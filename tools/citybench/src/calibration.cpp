@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <string>
 
 namespace city {
@@ -68,7 +69,8 @@ std::string fragmentShader(bool fragDepth, bool fromGs, bool untakenTextures = f
     s += fromGs ? "    color = vec4(float(gInfo & 1u), 1.0, 0.0, 1.0);\n" : "    color = vec4(1.0, 1.0, 0.0, 1.0);\n";
     if (untakenTextures)
         s += "    if (uTextured != 0) {\n        vec2 uv = gl_FragCoord.xy / 97.0;\n"
-             "        color = texture(uA, vec3(uv, 1.0)) * texture(uB, vec3(uv.yx, 2.0)) + texture(uC, uv * 3.0);\n"
+             "        color = texture(uA, vec3(uv, 1.0)) * texture(uB, vec3(uv.yx, 2.0)) + texture(uC, uv * "
+             "3.0);\n"
              "        color.rgb *= atan(uv.y, uv.x) + asin(clamp(uv.x, -1.0, 1.0));\n    }\n";
     if (fragDepth)
         s += "    gl_FragDepth = 0.5 + 0.25 * gl_FragCoord.y / 1e4;\n";
@@ -78,7 +80,89 @@ std::string fragmentShader(bool fragDepth, bool fromGs, bool untakenTextures = f
 
 } // namespace
 
-std::vector<CalibrationRow> runCalibration(const Viewport& viewport, int spansPerColumn, int maxVerticesLarge, int repeats) {
+namespace {
+
+const char* kFullScreenTriangle = R"(#version 450 core
+void main() { gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_VertexID & 2) * 2 - 1), 0.0, 1.0); }
+)";
+
+// A facade-like density: about one texel per pixel at 1 m from a 1.7 m eye, minified farther off by the
+// screen derivatives (uv varies non-linearly across the screen, as on a receding wall).
+const char* kFloorFragment = R"(#version 450 core
+layout(binding = 0) uniform sampler2D uTexture;
+uniform vec2 uViewport;
+layout(location = 0) out vec4 color;
+layout(location = 1) out float count;
+void main() {
+    vec2 p = gl_FragCoord.xy / uViewport;
+    vec2 uv = vec2(p.x / (0.05 + p.y), 8.0 * p.y * p.y);
+    color = texture(uTexture, uv);
+    count = 1.0;
+}
+)";
+
+} // namespace
+
+TexturedFloor::TexturedFloor() {
+    program_ = program(kFullScreenTriangle, "", kFloorFragment);
+    constexpr int kSide = 1024;
+    std::vector<uint32_t> texels(size_t(kSide) * kSide);
+    for (int y = 0; y < kSide; ++y)
+        for (int x = 0; x < kSide; ++x) // bricks: rows of 64 x 32 texels, mortar lines, a little noise
+            texels[size_t(y) * kSide + size_t(x)] =
+                ((y % 32 == 0) || ((x + (y / 32 % 2) * 32) % 64 == 0))
+                    ? 0xFFC0C0C0u
+                    : 0xFF203080u + uint32_t((x * 7919 + y * 104729) % 32);
+    GLuint t = 0;
+    glCreateTextures(GL_TEXTURE_2D, 1, &t);
+    texture_ = t;
+    glTextureStorage2D(texture_, 11, GL_RGBA8, kSide, kSide);
+    glTextureSubImage2D(texture_, 0, 0, 0, kSide, kSide, GL_RGBA, GL_UNSIGNED_BYTE, texels.data());
+    glGenerateTextureMipmap(texture_);
+    glTextureParameteri(texture_, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+    glTextureParameteri(texture_, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTextureParameteri(texture_, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTextureParameteri(texture_, GL_TEXTURE_WRAP_T, GL_REPEAT);
+    GLuint v = 0;
+    glCreateVertexArrays(1, &v);
+    vao_ = v;
+}
+
+TexturedFloor::~TexturedFloor() {
+    GLuint p = program_, t = texture_, v = vao_;
+    glDeleteProgram(p);
+    glDeleteTextures(1, &t);
+    glDeleteVertexArrays(1, &v);
+}
+
+double TexturedFloor::time(const Viewport& viewport) {
+    GLint oldDepthFunc = GL_LESS;
+    glGetIntegerv(GL_DEPTH_FUNC, &oldDepthFunc);
+    const GLboolean oldDepthTest = glIsEnabled(GL_DEPTH_TEST);
+    glViewport(0, 0, viewport.width, viewport.height);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glProgramUniform2f(program_, glGetUniformLocation(program_, "uViewport"), float(viewport.width),
+                       float(viewport.height));
+    glUseProgram(program_);
+    glBindTextureUnit(0, texture_);
+    glBindVertexArray(vao_);
+    glFinish();
+    const auto t = std::chrono::steady_clock::now();
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glFinish();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+    glBindVertexArray(0);
+    glBindTextureUnit(0, 0);
+    glUseProgram(0);
+    glDepthFunc(GLenum(oldDepthFunc));
+    if (!oldDepthTest)
+        glDisable(GL_DEPTH_TEST);
+    return ms;
+}
+
+std::vector<CalibrationRow> runCalibration(const Viewport& viewport, int spansPerColumn, int maxVerticesLarge,
+                                           int repeats) {
     const int w = viewport.width, h = viewport.height;
     const int spans = std::max(1, spansPerColumn);
     RenderTarget target(w, h);
@@ -170,6 +254,17 @@ std::vector<CalibrationRow> runCalibration(const Viewport& viewport, int spansPe
         glDisable(GL_DEPTH_TEST);
     glDeleteVertexArrays(3, vaos);
     glDeleteBuffers(2, buffers);
+    TexturedFloor floor;
+    std::vector<double> times;
+    for (int r = 0; r <= repeats; ++r) {
+        target.bind();
+        const double ms = floor.time(viewport);
+        if (r > 0)
+            times.push_back(ms);
+    }
+    std::sort(times.begin(), times.end());
+    rows.push_back({"full screen, 1 triangle, one mipmapped texture (the floor)", times[times.size() / 2],
+                    double(target.countFragments()) / (double(w) * double(h))});
     return rows;
 }
 

@@ -16,6 +16,23 @@ struct CalibrationRow {
     double fragmentsPerPixel = 0;
 };
 
+// The calibrated floor of a textured frame: one full-screen pass (one triangle) that samples one mipmapped
+// 1024 x 1024 RGBA8 texture per pixel (trilinear, derivatives from the screen), depth test on, writing the
+// fragment counter: what any renderer that shades each pixel once from a texture pays at least. citybench
+// times it beside every frame and reports each frame's time in multiples of it.
+class TexturedFloor {
+  public:
+    TexturedFloor(); // needs a current GL 4.5 context
+    ~TexturedFloor();
+    TexturedFloor(const TexturedFloor&) = delete;
+    TexturedFloor& operator=(const TexturedFloor&) = delete;
+    // Draws the pass into the bound framebuffer at `viewport`; wall ms from glFinish to glFinish.
+    double time(const Viewport& viewport);
+
+  private:
+    unsigned program_ = 0, texture_ = 0, vao_ = 0;
+};
+
 // Needs a current GL 4.5 context. spansPerColumn quads stacked in every column (rows split evenly).
 std::vector<CalibrationRow> runCalibration(const Viewport& viewport, int spansPerColumn, int maxVerticesLarge, int repeats = 3);
 

@@ -1,4 +1,5 @@
 #include "city/camera_paths.h"
+#include "city/street_poses.h"
 
 #include <algorithm>
 #include <cmath>
@@ -104,6 +105,42 @@ std::vector<CameraPose> streetWalk(const BakedCity& city, int frames, double eye
         pose.position = street.alongX ? world(city, along, y, street.across) : world(city, street.across, y, along);
         pose.yawDegrees = (street.alongX ? 0.0 : 90.0) + 25.0 * std::sin(3.0 * std::numbers::pi * t);
         pose.pitchDegrees = 0;
+        poses.push_back(pose);
+    }
+    return poses;
+}
+
+std::vector<CameraPose> streetPoses(const BakedCity& city, int frames, double eyeHeight) {
+    StreetPoseOptions options;
+    options.eyeHeight = eyeHeight;
+    std::vector<CameraPose> poses;
+    for (const StreetPose& p : chooseStreetPoses(city, frames, options))
+        poses.push_back(p.pose);
+    if (poses.size() < size_t(frames)) {
+        const std::vector<CameraPose> line = streetWalk(city, frames - int(poses.size()), eyeHeight);
+        poses.insert(poses.end(), line.begin(), line.end());
+    }
+    return poses;
+}
+
+std::vector<CameraPose> highFlyOver(const BakedCity& city, int frames, double height, double pitchDegrees) {
+    const GridSpec& g = city.manifest.grid;
+    const double sx = double(g.cellsX) * double(g.cellSize), sz = double(g.cellsZ) * double(g.cellSize);
+    const double cx = double(g.originX) + 0.5 * sx, cz = double(g.originZ) + 0.5 * sz;
+    const double radius = 0.25 * std::min(sx, sz);
+    const double back =
+        height / std::tan(-pitchDegrees * std::numbers::pi / 180.0); // eye to target, horizontally
+    std::vector<CameraPose> poses;
+    for (int k = 0; k < frames; ++k) {
+        const double angle = 2.0 * std::numbers::pi * double(k) / double(std::max(frames, 1));
+        const double tx = cx + radius * std::cos(angle), tz = cz + radius * std::sin(angle);
+        const double yaw = angle + std::numbers::pi; // towards the centre, as the fly-over
+        const double ground = std::max(double(city.manifest.groundHeight),
+                                       double(terrainHeightAt(city.manifest.terrain, city.terrain, tx, tz)));
+        CameraPose pose;
+        pose.position = world(city, tx - back * std::cos(yaw), ground + height, tz - back * std::sin(yaw));
+        pose.yawDegrees = std::fmod(yaw * 180.0 / std::numbers::pi, 360.0);
+        pose.pitchDegrees = pitchDegrees;
         poses.push_back(pose);
     }
     return poses;

@@ -12,6 +12,7 @@
 #include "city/reference_renderer.h"
 #include "city/render_target.h"
 #include "city/scene_generator.h"
+#include "city/street_poses.h"
 
 #include <epoxy/gl.h>
 
@@ -110,7 +111,13 @@ std::vector<std::vector<glm::vec3>> flatRoofs(const InputScene& scene, const std
     return roofs;
 }
 
-std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const BakedCity& baked, double shopHeight) {
+// The original-mesh rasterizer's terrain: within 5 mm where 2M triangles allow, coarser where not.
+constexpr double kMeshGroundTolerance = 5e-3;
+constexpr uint64_t kMeshGroundTriangles = 2'000'000;
+
+std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const BakedCity& baked,
+                                               double shopHeight, double& groundTolerance) {
+    groundTolerance = 0;
     MeshRendererOptions o;
     o.origin = baked.manifest.origin;
     o.groundHeight = baked.manifest.groundHeight;
@@ -123,22 +130,27 @@ std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const Ba
             corners.push_back(scene.corner(f, k));
         mesh->addPolygon(corners);
     }
-    // The baked terrain (a height field fitted under the buildings), when there is one, as ground quads:
-    // the reference stands on the same ground as the column renderer.
+    // The baked terrain (a height field fitted under the buildings), when there is one, as ground
+    // triangles: the reference stands on the same ground as the column renderer. Adaptive (flat ground in
+    // few triangles) and bounded, as a user's terrain mesh would be: two triangles per sample cell would
+    // be 90M on a whole city.
     const TerrainSpec& t = baked.manifest.terrain;
-    if (t.samplesX > 1 || t.samplesZ > 1) {
+    if ((t.samplesX > 1 || t.samplesZ > 1) &&
+        baked.terrain.texels.size() == size_t(t.samplesX) * t.samplesZ) {
         const auto& origin = baked.manifest.origin;
-        auto at = [&](uint32_t i, uint32_t j) {
-            const double x = double(t.originX) + double(i) * double(t.cellSize), z = double(t.originZ) + double(j) * double(t.cellSize);
-            return glm::dvec3(origin[0] + x, origin[1] + double(bitsFloat(baked.terrain.at(i, j, 0))), origin[2] + z);
-        };
-        for (uint32_t j = 0; j + 1 < t.samplesZ; ++j)
-            for (uint32_t i = 0; i + 1 < t.samplesX; ++i) {
-                const glm::dvec3 a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-                const glm::dvec3 tri1[3] = {a, b, c}, tri2[3] = {a, c, d};
-                mesh->addGroundPolygon(tri1);
-                mesh->addGroundPolygon(tri2);
-            }
+        std::vector<float> heights;
+        heights.reserve(baked.terrain.texels.size());
+        for (uint32_t bits : baked.terrain.texels)
+            heights.push_back(bitsFloat(bits));
+        const TerrainTriangles ground =
+            triangulateTerrain(t, heights, kMeshGroundTolerance, kMeshGroundTriangles);
+        groundTolerance = ground.tolerance;
+        for (size_t k = 0; k + 2 < ground.corners.size(); k += 3) {
+            glm::dvec3 tri[3];
+            for (size_t c = 0; c < 3; ++c)
+                tri[c] = glm::dvec3(ground.corners[k + c]) + glm::dvec3(origin[0], origin[1], origin[2]);
+            mesh->addGroundPolygon(tri);
+        }
     }
     return mesh;
 }
@@ -176,6 +188,8 @@ struct Renderers {
     std::unique_ptr<ReferenceRenderer> modelled;
     std::unique_ptr<ReferenceRenderer> modelledShifted; // the same, a quarter wedge width to the right
     bool measureFloor = false;                          // measure(): also the sampling floor
+    std::unique_ptr<TexturedFloor>
+        texturedFloor; // measure(): timed beside every frame (the calibrated floor)
     std::map<std::pair<int, int>, std::unique_ptr<RenderTarget>> targets;
 
     void setColumn(const BakedCity& city, const ColumnVariant& v, bool counters, bool withCompute = false) {
@@ -216,7 +230,13 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
                 c->render(pose, viewport, Shading::Classes, false);
             }
         target.bind();
+        r.column->render(pose, viewport, Shading::Textured, false);
+        target.bind();
         r.mesh->render(pose, viewport);
+        if (!r.texturedFloor)
+            r.texturedFloor = std::make_unique<TexturedFloor>();
+        target.bind();
+        r.texturedFloor->time(viewport);
         glFinish();
     }
     const double pixels = double(viewport.width) * double(viewport.height);
@@ -260,11 +280,30 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
         f.computeFragmentsPerPixel = double(target.countFragments()) / pixels;
         computeImage = target.readColor();
     };
+    // The same renderer textured (its default shading), and the calibrated floor at this size.
+    auto runTextured = [&] {
+        target.bind();
+        glFinish();
+        const auto t = Clock::now();
+        r.column->render(pose, viewport, Shading::Textured, false);
+        glFinish();
+        f.texturedWallMs = msSince(t);
+    };
+    auto runFloor = [&] {
+        if (!r.texturedFloor)
+            r.texturedFloor = std::make_unique<TexturedFloor>();
+        target.bind();
+        f.floorWallMs = r.texturedFloor->time(viewport);
+    };
     if (columnFirst) {
         runColumn();
         runMesh();
         runCompute();
+        runTextured();
+        runFloor();
     } else {
+        runFloor();
+        runTextured();
         runCompute();
         runMesh();
         runColumn();
@@ -369,7 +408,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         const bool compareCompute = options.comparePipelines && !options.computePipeline;
         r.setColumn(baked, base, options.counters, compareCompute);
         sd.spansPerPass = r.column->spansPerPass();
-        r.mesh = makeMeshRenderer(input, baked, options.shopHeight);
+        r.mesh = makeMeshRenderer(input, baked, options.shopHeight, sd.meshGroundTolerance);
         sd.meshTriangles = r.mesh->triangleCount();
         sd.meshWallTriangles = r.mesh->wallTriangles();
         sd.meshBadPolygons = r.mesh->badPolygons();
@@ -380,23 +419,40 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         modelled.roofs = flatRoofs(input, baked.manifest.origin);
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
         if (r.modelled->badRoofPolygons() > 0)
-            sd.notes.push_back(std::to_string(r.modelled->badRoofPolygons()) + " of " + std::to_string(modelled.roofs.size()) +
-                               " flat roof polygons could not be triangulated completely: the modelled reference draws them in part");
+            sd.notes.push_back(std::to_string(r.modelled->badRoofPolygons()) + " of " +
+                               std::to_string(modelled.roofs.size()) +
+                               " flat roof polygons could not be triangulated completely: the modelled "
+                               "reference draws them in part");
         if (wants("pitch")) {
             ReferenceOptions shifted;
             shifted.pixelShift = {0.25f * options.wedgeWidth, 0.0f}; // the mean offset at the widest wedges
             r.modelledShifted = std::make_unique<ReferenceRenderer>(modelled, shifted);
         }
         sd.modelledTriangles = r.modelled->triangleCount();
+        sd.modelledGroundTolerance = r.modelled->terrainTolerance();
 
-        std::vector<CameraPose> walk = filePath.empty() ? streetWalk(baked, options.walkFrames) : filePath;
+        const std::vector<StreetPose> places =
+            filePath.empty() ? chooseStreetPoses(baked, options.walkFrames) : std::vector<StreetPose>{};
+        std::vector<CameraPose> walk = filePath.empty() ? streetPoses(baked, options.walkFrames) : filePath;
         std::vector<CameraPose> fly = flyOver(baked, options.flyFrames);
-        const StreetLine street = findStreet(baked);
-        sd.walkDescription = !filePath.empty() ? "camera path " + options.path.filename().string()
-                             : street.found   ? std::string("street walk along ") + (street.alongX ? "+X" : "+Z") +
-                                                  ", " + formatNumber(street.to - street.from, 0) + " m, street " +
-                                                  formatNumber(street.widthMetres, 0) + " m wide, eye 1.7 m"
-                                              : "walk along the grid's middle line (no empty street found), eye 1.7 m";
+        std::vector<CameraPose> high = highFlyOver(baked, options.highFrames);
+        if (!filePath.empty()) {
+            sd.walkDescription = "camera path " + options.path.filename().string();
+        } else {
+            double freeMin = 1e30, freeMax = 0;
+            for (const StreetPose& p : places)
+                freeMin = std::min(freeMin, p.freeMetres), freeMax = std::max(freeMax, p.freeMetres);
+            sd.walkDescription =
+                std::to_string(places.size()) +
+                " street places chosen from the grid (empty cells among dense walls, eye "
+                "1.7 m above the terrain, looking along the longest free direction: " +
+                (places.empty() ? std::string("none found")
+                                : formatNumber(freeMin, 0) + "-" + formatNumber(freeMax, 0) + " m free") +
+                ")";
+            if (places.size() < walk.size())
+                sd.walkDescription += ", " + std::to_string(walk.size() - places.size()) +
+                                      " more along the longest empty run of cells";
+        }
 
         // Warm-up (shader compilation, first uploads), untimed; it also sizes the frame budget.
         t = Clock::now();
@@ -409,13 +465,15 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             << " s\n"
             << std::flush;
         if (options.sceneSeconds > 0) {
-            const double total = double(walk.size() + fly.size());
+            const double total = double(walk.size() + fly.size() + high.size());
             if (perFrame * total > options.sceneSeconds) {
                 const double share = options.sceneSeconds / (perFrame * total);
                 walk = subsample(walk, std::max(2, int(double(walk.size()) * share)));
                 fly = subsample(fly, std::max(2, int(double(fly.size()) * share)));
+                high = subsample(high, std::max(1, int(double(high.size()) * share)));
                 sd.notes.push_back("frames reduced to fit " + formatNumber(options.sceneSeconds, 0) + " s: " +
-                                   std::to_string(walk.size()) + " walk, " + std::to_string(fly.size()) + " fly-over");
+                                   std::to_string(walk.size()) + " walk, " + std::to_string(fly.size()) +
+                                   " fly-over, " + std::to_string(high.size()) + " high fly-over");
             }
         }
         {
@@ -444,8 +502,12 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             sd.walk.push_back(measure(r, walk[k], options.viewport, k % 2 == 0, keep, &sd.images));
         }
         for (size_t k = 0; k < fly.size(); ++k)
-            sd.fly.push_back(measure(r, fly[k], options.viewport, k % 2 == 0, options.images && k == 0, &sd.flyImages));
-        log << "citybench: " << sd.name << ": " << sd.walk.size() << " walk + " << sd.fly.size() << " fly-over frames\n"
+            sd.fly.push_back(
+                measure(r, fly[k], options.viewport, k % 2 == 0, options.images && k == 0, &sd.flyImages));
+        for (size_t k = 0; k < high.size(); ++k)
+            sd.high.push_back(measure(r, high[k], options.viewport, k % 2 == 0, false, nullptr));
+        log << "citybench: " << sd.name << ": " << sd.walk.size() << " walk + " << sd.fly.size()
+            << " fly-over + " << sd.high.size() << " high fly-over frames\n"
             << std::flush;
 
         // Pitch sweep (every scene): the walk's middle pose and the first fly-over pose, pitch varied, with
@@ -604,7 +666,8 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
     }
 
     if (options.calibrate) {
-        // Spans per column like a street frame (the walk's median), the GS size the renderer declares (2K + 2).
+        // Spans per column like a street frame (the walk's median), the GS size the renderer declares (2K +
+        // 2).
         std::vector<double> spans;
         int k = 63;
         for (const BenchSceneData& sd : data.scenes) {

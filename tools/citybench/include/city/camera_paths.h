@@ -24,9 +24,19 @@ StreetLine findStreet(const BakedCity& city);
 // looking along the street with a gentle +-25 degree yaw sway (pitch 0).
 std::vector<CameraPose> streetWalk(const BakedCity& city, int frames, double eyeHeight = 1.7);
 
+// citybench's street frames: chooseStreetPoses' places (street_poses.h), topped up from streetWalk's line
+// where the grid has fewer.
+std::vector<CameraPose> streetPoses(const BakedCity& city, int frames, double eyeHeight = 1.7);
+
 // A fly-over: `frames` poses on a circle around the grid's centre (radius 0.4 of the smaller grid side)
 // at twice the tallest wall's height above the ground, facing the centre, looking down pitchDegrees.
 std::vector<CameraPose> flyOver(const BakedCity& city, int frames, double pitchDegrees = -25.0);
+
+// The high fly-over: `frames` poses `height` metres above the terrain, looking down pitchDegrees at points on
+// a circle around the grid's centre (radius 0.25 of the smaller grid side), from wherever that puts the eye
+// (outside the grid on a small city).
+std::vector<CameraPose> highFlyOver(const BakedCity& city, int frames, double height = 1500.0,
+                                    double pitchDegrees = -45.0);
 
 // True when the pose's position lies inside the grid's XZ box and above the ground plane.
 bool insideGridAboveGround(const BakedCity& city, const CameraPose& pose);

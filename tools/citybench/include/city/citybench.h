@@ -33,6 +33,7 @@ struct BenchOptions {
     double shopHeight = 4.0;
     Viewport viewport{1280, 720};
     int walkFrames = 16, flyFrames = 8;
+    int highFrames = 4; // the high fly-over: pitch -45 from 1,500 m above the terrain
     // Seconds of rendering one scene's walk and fly-over may take (0 = no limit): the frame counts are
     // reduced (poses spread over the whole path) after timing a first frame. Sweeps are not limited.
     double sceneSeconds = 0;
