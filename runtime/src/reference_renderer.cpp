@@ -185,7 +185,7 @@ TerrainBlocks measureBlocks(const TerrainSpec& spec, const std::vector<float>& h
             // A bilinear patch is farthest from its two triangles by |twist| / 4 (on the diagonal). At a
             // coarser step the difference between the field and a coarse triangle is harmonic on each cell
             // piece, so it peaks at samples or on the diagonal, where it exceeds the chord of its ends by at
-            // most |twist| / 4: the samples' distance plus that bounds it.
+            // most |twist| / 4 of a cell it crosses: the samples' distance plus that bounds it.
             b.error[id][0] = float(maxTwist / 4.0);
             for (int level = 1; level < kBlockLevels; ++level) {
                 const uint32_t step = 1u << level;
@@ -203,7 +203,20 @@ TerrainBlocks measureBlocks(const TerrainSpec& spec, const std::vector<float>& h
                         worst = std::max(worst, std::abs(b.h(i, j) - coarse));
                     }
                 }
-                b.error[id][size_t(level)] = float(worst + maxTwist / 4.0);
+                // The twist term only where a coarse diagonal crosses the cell: in a square quad the cells on
+                // its diagonal; in a clipped (non-square) one at the block's far edge, every cell.
+                double diagonalTwist = 0;
+                for (uint32_t j = j0; j < j1; ++j) {
+                    const auto [za, zb] = interval(j, j0, j1, step);
+                    for (uint32_t i = i0; i < i1; ++i) {
+                        const auto [xa, xb] = interval(i, i0, i1, step);
+                        if (xb - xa == zb - za && i - xa != j - za)
+                            continue;
+                        diagonalTwist = std::max(
+                            diagonalTwist, std::abs(b.h(i, j) - b.h(i + 1, j) - b.h(i, j + 1) + b.h(i + 1, j + 1)));
+                    }
+                }
+                b.error[id][size_t(level)] = float(worst + diagonalTwist / 4.0);
             }
         }
     return b;

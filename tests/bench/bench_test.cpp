@@ -175,7 +175,7 @@ TEST(BenchRun, TinyRunWritesTheReport) {
          {"## Scenes and bake", "## Street-level walk", "## Fly-over", "## Pitch sweep",
           "## Resolution sweep", "column ms", "reference ms", "column / reference", "fragments/pixel column",
           "mismatch vs modelled %", "vs original %", "## High fly-over", "textured ms", "textured / floor",
-          "## Every frame against the floor", "one mipmapped texture (the floor)"})
+          "## Every frame against the floor", "one mipmapped texture (the floor)", "## Targets"})
         EXPECT_NE(report.find(heading), std::string::npos) << heading;
     const std::string frames = readText(out / "frames.csv");
     const std::string header = frames.substr(0, frames.find('\n'));

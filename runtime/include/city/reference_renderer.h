@@ -75,8 +75,8 @@ struct ReferenceOptions {
     std::array<float, 2> pixelShift{0, 0};
     // The terrain's triangles (skirt beyond the rectangle included): the exact tensor mesh (5 mm) when it
     // fits, else triangulateTerrain's blocks at the tolerance that fits (a whole city's terrain of 45M
-    // samples would take ~100 GB as the tensor mesh). 0: no limit.
-    uint64_t maxTerrainTriangles = 4'000'000;
+    // samples would take ~100 GB as the tensor mesh; 12M triangles take 576 MB). 0: no limit.
+    uint64_t maxTerrainTriangles = 12'000'000;
 };
 
 // Renders a ReferenceScene. Needs a current GL 4.5 core context.

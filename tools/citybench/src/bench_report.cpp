@@ -127,7 +127,8 @@ void introSection(std::ostream& md, const ReportInput& in) {
           "alternation), **floor** "
           "the calibrated floor timed beside every frame: one full-screen pass that samples one mipmapped "
           "texture "
-          "(`TexturedFloor`, tools/citybench/src/calibration.h), what shading every pixel once from a "
+          "(`TexturedFloor`, tools/citybench/src/calibration.h; the fastest of 3 beside each frame), what "
+          "shading every pixel once from a "
           "texture costs "
           "at least; **textured / floor** says how far above it a frame is.\n\n";
 }
@@ -166,7 +167,7 @@ void scenesSection(std::ostream& md, const ReportInput& in) {
           "rings. Terrain within m: both references draw the bilinear terrain as triangles at most this far "
           "(vertically) "
           "from it: 0.005 where their triangle budgets allow (2M for the original-mesh rasterizer's ground, "
-          "4M for the "
+          "12M for the "
           "modelled scene's), more on a whole city's terrain.\n\n";
     for (const BenchSceneData& s : in.data.scenes)
         for (const std::string& n : s.notes)
@@ -277,6 +278,48 @@ void floorSection(std::ostream& md, const ReportInput& in) {
           "renderer, "
           "textured, beat the original-mesh rasterizer (class view, untextured: a lower bound of a textured "
           "raster).\n";
+}
+
+// The issue's targets per scene, by the numbers (textured column renderer against the original-mesh raster).
+void targetsSection(std::ostream& md, const ReportInput& in) {
+    using R = const BenchSceneData&;
+    // The worst frame's speed-up (reference ms / textured ms) on a path, with "met" against the target.
+    const auto speedUp = [](const std::vector<BenchFrame>& frames, double target) {
+        if (frames.empty())
+            return std::string("–");
+        double worst = 1e30;
+        for (const BenchFrame& f : frames)
+            worst = std::min(worst, f.texturedWallMs > 0 ? f.referenceWallMs / f.texturedWallMs : 0.0);
+        return formatNumber(worst, 2) + "x " + (worst >= target ? "(met)" : "(not met)");
+    };
+    const Columns<BenchSceneData> columns = {
+        {"scene", [](R s) { return s.name; }},
+        {"street: worst speed-up (target 4x)", [=](R s) { return speedUp(s.walk, 4.0); }},
+        {"fly-over -25°: worst (2x)", [=](R s) { return speedUp(s.fly, 2.0); }},
+        {"fly-over -45° 1,500 m: worst (2x)", [=](R s) { return speedUp(s.high, 2.0); }},
+        {"street: best textured / floor (3x)",
+         [](R s) {
+             if (s.walk.empty())
+                 return std::string("–");
+             const double best = over(s.walk, kTexturedOverFloor).min;
+             return formatNumber(best, 1) + "x " + (best <= 3.0 ? "(met)" : "(not met)");
+         }},
+        {"fragments/pixel (1.0)",
+         [](R s) {
+             std::vector<BenchFrame> all = s.walk;
+             all.insert(all.end(), s.fly.begin(), s.fly.end());
+             all.insert(all.end(), s.high.begin(), s.high.end());
+             const Range r = over(all, kColumnFpp);
+             return formatNumber(r.min, 4) + "–" + formatNumber(r.max, 4) +
+                    (r.min == 1.0 && r.max == 1.0 ? " (met)" : " (not met)");
+         }},
+    };
+    md << "\n## Targets (issue 10, " << in.size
+       << ")\n\nSpeed-up = original-mesh raster ms / column renderer textured ms, "
+          "the worst frame of the path; the raster draws the class view (untextured), so a textured raster "
+          "would be "
+          "slower. The targets are for 1280x720 on the city-scale scenes.\n\n";
+    markdownTable(md, columns, in.data.scenes);
 }
 
 const BenchSweepRow* pitchRow(const BenchData& data, const std::string& scene, double pitch,
@@ -560,7 +603,8 @@ void timeSection(std::ostream& md, const ReportInput& in) {
         if (any)
             md << t.str()
                << "\nMedians over the path's frames (`ms_vs_cells.png` plots every frame). ns per cell "
-                  "visited = column wall ms / cells visited in the frame: the whole frame's cost spread over the "
+                  "visited = column wall ms / cells visited in the frame: the whole frame's cost spread over "
+                  "the "
                   "grid walk.\n\n";
     }
     for (const std::string& n : resolutionScenes) {
@@ -654,9 +698,9 @@ void timeSection(std::ostream& md, const ReportInput& in) {
 
 // The report's sections, in order; each writes nothing where its data is missing.
 using Section = void (*)(std::ostream&, const ReportInput&);
-constexpr Section kSections[] = {introSection, scenesSection, walkSection,       flySection,    highSection,
-                                 floorSection, pitchSection,  resolutionSection, budgetSection, flagsSection,
-                                 wedgeSection, cellSection,   timeSection};
+constexpr Section kSections[] = {introSection, scenesSection,  walkSection,  flySection,        highSection,
+                                 floorSection, targetsSection, pitchSection, resolutionSection, budgetSection,
+                                 flagsSection, wedgeSection,   cellSection,  timeSection};
 
 } // namespace
 

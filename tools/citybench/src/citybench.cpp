@@ -292,8 +292,11 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
     auto runFloor = [&] {
         if (!r.texturedFloor)
             r.texturedFloor = std::make_unique<TexturedFloor>();
-        target.bind();
-        f.floorWallMs = r.texturedFloor->time(viewport);
+        f.floorWallMs = 1e30; // the fastest of 3: one full-screen pass is short enough to catch a busy moment
+        for (int k = 0; k < 3; ++k) {
+            target.bind();
+            f.floorWallMs = std::min(f.floorWallMs, r.texturedFloor->time(viewport));
+        }
     };
     if (columnFirst) {
         runColumn();
