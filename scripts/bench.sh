@@ -6,7 +6,8 @@
 #   QUICK=1 scripts/bench.sh         # a few frames per scene, no 10,000-block city (about 6 minutes)
 #   scripts/bench.sh --size 640x360  # extra arguments go to citybench (see citybench --help)
 #   CITY=1 scripts/bench.sh          # city scale instead: whole Linz (2.54M triangles), the 85,000-building
-#                                    # stand-in and the 10,000-block city; few frames, no sweeps
+#                                    # stand-in and the 10,000-block city; few frames, no sweeps (whole
+#                                    # Linz alone: ~8 min for 4 frames at 1280x720 on llvmpipe, 2 cores)
 #   CITY=path/linz_all.obj scripts/bench.sh   # the same with that whole-city file
 # Whole Linz: CITY's path, else ../shared/data/linz/linz_all.obj, else its .xz unpacked into $TMPDIR.
 # Environment: BUILD_DIR (default build/), OUT_DIR (default bench-report/), NO_BUILD=1 to skip the build.

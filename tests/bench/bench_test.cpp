@@ -76,17 +76,23 @@ BakedCity streetsBelowAHill() {
     g.cellsX = w;
     g.cellsZ = h;
     city.grid = Texture{w, h, 2, std::vector<uint32_t>(size_t(w) * h * 2, 0u)};
+    const auto ground = [](float x) { return x < 150.0f ? 0.0f : 0.6f * (x - 150.0f); };
     for (uint32_t j = 0; j < h; ++j)
         for (uint32_t i = 0; i < w; ++i)
-            if (i % 6 < 4 && j % 6 < 4)
+            if (i % 6 < 4 && j % 6 < 4) { // walls 20 m tall over the ground (the grid's G: their top)
                 city.grid.texels[(size_t(j) * w + i) * 2] = packCell(1, 0);
+                city.grid.texels[(size_t(j) * w + i) * 2 + 1] =
+                    floatBits(ground(float(i) * 5.0f + 2.5f) + 20.0f);
+            }
+    // One cell of a low wall (a fence, 1 m) in the middle of a street: no street wall, no obstacle.
+    city.grid.texels[(size_t(4) * w + 10) * 2] = packCell(1, 0);
+    city.grid.texels[(size_t(4) * w + 10) * 2 + 1] = floatBits(1.0f);
     city.manifest.terrain = TerrainSpec{0, 0, 5, w + 1, h + 1};
     city.terrain = Texture{w + 1, h + 1, 1, {}};
     for (uint32_t j = 0; j <= h; ++j)
         for (uint32_t i = 0; i <= w; ++i)
-            city.terrain.texels.push_back(
-                floatBits(float(i) * 5.0f < 150.0f ? 0.0f : 0.6f * (float(i) * 5.0f - 150.0f)));
-    city.manifest.tallestWall = 20;
+            city.terrain.texels.push_back(floatBits(ground(float(i) * 5.0f)));
+    city.manifest.tallestWall = 60;
     return city;
 }
 
@@ -98,7 +104,8 @@ TEST(BenchPaths, StreetPosesStandInStreetsAndLookAlongThemNotIntoTheHill) {
     auto built = [&](double x, double z) {
         const int i = int(std::floor(x / g.cellSize)), j = int(std::floor(z / g.cellSize));
         return i >= 0 && j >= 0 && i < int(g.cellsX) && j < int(g.cellsZ) &&
-               cellCount(city.grid.at(uint32_t(i), uint32_t(j), 0)) > 0;
+               cellCount(city.grid.at(uint32_t(i), uint32_t(j), 0)) > 0 &&
+               bitsFloat(city.grid.at(uint32_t(i), uint32_t(j), 1)) > 2.0f; // not the fence
     };
     for (size_t k = 0; k < places.size(); ++k) {
         const CameraPose& p = places[k].pose;

@@ -12,6 +12,7 @@ namespace {
 struct Candidate {
     uint32_t i = 0, j = 0;
     double free = 0, wall = 0, yaw = 0, eyeY = 0, score = 0;
+    bool corridor = false; // walls on both sides of the view
 };
 
 // Chamfer (3-4) distance in cells from every cell to the nearest non-empty one (a large value when none).
@@ -50,10 +51,23 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
     std::vector<StreetPose> out;
     if (frames < 1 || w < 3 || h < 3 || !(cell > 0))
         return out;
+    // Built: the cell's highest wall top (the grid's G channel) rises above a pedestrian's eye over the
+    // terrain there. Cells of low or buried walls (on real data: fences, walls the fitted terrain covers)
+    // neither make a street nor block the view.
+    const auto groundAt = [&](double x, double z) {
+        return std::max(double(city.manifest.groundHeight),
+                        double(terrainHeightAt(city.manifest.terrain, city.terrain, x, z)));
+    };
     std::vector<uint8_t> built(size_t(w) * h);
     for (uint32_t j = 0; j < h; ++j)
-        for (uint32_t i = 0; i < w; ++i)
-            built[size_t(j) * w + i] = cellCount(city.grid.at(i, j, 0)) > 0 ? 1 : 0;
+        for (uint32_t i = 0; i < w; ++i) {
+            const double x = double(g.originX) + (double(i) + 0.5) * cell,
+                         z = double(g.originZ) + (double(j) + 0.5) * cell;
+            const uint32_t packed = city.grid.at(i, j, 0);
+            const double top = double(bitsFloat(city.grid.at(i, j, 1)));
+            built[size_t(j) * w + i] =
+                cellCount(packed) > 0 && top > groundAt(x, z) + options.eyeHeight + 1.0 ? 1 : 0;
+        }
     const std::vector<double> distance = wallDistance(built, w, h);
     // Built cells in any window: a summed-area table.
     std::vector<uint32_t> sat(size_t(w + 1) * (h + 1), 0);
@@ -85,10 +99,6 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
     // Rays from at most ~20,000 of them (evenly through the list: the cost stays bounded on a whole city).
     const size_t stride = std::max<size_t>(1, streets.size() / 20000);
     const auto& o = city.manifest.origin;
-    const auto groundAt = [&](double x, double z) {
-        return std::max(double(city.manifest.groundHeight),
-                        double(terrainHeightAt(city.manifest.terrain, city.terrain, x, z)));
-    };
     const double minFree = std::min(options.minFreeMetres, 8.0 * cell), step = 0.5 * cell;
     std::vector<Candidate> candidates;
     for (size_t s = 0; s < streets.size(); s += stride) {
@@ -100,11 +110,11 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
         const double x = double(g.originX) + (double(i) + 0.5) * cell,
                      z = double(g.originZ) + (double(j) + 0.5) * cell;
         c.eyeY = groundAt(x, z) + options.eyeHeight;
-        for (int d = 0; d < options.directions; ++d) {
-            const double angle = 2.0 * std::numbers::pi * double(d) / double(options.directions);
-            const double dx = std::cos(angle), dz = std::sin(angle);
+        // Metres free along (dx, dz), up to `reach`: no non-empty cell, no ground near the eye, inside the
+        // grid.
+        const auto freeAlong = [&](double dx, double dz, double reach) {
             double t = step;
-            for (; t < options.maxFreeMetres; t += step) {
+            for (; t < reach; t += step) {
                 const double px = x + t * dx, pz = z + t * dz;
                 const double fi = std::floor((px - double(g.originX)) / cell),
                              fj = std::floor((pz - double(g.originZ)) / cell);
@@ -113,18 +123,32 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
                 if (built[size_t(fj) * w + size_t(fi)] || groundAt(px, pz) > c.eyeY - 0.3)
                     break;
             }
+            return t;
+        };
+        double dx = 1, dz = 0;
+        for (int d = 0; d < options.directions; ++d) {
+            const double angle = 2.0 * std::numbers::pi * double(d) / double(options.directions);
+            const double t = freeAlong(std::cos(angle), std::sin(angle), options.maxFreeMetres);
             if (t > c.free) {
                 c.free = t;
                 c.yaw = angle * 180.0 / std::numbers::pi;
+                dx = std::cos(angle);
+                dz = std::sin(angle);
             }
         }
         if (c.free < minFree)
             continue;
-        c.score = std::min(c.free, options.maxFreeMetres) + 2.0 * std::min(c.wall, 15.0);
+        // A street has walls on both sides of the view (a square or a field's edge has one at most): the
+        // nearer side's distance, when both lie within maxWallDistance, centres the eye across it.
+        const double left = freeAlong(-dz, dx, options.maxWallDistance),
+                     right = freeAlong(dz, -dx, options.maxWallDistance);
+        c.corridor = left < options.maxWallDistance && right < options.maxWallDistance;
+        c.score = std::min(c.free, options.maxFreeMetres) + 2.0 * std::min(left, right);
         candidates.push_back(c);
     }
-    std::stable_sort(candidates.begin(), candidates.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.score > b.score; });
+    std::stable_sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+        return a.corridor != b.corridor ? a.corridor : a.score > b.score;
+    });
 
     // Spread over the city: greedily the best places at least `separation` apart, halving it until enough.
     std::vector<const Candidate*> chosen;

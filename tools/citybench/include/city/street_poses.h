@@ -26,8 +26,9 @@ struct StreetPoseOptions {
     int directions = 16;         // directions tried per place
 };
 
-// `frames` poses in streets of the baked grid, best first (the longest free views, a little credit for
-// being far from walls), spread over the city (at least 0.5 * sqrt(grid area / frames) apart where there are
+// `frames` poses in streets of the baked grid, best first (places with walls on both sides of the view,
+// within maxWallDistance, before others; then the longest free views, a little credit for being far from
+// the nearer side), spread over the city (at least 0.5 * sqrt(grid area / frames) apart where there are
 // enough, closer otherwise). An empty cell is a street when it lies within maxWallDistance of walls and the
 // cells around it hold walls densely; its look direction is the free direction that runs longest: no
 // non-empty cell and no ground rising to within 0.3 m of the eye (a hillside). Returns fewer poses when the
