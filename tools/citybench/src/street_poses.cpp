@@ -110,17 +110,17 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
         const double x = double(g.originX) + (double(i) + 0.5) * cell,
                      z = double(g.originZ) + (double(j) + 0.5) * cell;
         c.eyeY = groundAt(x, z) + options.eyeHeight;
-        // Metres free along (dx, dz), up to `reach`: no non-empty cell, no ground near the eye, inside the
-        // grid.
-        const auto freeAlong = [&](double dx, double dz, double reach) {
+        // Metres free along (dx, dz), up to `reach`: no built cell, no ground near the eye, inside the grid.
+        // wallsOnly (the sides of a street): only a built cell stops it; a slope or the grid's edge does not.
+        const auto freeAlong = [&](double dx, double dz, double reach, bool wallsOnly = false) {
             double t = step;
             for (; t < reach; t += step) {
                 const double px = x + t * dx, pz = z + t * dz;
                 const double fi = std::floor((px - double(g.originX)) / cell),
                              fj = std::floor((pz - double(g.originZ)) / cell);
                 if (fi < 0 || fj < 0 || fi >= double(w) || fj >= double(h))
-                    break;
-                if (built[size_t(fj) * w + size_t(fi)] || groundAt(px, pz) > c.eyeY - 0.3)
+                    return wallsOnly ? reach : t;
+                if (built[size_t(fj) * w + size_t(fi)] || (!wallsOnly && groundAt(px, pz) > c.eyeY - 0.3))
                     break;
             }
             return t;
@@ -140,8 +140,8 @@ std::vector<StreetPose> chooseStreetPoses(const BakedCity& city, int frames,
             continue;
         // A street has walls on both sides of the view (a square or a field's edge has one at most): the
         // nearer side's distance, when both lie within maxWallDistance, centres the eye across it.
-        const double left = freeAlong(-dz, dx, options.maxWallDistance),
-                     right = freeAlong(dz, -dx, options.maxWallDistance);
+        const double left = freeAlong(-dz, dx, options.maxWallDistance, true),
+                     right = freeAlong(dz, -dx, options.maxWallDistance, true);
         c.corridor = left < options.maxWallDistance && right < options.maxWallDistance;
         c.score = std::min(c.free, options.maxFreeMetres) + 2.0 * std::min(left, right);
         candidates.push_back(c);
