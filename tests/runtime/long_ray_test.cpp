@@ -53,6 +53,7 @@ TEST_P(LongRayTest, FarWallAtTheEndOfTheWalkIsDrawn)
     options.projection = Projection::Thesis;
     // All optimisations off: every cell is opened and every segment tested (the most loop iterations).
     options.skipLowCells = options.skipLowSegments = options.earlyExit = options.emptySpaceSkipping = c.optimisations;
+    options.heightPyramid = false; // it skips most of the corridor: this test is about a walk that pauses
     ColumnRenderer renderer(city, options);
 
     const int w = 65, h = 90; // odd: column w / 2 looks exactly along the corridor

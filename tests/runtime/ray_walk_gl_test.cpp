@@ -115,6 +115,7 @@ void saveArtifact(const ImageRGBA8& mirror, const ImageRGBA8& gpu, const std::st
 ColumnRendererOptions unoptimised() {
     ColumnRendererOptions options;
     options.skipLowCells = options.skipLowSegments = options.earlyExit = options.emptySpaceSkipping = false;
+    options.heightPyramid = false;
     return options;
 }
 
@@ -167,6 +168,7 @@ TEST_F(RayWalkGlTest, CountersEqualTheShadersWithoutOptimisations) {
     options.pipeline = Pipeline::Compute; // no output window: no cell is walked twice across passes
     options.gpuCounters = true;
     options.skipLowCells = options.skipLowSegments = options.earlyExit = options.emptySpaceSkipping = false;
+    options.heightPyramid = false;
     const Viewport view{160, 90};
     for (const CameraPose& pose : posesOver(city, 0.0)) {
         const Rendered gpu = renderClasses(city, pose, view, options);

@@ -159,8 +159,9 @@ std::unique_ptr<MeshRenderer> makeMeshRenderer(const InputScene& scene, const Ba
 struct ColumnVariant {
     int spansPerPass = 0;
     bool thesisProjection = false;
-    bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true;
+    bool skipLowCells = true, skipLowSegments = true, earlyExit = true, emptySpaceSkipping = true, heightPyramid = true;
     bool compute = false; // Pipeline::Compute instead of the geometry shader
+    bool quads = false;   // SpanOutput::Quads (the thesis' quads, bounded per pass) instead of record + resolve
     float wedgeWidth = ColumnRendererOptions{}.wedgeWidth; // exact projection: widest wedge in pixels
 };
 
@@ -175,6 +176,8 @@ ColumnRendererOptions columnOptions(const ColumnVariant& v, bool counters) {
     o.skipLowSegments = v.skipLowSegments;
     o.earlyExit = v.earlyExit;
     o.emptySpaceSkipping = v.emptySpaceSkipping;
+    o.heightPyramid = v.heightPyramid;
+    o.spanOutput = v.quads ? SpanOutput::Quads : SpanOutput::Resolve;
     return o;
 }
 
@@ -571,6 +574,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             for (int budget : options.budgets) {
                 ColumnVariant v = base;
                 v.spansPerPass = budget;
+                v.quads = true; // the budget bounds the quads' output; recorded spans have none
                 r.setColumn(baked, v, options.counters);
                 const int k = r.column->spansPerPass();
                 data.sweeps.push_back(summariseSweep("budget", sd.name, std::to_string(k), double(k), sweepFramesAt(options.viewport)));
@@ -587,7 +591,8 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             const Flags flags[] = {{"no cell skip", &ColumnVariant::skipLowCells},
                                    {"no segment skip", &ColumnVariant::skipLowSegments},
                                    {"no early exit", &ColumnVariant::earlyExit},
-                                   {"no empty-space skip", &ColumnVariant::emptySpaceSkipping}};
+                                   {"no empty-space skip", &ColumnVariant::emptySpaceSkipping},
+                                   {"no height pyramid", &ColumnVariant::heightPyramid}};
             std::vector<ImageRGBA8> baseline(sweepPoses.size());
             auto run = [&](const std::string& name, const ColumnVariant& v, bool isBaseline) {
                 r.setColumn(baked, v, options.counters);
