@@ -1,6 +1,6 @@
 include(GoogleTest)
 
-# city_add_test(NAME SOURCES... LIBS... [LABELS...]): one GoogleTest executable, each test registered
+# city_add_test(NAME SOURCES... LIBS... [LABEL]): one GoogleTest executable, each test registered
 # with ctest. Tests run from the build folder; CITY_SOURCE_DIR and CITY_SHARED_DIR point at the sources
 # and at the shared/ folder beside the checkout (for the Linz tile).
 function(city_add_test name)
