@@ -3,7 +3,7 @@
 
 layout(binding = CITY_TEX_SEGMENTS) uniform usampler2D uSegments;
 
-uniform int uRowSegments;
+uniform int uSegmentsOneRow; // 1: every segment in one row; 0: CITY_ROW_SEGMENTS a row (gpu_layout.h)
 uniform mat4 uViewProj;
 uniform vec3 uEye;
 uniform ivec2 uViewport;
@@ -11,7 +11,10 @@ uniform float uGroundHeight;
 
 ivec2 segmentTexel(uint id, int k)
 {
-    return ivec2(CITY_SEGMENT_TEXELS * int(id % uint(uRowSegments)) + k, int(id / uint(uRowSegments)));
+    // Divisions by a constant power of two, not by a uniform: llvmpipe divides by a uniform lane by lane.
+    uint column = uSegmentsOneRow != 0 ? id : id % uint(CITY_ROW_SEGMENTS);
+    uint row = uSegmentsOneRow != 0 ? 0u : id / uint(CITY_ROW_SEGMENTS);
+    return ivec2(CITY_SEGMENT_TEXELS * int(column) + k, int(row));
 }
 
 // The ground: the baked height field (format v2) with CITY_TERRAIN, else the plane y = uGroundHeight.

@@ -83,8 +83,11 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
             float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
             vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, float(int(layer) % uShopLayers)))
-                                                       : texture(uFacades, vec3(s, t, float(int(layer) % uFacadeLayers)));
+            // The layer modulo the set's size in float (exact for these small numbers): llvmpipe divides
+            // integers by a uniform lane by lane.
+            float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
+            float slice = float(layer) - layers * floor(float(layer) / layers);
+            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, slice)) : texture(uFacades, vec3(s, t, slice));
             color = texel.rgb * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {

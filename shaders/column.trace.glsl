@@ -63,7 +63,7 @@ uint gCountCells = 0u, gCountTests = 0u, gCountHits = 0u, gCountSpans = 0u;
 uniform vec2 uGridOrigin;
 uniform float uCellSize;
 uniform ivec2 uCells;
-uniform int uListWidth;
+uniform int uListsOneRow; // 1: every list entry in one row; 0: CITY_ROW_TEXELS a row (gpu_layout.h)
 uniform vec2 uColumnBase; // horizontal ray of the centre column (never zero)
 uniform vec2 uColumnStep; // added per unit of NDC x
 uniform float uTallestWall; // with terrain: the higher of the tallest wall and the highest terrain sample
@@ -155,7 +155,9 @@ bool columnDone() { return gLast >= uViewport.y || outputFull(); }
 
 uint listEntry(uint index)
 {
-    return texelFetch(uLists, ivec2(int(index % uint(uListWidth)), int(index / uint(uListWidth))), 0).r;
+    uint column = uListsOneRow != 0 ? index : index % uint(CITY_ROW_TEXELS);
+    uint row = uListsOneRow != 0 ? 0u : index / uint(CITY_ROW_TEXELS);
+    return texelFetch(uLists, ivec2(int(column), int(row)), 0).r;
 }
 
 // Can a wall top at height y, met anywhere in [tEnter, tExit] (with the hit slack), rise above

@@ -196,7 +196,7 @@ std::vector<uint16_t> emptyCellDistance(const Texture& grid)
 
 struct ColumnRenderer::Impl {
     Manifest manifest;
-    int listWidth = 1, rowSegments = 1;
+    bool listsOneRow = true, segmentsOneRow = true; // else CITY_ROW_TEXELS / CITY_ROW_SEGMENTS a row
     int spansPerPass = 0;
     ColumnRendererOptions options;
     GLuint program = 0, vao = 0, passBuffer = 0, counterBuffer = 0;
@@ -291,8 +291,13 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
             s.pyramidTop = pyramid.levels - 1;
         }
     }
-    s.listWidth = int(std::max(city.lists.width, 1u));
-    s.rowSegments = int(std::max(city.segments.width / CITY_SEGMENT_TEXELS, 1u));
+    // The shaders address lists and segments with shifts: one row, or rows of exactly the format's width.
+    s.listsOneRow = city.lists.height <= 1;
+    s.segmentsOneRow = city.segments.height <= 1;
+    if ((!s.listsOneRow && city.lists.width != CITY_ROW_TEXELS) ||
+        (!s.segmentsOneRow && city.segments.width != CITY_SEGMENT_TEXELS * CITY_ROW_SEGMENTS)) {
+        throw Error(ExitCode::Input, "baked city: list or segment texture rows are not the format's width (gpu_layout.h)");
+    }
 
     const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
     options.textures.reset();
@@ -426,8 +431,8 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glProgramUniform2f(q, glGetUniformLocation(q, "uGridOrigin"), grid.originX, grid.originZ);
         glProgramUniform1f(q, glGetUniformLocation(q, "uCellSize"), grid.cellSize);
         glProgramUniform2i(q, glGetUniformLocation(q, "uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
-        glProgramUniform1i(q, glGetUniformLocation(q, "uListWidth"), s.listWidth);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uRowSegments"), s.rowSegments);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uListsOneRow"), s.listsOneRow ? 1 : 0);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uSegmentsOneRow"), s.segmentsOneRow ? 1 : 0);
         glProgramUniformMatrix4fv(q, glGetUniformLocation(q, "uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
         glProgramUniform3fv(q, glGetUniformLocation(q, "uEye"), 1, glm::value_ptr(camera.eye));
         glProgramUniform3fv(q, glGetUniformLocation(q, "uForward"), 1, glm::value_ptr(camera.forward));
