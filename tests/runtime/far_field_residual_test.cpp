@@ -1,5 +1,7 @@
-// The exact projection's far-field residual (runtime/README.md "Known residual"), reproduced with the
-// CPU mirror of the walk (city/ray_walk.h). Disabled by default: 2.5 minutes on llvmpipe (2 cores); run with
+// The exact projection's far-field residual (runtime/README.md "Known residual"), traced with the CPU
+// mirror of the walk (city/ray_walk.h) to the float camera matrix and fixed (camera.cpp builds it in
+// double): the renderer's camera must now be the one rounded once from double, and the frame at the
+// sampling floor (0.29 %; it was 0.86 %). Disabled by default: 2.5 minutes on llvmpipe (2 cores); run with
 //   build/tests/runtime/far_field_residual_test --gtest_also_run_disabled_tests
 #include "city/bake.h"
 #include "city/camera_paths.h"
@@ -86,7 +88,8 @@ TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
                 "(interior %.3f%%)\n",
                 100 * before.differingFraction(), 100 * before.interiorFraction(),
                 100 * after.differingFraction(), 100 * after.interiorFraction());
-    EXPECT_LT(after.differingFraction(), 0.5 * before.differingFraction());
+    EXPECT_EQ(countDiffering(mirror, fixedCamera), 0u) << "the renderer's camera is the double one rounded once";
+    EXPECT_LT(before.differingFraction(), 0.003) << "at the sampling floor (0.29 %), not the 0.86 % of the float camera";
 
     // Top 100 rows: who agrees with the exact ray cast where the two images differ.
     const RayWalker<double> exact(city, exactView);
@@ -128,8 +131,10 @@ TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
     for (const auto& [what, n] : wrong) {
         std::printf("[ residual ]   %s: %zu\n", what.c_str(), n);
     }
-    EXPECT_LT(wrong["reference"], differing / 10);
-    EXPECT_LT(wrong["wedge ray, camera rounded once"], wrong["wedge ray, renderer's camera"] / 4);
+    // What is left is the half-pixel wedge sampling: the wedge's own ray, even walked in double, is as
+    // wrong as the image; the reference is right on most of those pixels.
+    EXPECT_LT(wrong["reference"], differing / 4);
+    EXPECT_EQ(wrong["wedge ray, renderer's camera"], wrong["wedge ray in double"]);
 }
 
 } // namespace
