@@ -32,8 +32,8 @@ enum class Projection {
 
 // Which GPU stage traces the rays.
 enum class Pipeline {
-    Geometry, // the thesis: one geometry-shader invocation per ray emits its spans as quads (passes when a ray overflows)
-    Compute,  // one compute invocation per ray shades and stores its pixels itself (no output cap), then a copy pass
+    Geometry, // the thesis: one geometry-shader invocation per ray traces it (and records or emits its spans)
+    Compute,  // one compute invocation per ray traces it and records its spans (SpanOutput::Resolve only)
 };
 
 // How the traced spans become pixels.
