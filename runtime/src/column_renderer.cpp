@@ -123,8 +123,8 @@ constexpr size_t kRayStateBytes = CITY_RAY_STATE_WORDS * sizeof(uint32_t); // co
 constexpr int kInitialSpanCapacity = 32; // texels per ray (column.spans.glsl): the count and 31 spans
 
 // A linear array of `count` texels (CITY_LINEAR_ROW_TEXELS a row) as a 2D texture of at least that many;
-// `texture` is recreated when it is too small. Returns the rows.
-int ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum internalFormat, GLint maxSize)
+// `texture` is recreated when it is too small (`rows`: its height).
+void ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum internalFormat, GLint maxSize)
 {
     const size_t needed = std::max<size_t>(1, (count + CITY_LINEAR_ROW_TEXELS - 1) / CITY_LINEAR_ROW_TEXELS);
     if (needed > size_t(maxSize)) {
@@ -141,7 +141,6 @@ int ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum interna
         glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
         glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     }
-    return rows;
 }
 // Mesa llvmpipe ends every loop of a shader invocation after 65535 loop iterations in all, counted per
 // SIMD vector (LP_MAX_TGSI_LOOP_ITERATIONS). A vector spends far more than one lane counts: measured, a
@@ -492,11 +491,8 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         }
         glProgramUniform1i(q, at("uFixedCount"), fan.fixedCount);
         glProgramUniform4f(q, at("uVanish"), fan.vanishX, fan.vanishY, fan.side, 0.0f);
-        const glm::vec2 right = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
-        const glm::vec2 ahead = float(std::abs(std::sin(glm::radians(clamped.pitchDegrees)))) *
-                                glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
-        glProgramUniform2fv(q, at("uWedgeBase"), 1, glm::value_ptr(ahead));
-        glProgramUniform2fv(q, at("uWedgeStep"), 1, glm::value_ptr(right));
+        glProgramUniform2fv(q, at("uWedgeBase"), 1, glm::value_ptr(fan.rayBase));
+        glProgramUniform2fv(q, at("uWedgeStep"), 1, glm::value_ptr(fan.rayStep));
         glProgramUniform1i(q, at("uFixedRows"), fan.fixedRows);
         glProgramUniform1i(q, at("uFixedAnchor"), fan.fixedAnchor);
         glProgramUniform1f(q, at("uFixedGrid"), fan.fixedGrid);

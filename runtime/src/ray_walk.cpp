@@ -528,7 +528,7 @@ ImageRGBA8 rayWalkClassImage(const BakedCity& city, const CameraPose& pose, cons
         if (rowLo >= rowHi) {
             continue;
         }
-        const RayWalkResult r = walker.walk(fan.ray(pose, viewport, wedge));
+        const RayWalkResult r = walker.walk(fan.ray(wedge));
         add(r.counters);
         for (const RaySpan& s : r.spans) {
             for (int row = std::max(s.bottom, rowLo); row < std::min(s.top, rowHi); ++row) {

@@ -78,6 +78,12 @@ WedgeFan makeWedgeFan(const CameraPose& rawPose, const Viewport& viewport, doubl
             fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j)] = float(snapped);
         }
     }
+    // t = 0 is the screen line straight ahead (its ray the forward direction's XZ, scaled by |sin pitch|
+    // as V's distance makes it), t = 1 a step of one pixel per pixel of distance from V to the right.
+    const LocalCamera camera = makeLocalCamera(pose, {0, 0, 0}, viewport); // only the axes are used
+    const double yaw = glm::radians(pose.yawDegrees);
+    fan.rayStep = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
+    fan.rayBase = float(std::abs(std::sin(glm::radians(pose.pitchDegrees)))) * glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
     return fan;
 }
 
@@ -119,14 +125,8 @@ std::pair<int, int> WedgeFan::drawnRows(int wedge, const Viewport& viewport) con
     return {lo, hi};
 }
 
-glm::vec2 WedgeFan::ray(const CameraPose& rawPose, const Viewport& viewport, int wedge) const {
-    const CameraPose pose = clampedPose(rawPose);
-    const LocalCamera camera = makeLocalCamera(pose, {0, 0, 0}, viewport); // only the axes are used
-    const double yaw = glm::radians(pose.yawDegrees);
-    const glm::vec2 right = glm::normalize(glm::vec2(camera.right.x, camera.right.z));
-    const glm::vec2 ahead = float(std::abs(std::sin(glm::radians(pose.pitchDegrees)))) *
-                            glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
-    return ahead + right * middleT[size_t(wedge)];
+glm::vec2 WedgeFan::ray(int wedge) const {
+    return rayBase + rayStep * middleT[size_t(wedge)];
 }
 
 std::vector<float> WedgeFan::shaderTable() const

@@ -15,6 +15,7 @@ namespace city {
 namespace {
 
 using test::Box;
+using test::pose;
 
 constexpr uint32_t kGround = 0x00FF00, kWall = 0xFFFF00, kShop = 0xFF8000, kCeiling = 0x0000FF, kSky = 0x00FFFF;
 
@@ -68,15 +69,6 @@ protected:
         }
     }
 };
-
-CameraPose pose(double x, double y, double z, double yaw, double pitch = 0)
-{
-    CameraPose p;
-    p.position = {x, y, z};
-    p.yawDegrees = yaw;
-    p.pitchDegrees = pitch;
-    return p;
-}
 
 // Pixel-row boundary (counted from the bottom) of height y on a wall at view depth d, pitch 0: the span
 // edge nearest to the projected point, as the geometry shader computes it.

@@ -23,15 +23,7 @@ namespace city {
 namespace {
 
 using test::Box;
-
-CameraPose pose(double x, double y, double z, double yaw, double pitch)
-{
-    CameraPose p;
-    p.position = {x, y, z};
-    p.yawDegrees = yaw;
-    p.pitchDegrees = pitch;
-    return p;
-}
+using test::pose;
 
 struct Frame {
     ImageRGBA8 color;

@@ -117,7 +117,7 @@ TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
             while (wedge + 1 < fan.wedges && fan.ownedPixels(wedge, row, view.width).second <= x) {
                 ++wedge;
             }
-            const glm::vec2 ray = fan.ray(pose, view, wedge);
+            const glm::vec2 ray = fan.ray(wedge);
             wrong["column image"] += classOfColor(column.rgb(x, top)) != truth;
             wrong["reference"] += classOfColor(reference.rgb(x, top)) != truth;
             wrong["wedge ray, renderer's camera"] += classAtRow(renderers.walk(ray), row) != truth;

@@ -19,14 +19,7 @@ namespace city {
 namespace {
 
 using test::Box;
-
-CameraPose pose(double x, double y, double z, double yaw, double pitch = 0) {
-    CameraPose p;
-    p.position = {x, y, z};
-    p.yawDegrees = yaw;
-    p.pitchDegrees = pitch;
-    return p;
-}
+using test::pose;
 
 // Low boxes on a 2 m grid whose edges lie on grid lines (x, z multiples of 2), some off them; the eye
 // stays far above every wall so that no column fills and every hit along a ray reaches span generation.

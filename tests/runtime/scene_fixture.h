@@ -3,6 +3,7 @@
 #pragma once
 
 #include "city/baked_city.h"
+#include "city/camera.h"
 
 #include <optional>
 #include <vector>
@@ -21,5 +22,15 @@ std::vector<Segment> boxWalls(const std::vector<Box>& boxes);
 // Packs the segments into a baked city. Without `grid`, a grid of `cellSize` cells fits the segments with
 // one cell of margin. Every cell whose square (grown by 1 mm) a segment touches lists it.
 BakedCity makeCity(const std::vector<Segment>& segments, float cellSize = 2.0f, std::optional<GridSpec> grid = {});
+
+// A camera at world (x, y, z) looking along yaw and pitch (degrees).
+inline CameraPose pose(double x, double y, double z, double yaw, double pitch = 0)
+{
+    CameraPose p;
+    p.position = {x, y, z};
+    p.yawDegrees = yaw;
+    p.pitchDegrees = pitch;
+    return p;
+}
 
 } // namespace city::test

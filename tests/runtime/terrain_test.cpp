@@ -18,6 +18,7 @@ namespace city {
 namespace {
 
 using test::Box;
+using test::pose;
 
 constexpr uint32_t kGround = 0x00FF00, kWall = 0xFFFF00, kSky = 0x00FFFF;
 
@@ -43,15 +44,6 @@ BakedCity slopingStreet()
     city.terrain = Texture{2, 2, 1, {floatBits(slope(-20)), floatBits(slope(140)), floatBits(slope(-20)), floatBits(slope(140))}};
     city.manifest.groundHeight = slope(-20);
     return city;
-}
-
-CameraPose pose(double x, double y, double z, double yaw, double pitch)
-{
-    CameraPose p;
-    p.position = {x, y, z};
-    p.yawDegrees = yaw;
-    p.pitchDegrees = pitch;
-    return p;
 }
 
 struct Frame {

@@ -17,6 +17,7 @@ namespace city {
 namespace {
 
 using test::Box;
+using test::pose;
 
 struct Frame {
     ImageRGBA8 color;
@@ -24,15 +25,6 @@ struct Frame {
     uint64_t fragments = 0;
     FrameStats stats;
 };
-
-CameraPose pose(double x, double y, double z, double yaw, double pitch = 0)
-{
-    CameraPose p;
-    p.position = {x, y, z};
-    p.yawDegrees = yaw;
-    p.pitchDegrees = pitch;
-    return p;
-}
 
 class TraversalOptionsTest : public ::testing::Test {
 public:

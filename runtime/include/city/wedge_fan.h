@@ -27,6 +27,7 @@ struct WedgeFan {
     std::vector<float> middleT;   // t of wedge k's middle line (its ray)
     int fixedCount = 0;           // fixed vertices per boundary
     std::vector<float> fixed;     // boundary k's vertex j, at row anchor -+ j * S: fixed[k * fixedCount + j]
+    glm::vec2 rayBase{0}, rayStep{0}; // the 2D ray (XZ) of the screen line t: rayBase + t * rayStep
 
     // tan of wedge `wedge`'s middle angle in double (its ray without float rounding).
     double exactMiddleT(int wedge) const;
@@ -36,8 +37,8 @@ struct WedgeFan {
     std::pair<int, int> ownedPixels(int wedge, int row, int width) const;
     // The rows [lo, hi) the wedge draws (column.trace.glsl traceWedge).
     std::pair<int, int> drawnRows(int wedge, const Viewport& viewport) const;
-    // The wedge's 2D ray (XZ) as the renderer's float uniforms give it: ahead + right * middle t.
-    glm::vec2 ray(const CameraPose& pose, const Viewport& viewport, int wedge) const;
+    // The wedge's 2D ray (XZ), in the float the shaders compute it in (column.wedge.glsl wedgeRay).
+    glm::vec2 ray(int wedge) const;
     // The boundary table the shaders read (column.wedge.glsl uWedges): (t_k, 0, middle t_k, 0) per boundary.
     std::vector<float> shaderTable() const;
 };
