@@ -45,7 +45,7 @@ ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, 
     const bool binary = format != TextureFileFormat::Exr;
     ManifestFile file;
     file.manifest = city.manifest;
-    std::array<uint32_t, 4> crcs{};
+    std::array<uint32_t, kTextureKinds> crcs{};
     runTasks(std::size(kAllTextures), threads,
              [&](size_t k) { crcs[k] = texelCrc32(textureOf(city, kAllTextures[k])); });
     file.bakeId = bakeIdValue(city, crcs);
@@ -176,7 +176,7 @@ BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
 
     BakedCity city;
     city.manifest = file.manifest;
-    std::array<uint32_t, 4> crcs{};
+    std::array<uint32_t, kTextureKinds> crcs{};
     for (TextureKind kind : kAllTextures) {
         const TextureRecord& record = file.textures[size_t(kind)];
         const TextureFileInfo info{kind, record.shape, record.crc32, file.bakeId};

@@ -131,6 +131,36 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             check.fail(name() + ": texel 2 channels B, A must be zero");
     }
 
+    // Roof triangles: finite, counter-clockwise seen from above (so never vertical), within the heights.
+    const uint32_t roofsPerRow = city.roofs.width / CITY_ROOF_TEXELS;
+    for (uint32_t r = 0; r < roofsPerRow * city.roofs.height; ++r) {
+        auto name = [r] { return "roof triangle " + n(r); };
+        if (r >= m.roofCount) {
+            const size_t base = (size_t(r / roofsPerRow) * city.roofs.width + size_t(r % roofsPerRow) * CITY_ROOF_TEXELS) * 4;
+            for (int i = 0; i < 12; ++i)
+                if (city.roofs.texels[base + size_t(i)] != 0)
+                    check.fail(name() + " is padding past the roof count (" + n(m.roofCount) + ") but is not zero");
+            continue;
+        }
+        const RoofTriangle roof = readRoof(city.roofs, r);
+        const float values[9] = {roof.ax, roof.ay, roof.az, roof.bx, roof.by, roof.bz, roof.cx, roof.cy, roof.cz};
+        bool finite = true;
+        for (float v : values)
+            finite = finite && std::isfinite(v);
+        if (!finite) {
+            check.fail(name() + " has a corner that is not finite");
+            continue;
+        }
+        if (!(roofWinding(roof) > 0))
+            check.fail(name() + " is not counter-clockwise seen from above (or is vertical)");
+        for (float y : {roof.ay, roof.by, roof.cy})
+            if (y > m.tallestWall || y < m.groundHeight)
+                check.fail(name() + ": corner height " + std::to_string(y) + " outside [groundHeight " +
+                           std::to_string(m.groundHeight) + ", tallestWall " + std::to_string(m.tallestWall) + "]");
+        if (roof.flags != 0)
+            check.fail(name() + ": unknown flags (" + n(roof.flags) + ")");
+    }
+
     const Texture& lists = city.lists;
     for (uint64_t k = 0; k < lists.texels.size(); ++k) {
         const uint32_t entry = lists.texels[size_t(k)];
@@ -138,6 +168,11 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             if (entry != 0)
                 check.fail("list entry " + n(k) + " is padding past the entry count (" + n(m.listEntryCount) +
                            ") but is not zero (" + n(entry) + ")");
+        } else if (entry & CITY_LIST_ROOF_BIT) {
+            const uint32_t roof = entry & ~CITY_LIST_ROOF_BIT;
+            if (roof >= m.roofCount)
+                check.fail("list entry " + n(k) + " names roof triangle " + n(roof) + ", but there are " +
+                           n(m.roofCount) + (roof > CITY_CELL_OFFSET_MASK ? " (bits 24-30 set)" : ""));
         } else if (entry >= segmentCount) {
             check.fail("list entry " + n(k) + " names segment " + n(entry) + ", but there are " + n(segmentCount) +
                        (entry > CITY_CELL_OFFSET_MASK ? " (high 8 bits set)" : ""));
@@ -161,6 +196,16 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             // every wall listed there.
             for (uint32_t i = 0; i < count; ++i) {
                 const uint32_t id = listEntry(lists, uint64_t(offset) + i);
+                if (id & CITY_LIST_ROOF_BIT) {
+                    const float x0 = m.grid.originX + float(x) * m.grid.cellSize;
+                    const float z0 = m.grid.originZ + float(z) * m.grid.cellSize;
+                    const float roofTop = roofTopInRectangle(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), x0, z0,
+                                                             x0 + m.grid.cellSize, z0 + m.grid.cellSize);
+                    if (roofTop > top)
+                        check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its roof's top " +
+                                   std::to_string(roofTop));
+                    continue;
+                }
                 const size_t base = (size_t(id / perRow) * segments.width + size_t(id % perRow) * CITY_SEGMENT_TEXELS) * 4;
                 const float ymax = bitsFloat(segments.texels[base + 5]); // texel 1, G
                 if (ymax > top)

@@ -18,15 +18,19 @@ const char* layoutText(TextureKind kind) {
     switch (kind) {
     case TextureKind::Grid:
         return "RG32UI, cellsX x cellsZ; R = count << 24 | first list entry, G = float bits of the "
-               "cell's highest wall top (gpu_layout.h)";
+               "cell's highest wall top or roof point (gpu_layout.h)";
     case TextureKind::Lists:
-        return "R32UI, entry k at (k % width, k / width); each a segment id below 2^24 (gpu_layout.h)";
+        return "R32UI, entry k at (k % width, k / width); each a segment id below 2^24, or 2^31 | a roof "
+               "triangle id (gpu_layout.h)";
     case TextureKind::Segments:
         return "RGBA32UI, 3 texels a segment: float bits (x0,z0,x1,z1), (ymin,ymax,sRepeat,tRepeat), "
                "(layer, flags, 0, 0) (gpu_layout.h)";
     case TextureKind::Terrain:
         return "R32UI, terrain.samplesX x samplesZ; float bits of the ground height at terrain.origin + (i, j) * "
                "terrain.cellSize, bilinear between samples, clamped outside (gpu_layout.h)";
+    case TextureKind::Roofs:
+        return "RGBA32UI, 3 texels a roof triangle: float bits (ax,az,bx,bz), (cx,cz,ay,by), "
+               "(cy, building, flags, 0) (gpu_layout.h)";
     }
     return "";
 }
@@ -130,6 +134,7 @@ std::string manifestToJson(const ManifestFile& file) {
     j["tallestWall"] = double(m.tallestWall);
     j["sceneBounds"] = {{"min", floats(m.sceneMin, 3)}, {"max", floats(m.sceneMax, 3)}};
     j["counts"] = {{"segments", m.segmentCount},
+                   {"roofs", m.roofCount},
                    {"listEntries", m.listEntryCount},
                    {"maxSegmentsPerCell", m.maxSegmentsPerCell}};
     ordered textures = ordered::object();
@@ -216,6 +221,7 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
 
     const json& counts = r.at(j, "", "counts");
     m.segmentCount = r.u64(r.at(counts, "counts", "segments"), "counts.segments", CITY_MAX_SEGMENTS);
+    m.roofCount = r.u64(r.at(counts, "counts", "roofs"), "counts.roofs", CITY_MAX_ROOFS);
     m.listEntryCount = r.u64(r.at(counts, "counts", "listEntries"), "counts.listEntries", CITY_MAX_LIST_ENTRIES);
     m.maxSegmentsPerCell = r.u32(r.at(counts, "counts", "maxSegmentsPerCell"), "counts.maxSegmentsPerCell",
                                  CITY_MAX_SEGMENTS_PER_CELL);

@@ -22,7 +22,7 @@ struct TextureRecord {
 struct ManifestFile {
     Manifest manifest;       // manifest.bakeId filled in
     uint64_t bakeId = 0;
-    std::array<TextureRecord, 4> textures; // indexed by TextureKind
+    std::array<TextureRecord, detail::kTextureKinds> textures; // indexed by TextureKind
 };
 
 // The manifest's text: deterministic (fixed key order, shortest round-trip numbers, no time stamps),

@@ -2,7 +2,10 @@
 #include "city/error.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 namespace city {
 
@@ -91,6 +94,81 @@ float terrainHeightAt(const TerrainSpec& spec, const Texture& terrain, double x,
 
 uint32_t listEntry(const Texture& lists, uint64_t index) {
     return lists.texels[index]; // single channel, row-major: entry k is texel k
+}
+
+std::array<uint32_t, 2> roofTextureSize(uint64_t roofs) {
+    static_assert(CITY_ROOF_TEXELS == CITY_SEGMENT_TEXELS && CITY_ROW_ROOFS == CITY_ROW_SEGMENTS,
+                  "roofs are laid out like segments");
+    return segmentTextureSize(roofs);
+}
+
+void writeRoof(Texture& roofs, uint32_t id, const RoofTriangle& r) {
+    uint32_t* t = roofs.texels.data() + segmentBase(roofs, id);
+    const uint32_t values[12] = {floatBits(r.ax), floatBits(r.az), floatBits(r.bx), floatBits(r.bz),
+                                 floatBits(r.cx), floatBits(r.cz), floatBits(r.ay), floatBits(r.by),
+                                 floatBits(r.cy), r.building,      r.flags,         0};
+    std::copy(values, values + 12, t);
+}
+
+RoofTriangle readRoof(const Texture& roofs, uint32_t id) {
+    const uint32_t* t = roofs.texels.data() + segmentBase(roofs, id);
+    RoofTriangle r;
+    r.ax = bitsFloat(t[0]);
+    r.az = bitsFloat(t[1]);
+    r.bx = bitsFloat(t[2]);
+    r.bz = bitsFloat(t[3]);
+    r.cx = bitsFloat(t[4]);
+    r.cz = bitsFloat(t[5]);
+    r.ay = bitsFloat(t[6]);
+    r.by = bitsFloat(t[7]);
+    r.cy = bitsFloat(t[8]);
+    r.building = t[9];
+    r.flags = t[10];
+    return r;
+}
+
+float roofTopInRectangle(const RoofTriangle& r, float x0, float z0, float x1, float z1) {
+    // Sutherland-Hodgman against the four sides; the plane's maximum is at a vertex of the clipped polygon.
+    struct P {
+        double x, y, z;
+    };
+    std::vector<P> poly = {{r.ax, r.ay, r.az}, {r.bx, r.by, r.bz}, {r.cx, r.cy, r.cz}}, next;
+    const auto clip = [&](auto inside, auto cross) {
+        next.clear();
+        for (size_t i = 0; i < poly.size(); ++i) {
+            const P& a = poly[i];
+            const P& b = poly[(i + 1) % poly.size()];
+            const bool ia = inside(a), ib = inside(b);
+            if (ia)
+                next.push_back(a);
+            if (ia != ib) {
+                const double t = cross(a, b);
+                next.push_back({a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.z + (b.z - a.z) * t});
+            }
+        }
+        poly.swap(next);
+    };
+    const double lo[2] = {x0, z0}, hi[2] = {x1, z1};
+    for (int axis = 0; axis < 2 && !poly.empty(); ++axis) {
+        const auto coord = [axis](const P& p) { return axis == 0 ? p.x : p.z; };
+        clip([&](const P& p) { return coord(p) >= lo[axis]; },
+             [&](const P& a, const P& b) { return (lo[axis] - coord(a)) / (coord(b) - coord(a)); });
+        if (poly.empty())
+            break;
+        clip([&](const P& p) { return coord(p) <= hi[axis]; },
+             [&](const P& a, const P& b) { return (hi[axis] - coord(a)) / (coord(b) - coord(a)); });
+    }
+    double top = -std::numeric_limits<double>::infinity();
+    for (const P& p : poly)
+        top = std::max(top, p.y);
+    // Interpolated heights never exceed the corners'; clamp so rounding cannot either.
+    top = std::min(top, double(std::max({r.ay, r.by, r.cy})));
+    const float f = float(top);
+    return double(f) < top ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+}
+
+double roofWinding(const RoofTriangle& r) {
+    return (double(r.bx) - r.ax) * (double(r.cz) - r.az) - (double(r.bz) - r.az) * (double(r.cx) - r.ax);
 }
 
 } // namespace city

@@ -29,6 +29,7 @@ const char* textureName(TextureKind kind) {
     case TextureKind::Lists: return "lists";
     case TextureKind::Segments: return "segments";
     case TextureKind::Terrain: return "terrain";
+    case TextureKind::Roofs: return "roofs";
     }
     return "?";
 }
@@ -39,6 +40,7 @@ const Texture& textureOf(const BakedCity& city, TextureKind kind) {
     case TextureKind::Lists: return city.lists;
     case TextureKind::Segments: return city.segments;
     case TextureKind::Terrain: return city.terrain;
+    case TextureKind::Roofs: return city.roofs;
     }
     return city.grid;
 }
@@ -59,6 +61,10 @@ TextureShape expectedShape(const Manifest& manifest, TextureKind kind) {
         return {size[0], size[1], 4};
     }
     case TextureKind::Terrain: return {manifest.terrain.samplesX, manifest.terrain.samplesZ, 1};
+    case TextureKind::Roofs: {
+        const auto size = roofTextureSize(manifest.roofCount);
+        return {size[0], size[1], 4};
+    }
     }
     return {};
 }
@@ -115,13 +121,13 @@ struct Fnv64 {
 } // namespace
 
 uint64_t bakeIdValue(const BakedCity& city) {
-    std::array<uint32_t, 4> crcs{};
+    std::array<uint32_t, kTextureKinds> crcs{};
     for (TextureKind kind : kAllTextures)
         crcs[size_t(kind)] = texelCrc32(textureOf(city, kind));
     return bakeIdValue(city, crcs);
 }
 
-uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs) {
+uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, kTextureKinds>& crcs) {
     const Manifest& m = city.manifest;
     Fnv64 h;
     h.add(uint64_t(m.formatVersion));
@@ -139,6 +145,7 @@ uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs)
         h.add(m.sceneMax[i]);
     }
     h.add(m.segmentCount);
+    h.add(m.roofCount);
     h.add(m.listEntryCount);
     h.add(uint64_t(m.maxSegmentsPerCell));
     h.add(m.terrain.originX);

@@ -10,9 +10,10 @@
 
 namespace city::detail {
 
-const char* textureName(TextureKind kind); // "grid", "lists", "segments", "terrain"
-inline constexpr TextureKind kAllTextures[4] = {TextureKind::Grid, TextureKind::Lists, TextureKind::Segments,
-                                                TextureKind::Terrain};
+const char* textureName(TextureKind kind); // "grid", "lists", "segments", "terrain", "roofs"
+inline constexpr size_t kTextureKinds = 5;
+inline constexpr TextureKind kAllTextures[kTextureKinds] = {TextureKind::Grid, TextureKind::Lists, TextureKind::Segments,
+                                                            TextureKind::Terrain, TextureKind::Roofs};
 const Texture& textureOf(const BakedCity& city, TextureKind kind);
 Texture& textureOf(BakedCity& city, TextureKind kind);
 
@@ -37,7 +38,7 @@ void littleEndianToTexels(const unsigned char* bytes, size_t count, uint32_t* ou
 
 uint64_t bakeIdValue(const BakedCity& city);
 // The same from CRCs already computed (texelCrc32 of each texture, indexed by TextureKind).
-uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs);
+uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, kTextureKinds>& crcs);
 std::string hex64(uint64_t value); // 16 lower-case digits
 std::string hex32(uint32_t value); // 8 lower-case digits
 // Parses exactly 8/16 hex digits; false on anything else.

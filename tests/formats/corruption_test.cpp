@@ -225,38 +225,48 @@ TEST(FormatsSwap, EditedManifestRejected) {
 TEST(FormatsVersion, NewerManifestAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 2,";
+    const std::string from = "\"formatVersion\": 3,";
     ASSERT_NE(text.find(from), std::string::npos) << text;
-    text.replace(text.find(from), from.size(), "\"formatVersion\": 3, \"somethingNew\": {},");
+    text.replace(text.find(from), from.size(), "\"formatVersion\": 4, \"somethingNew\": {},");
     writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v3, this program supports v2: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "file v4, this program supports v3: re-bake");
 }
 
 TEST(FormatsVersion, Version1FolderWithoutTerrainAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 2,";
+    const std::string from = "\"formatVersion\": 3,";
     ASSERT_NE(text.find(from), std::string::npos) << text;
     text.replace(text.find(from), from.size(), "\"formatVersion\": 1,");
     writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v1, this program supports v2: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "file v1, this program supports v3: re-bake");
+}
+
+TEST(FormatsVersion, Version2FolderWithoutRoofsAsksForReBake) {
+    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
+    std::string text = readBytes(folder / "manifest.json");
+    const std::string from = "\"formatVersion\": 3,";
+    ASSERT_NE(text.find(from), std::string::npos) << text;
+    text.replace(text.find(from), from.size(), "\"formatVersion\": 2,");
+    writeBytes(folder / "manifest.json", text);
+    expectReadFails(folder, TextureFileFormat::Binary, "file v2, this program supports v3: re-bake");
 }
 
 TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
     std::string bytes = readBytes(folder / "lists.bin");
-    bytes[8] = 3;
+    bytes[8] = char(CITY_FORMAT_VERSION + 1);
     writeBytes(folder / "lists.bin", bytes);
-    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v3, this program supports v2: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v4, this program supports v3: re-bake");
 }
 
 TEST(FormatsVersion, NewerExrAsksForReBake) {
     const BakedCity city = smallCity();
     const fs::path folder = bakedSmallCity(TextureFileFormat::Exr);
     ExrSpec spec;
-    spec.version = 3;
+    spec.version = CITY_FORMAT_VERSION + 1;
     writeHandMadeGridExr(folder / "grid.exr", computeBakeId(city), spec);
-    expectReadFails(folder, TextureFileFormat::Exr, "file v3, this program supports v2: re-bake");
+    expectReadFails(folder, TextureFileFormat::Exr, "file v4, this program supports v3: re-bake");
 }
 
 TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {

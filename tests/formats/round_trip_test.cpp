@@ -114,7 +114,7 @@ TEST(FormatsDeterminism, SameCitySameBytes) {
         EXPECT_EQ(readBytes(a / name), readBytes(c / name)) << name;
         ++files;
     }
-    EXPECT_EQ(files, 9u); // manifest + 4 textures x 2 formats
+    EXPECT_EQ(files, 11u); // manifest + 5 textures x 2 formats
 }
 
 TEST(FormatsDeterminism, ExrCarriesOnlyKnownAttributes) {
@@ -196,7 +196,7 @@ TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
         return v;
     };
     EXPECT_EQ(bytes.substr(0, 8), std::string("CITYTEX\0", 8));
-    EXPECT_EQ(u32(8), 2u); // major 2, minor 0
+    EXPECT_EQ(u32(8), 3u); // major 3, minor 0
     EXPECT_EQ(u32(12), 56u);
     EXPECT_EQ(u32(16), 3u);
     EXPECT_EQ(u32(20), 2u);
@@ -214,4 +214,28 @@ TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
     EXPECT_EQ(u32(56), 2u << 24);
     EXPECT_EQ(u32(60), floatBits(10.0f));
     EXPECT_EQ(u32(64), 2u << 24 | 2u); // cell (1,0) = {0, 1} at offset 2
+}
+
+// Format v3: roof triangles and roof entries in the lists survive both file formats exactly.
+TEST(FormatsRoundTrip, RoofsBothFormats) {
+    const BakedCity city = roofedCity();
+    for (auto format : {TextureFileFormat::Binary, TextureFileFormat::Exr}) {
+        const fs::path folder = freshFolder(format == TextureFileFormat::Exr ? "-exr" : "-bin") / "baked";
+        writeBakedCity(city, folder, format);
+        const BakedCity back = readBakedCity(folder);
+        expectSameCity(city, back);
+        // By hand: the second triangle's apex and building; cell (1,0) (x 1.5..4.5, z -2.25..0.75) = {0, 1, r1}.
+        const RoofTriangle r = readRoof(back.roofs, 1);
+        EXPECT_EQ(r.building, 6u);
+        EXPECT_EQ(std::max({r.ay, r.by, r.cy}), 12.0f);
+        EXPECT_EQ(back.manifest.roofCount, 2u);
+        const uint32_t offset = cellOffset(back.grid.at(1, 0, 0));
+        EXPECT_EQ(cellCount(back.grid.at(1, 0, 0)), 3u);
+        EXPECT_EQ(listEntry(back.lists, offset + 2), CITY_LIST_ROOF_BIT | 1u);
+        // Cell heights by hand. (0,1) = {3, 2, r0}: r0 reaches its 12 m ridge (x = 1.5) inside the cell.
+        EXPECT_EQ(bitsFloat(back.grid.at(0, 1, 1)), 12.0f);
+        // (1,1) = {r1}, z 0.75..3.75: r1 falls from 12 m at x = 1.5 to 7 m at x = 3 and starts at
+        // x = 1.5 + z / 3, so its highest point in the cell is at z = 0.75: 12 - 0.25 * 5 / 1.5.
+        EXPECT_NEAR(bitsFloat(back.grid.at(1, 1, 1)), 12.0 - 0.25 * 5 / 1.5, 1e-5);
+    }
 }

@@ -9,7 +9,7 @@
 namespace city::test {
 
 BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
-                    const std::vector<std::vector<uint32_t>>& cellLists) {
+                    const std::vector<std::vector<uint32_t>>& cellLists, const std::vector<RoofTriangle>& roofs) {
     BakedCity city;
     Manifest& m = city.manifest;
     m.origin = {412345.678901234567, 12.5, 5312345.987654321};
@@ -37,6 +37,13 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
         writeSegment(city.segments, s, segments[s]);
         tallest = std::max(tallest, segments[s].ymax);
     }
+    m.roofCount = roofs.size();
+    const auto roofSize = roofTextureSize(roofs.size());
+    city.roofs = {roofSize[0], roofSize[1], 4, std::vector<uint32_t>(size_t(roofSize[0]) * roofSize[1] * 4, 0)};
+    for (uint32_t r = 0; r < roofs.size(); ++r) {
+        writeRoof(city.roofs, r, roofs[r]);
+        tallest = std::max({tallest, roofs[r].ay, roofs[r].by, roofs[r].cy});
+    }
     m.tallestWall = tallest;
     m.sceneMax[0] = 10;
     m.sceneMax[1] = tallest;
@@ -51,6 +58,12 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
             city.lists.texels[offset + i] = id;
             if (id < segments.size())
                 top = std::max(top, segments[id].ymax);
+            else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size()) {
+                const float x0 = m.grid.originX + float(cell % cellsX) * m.grid.cellSize;
+                const float z0 = m.grid.originZ + float(cell / cellsX) * m.grid.cellSize;
+                top = std::max(top, roofTopInRectangle(roofs[id & ~CITY_LIST_ROOF_BIT], x0, z0, x0 + m.grid.cellSize,
+                                                       z0 + m.grid.cellSize));
+            }
         }
         // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
         city.grid.texels[cell * 2] = packCell(uint32_t(list.size()), list.empty() ? 0 : offset);
@@ -61,17 +74,46 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     return city;
 }
 
-BakedCity smallCity() {
+namespace {
+std::vector<Segment> smallCitySegments() {
     std::vector<Segment> segments(4);
     segments[0] = {0, 0, 3, 0, 0, 10, 1, 3, 0, 0};
     segments[1] = {3, 0, 3, 4.5f, 0, 12.25f, 1.5f, 3.75f, 19, 0};
     segments[2] = {3, 4.5f, 0.1f, 4.5f, -0.5f, 7, 0.333f, 2, 19, CITY_FLAG_SHOP};
     segments[3] = {0.1f, 4.5f, 0, 0, 0, 3, 2, 1, 7, 0};
-    BakedCity city = buildCity(3, 2, segments, {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    return segments;
+}
+
+void addTerrain(BakedCity& city) {
     city.manifest.terrain = {-1.5f, -2.25f, 4.5f, 3, 2};
     city.terrain = {3, 2, 1, {}};
     for (float h : {0.0f, 0.5f, 1.25f, 2.0f, 3.5f, 6.125f})
         city.terrain.texels.push_back(floatBits(h));
+}
+} // namespace
+
+BakedCity smallCity() {
+    BakedCity city = buildCity(3, 2, smallCitySegments(), {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    addTerrain(city);
+    return city;
+}
+
+BakedCity roofedCity() {
+    // Two roof triangles over the walls' rectangle (0..3 x 0..4.5): a shed from 7 m at x = 0 up to 12 m at
+    // x = 1.5, and one down again to 7 m at x = 3, listed in the cells they cover.
+    std::vector<RoofTriangle> roofs(2);
+    roofs[0] = {0, 7, 0, 1.5f, 12, 4.5f, 1.5f, 12, 0, 5, 0};
+    roofs[1] = {1.5f, 12, 0, 3, 7, 4.5f, 3, 7, 0, 6, 0};
+    for (RoofTriangle& r : roofs)
+        if (roofWinding(r) < 0) {
+            std::swap(r.bx, r.cx);
+            std::swap(r.by, r.cy);
+            std::swap(r.bz, r.cz);
+        }
+    const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u, r1 = CITY_LIST_ROOF_BIT | 1u;
+    BakedCity city =
+        buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r1}, {1}, {3, 2, r0}, {r1}, {1, 2}}, roofs);
+    addTerrain(city);
     return city;
 }
 
@@ -131,14 +173,19 @@ void expectSameCity(const BakedCity& a, const BakedCity& b) {
     EXPECT_EQ(x.terrain.samplesZ, y.terrain.samplesZ);
     EXPECT_EQ(floatBits(x.tallestWall), floatBits(y.tallestWall));
     EXPECT_EQ(x.segmentCount, y.segmentCount);
+    EXPECT_EQ(x.roofCount, y.roofCount);
     EXPECT_EQ(x.listEntryCount, y.listEntryCount);
     EXPECT_EQ(x.maxSegmentsPerCell, y.maxSegmentsPerCell);
     EXPECT_EQ(x.inputName, y.inputName);
     EXPECT_EQ(x.inputHash, y.inputHash);
     EXPECT_EQ(x.bakerVersion, y.bakerVersion);
-    for (const auto* pair : {&a.grid, &a.lists, &a.segments, &a.terrain}) {
+    for (const auto* pair : {&a.grid, &a.lists, &a.segments, &a.terrain, &a.roofs}) {
         const Texture& t = *pair;
-        const Texture& u = pair == &a.grid ? b.grid : pair == &a.lists ? b.lists : pair == &a.segments ? b.segments : b.terrain;
+        const Texture& u = pair == &a.grid      ? b.grid
+                           : pair == &a.lists    ? b.lists
+                           : pair == &a.segments ? b.segments
+                           : pair == &a.terrain  ? b.terrain
+                                                 : b.roofs;
         EXPECT_EQ(t.width, u.width);
         EXPECT_EQ(t.height, u.height);
         EXPECT_EQ(t.channels, u.channels);

@@ -15,10 +15,13 @@ namespace city::test {
 // maxSegmentsPerCell, cell heights, tallestWall, bounds) are computed here from the inputs, by the
 // definitions in gpu_layout.h, independently of the code under test.
 BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
-                    const std::vector<std::vector<uint32_t>>& cellLists);
+                    const std::vector<std::vector<uint32_t>>& cellLists,
+                    const std::vector<RoofTriangle>& roofs = {});
 
 // 3x2 cells, 4 segments (one a shop), one empty cell, UTM-sized origin, a 3x2-sample sloping terrain.
 BakedCity smallCity();
+// smallCity with two roof triangles (v3) listed in the cells they cover.
+BakedCity roofedCity();
 
 // A fresh empty folder under the build tree, named after the running test.
 std::filesystem::path freshFolder(const std::string& suffix = "");

@@ -132,8 +132,8 @@ TEST(FormatsValidate, TextureSizesFollowTheManifest) {
 
 TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
-    city.manifest.formatVersion = 3;
-    expectInvalid(city, "file v3, this program supports v2: re-bake");
+    city.manifest.formatVersion = 4;
+    expectInvalid(city, "file v4, this program supports v3: re-bake");
     city = smallCity();
     city.manifest.origin[2] = std::numeric_limits<double>::infinity();
     expectInvalid(city, "origin[2] is not finite");
@@ -193,4 +193,37 @@ TEST(FormatsTerrain, HeightIsBilinearBetweenSamplesAndClampedOutside) {
     EXPECT_FLOAT_EQ(at(100, -2.25), 1.25f);
     const Texture flat{1, 1, 1, {floatBits(7.5f)}};
     EXPECT_FLOAT_EQ(terrainHeightAt({0, 0, 1, 1, 1}, flat, 1e6, -1e6), 7.5f);
+}
+
+// Format v3 roofs: each rule broken alone.
+TEST(FormatsValidate, RoofedCityIsValid) { EXPECT_NO_THROW(validateBakedCity(roofedCity(), "roofed")); }
+
+TEST(FormatsValidate, RoofRules) {
+    const auto changed = [](const std::function<void(RoofTriangle&)>& change) {
+        BakedCity city = roofedCity();
+        RoofTriangle r = readRoof(city.roofs, 0);
+        change(r);
+        writeRoof(city.roofs, 0, r);
+        return city;
+    };
+    expectInvalid(changed([](RoofTriangle& r) { std::swap(r.bx, r.cx), std::swap(r.bz, r.cz); }),
+                  "roof triangle 0 is not counter-clockwise seen from above");
+    expectInvalid(changed([](RoofTriangle& r) { r.cx = r.ax, r.cz = r.az; }), "roof triangle 0 is not counter-clockwise");
+    expectInvalid(changed([](RoofTriangle& r) { r.ay = std::numeric_limits<float>::quiet_NaN(); }),
+                  "roof triangle 0 has a corner that is not finite");
+    expectInvalid(changed([](RoofTriangle& r) { r.ay = 13; }), "corner height 13.000000 outside");
+    expectInvalid(changed([](RoofTriangle& r) { r.flags = 2; }), "roof triangle 0: unknown flags (2)");
+    // Raising a corner the cell heights did not account for (within tallestWall) breaks cell (0,1).
+    expectInvalid(changed([](RoofTriangle& r) {
+                      r.ay = r.ay == 7 ? 12.2f : r.ay;
+                      r.by = r.by == 7 ? 12.2f : r.by;
+                      r.cy = r.cy == 7 ? 12.2f : r.cy;
+                  }),
+                  "below its roof's top");
+    BakedCity city = roofedCity();
+    city.lists.texels[2] = CITY_LIST_ROOF_BIT | 2u;
+    expectInvalid(city, "list entry 2 names roof triangle 2, but there are 2");
+    city = roofedCity();
+    city.manifest.roofCount = 1;
+    expectInvalid(city, "roofs texture is 6x1x4, the manifest's counts need 3x1x4");
 }

@@ -20,6 +20,16 @@ struct Segment {
     uint32_t flags = 0; // CITY_FLAG_*
 };
 
+// One piece of the input's roof as the renderer sees it (v3): a non-vertical triangle in local
+// coordinates, corners counter-clockwise seen from above (gpu_layout.h "roofs").
+struct RoofTriangle {
+    float ax = 0, ay = 0, az = 0;
+    float bx = 0, by = 0, bz = 0;
+    float cx = 0, cy = 0, cz = 0;
+    uint32_t building = 0;
+    uint32_t flags = 0; // none defined yet: 0
+};
+
 // A 2D texture of 32-bit unsigned texels with 1, 2 or 4 channels, row-major, row 0 first.
 struct Texture {
     uint32_t width = 0;
@@ -52,9 +62,10 @@ struct Manifest {
     GridSpec grid;
     float groundHeight = 0; // local y of the lowest ground: the lowest wall bottom or terrain sample
     TerrainSpec terrain;    // v2: the height field's sample placement (flat 1x1 by default)
-    float tallestWall = 0;  // local y of the highest wall top
+    float tallestWall = 0;  // local y of the highest wall top or roof corner
     float sceneMin[3]{0, 0, 0}, sceneMax[3]{0, 0, 0}; // local bounds of the kept walls
     uint64_t segmentCount = 0;
+    uint64_t roofCount = 0; // v3: roof triangles
     uint64_t listEntryCount = 0;
     uint32_t maxSegmentsPerCell = 0;
     // Bake provenance, recorded for reproducibility; not needed to render.
@@ -72,6 +83,7 @@ struct BakedCity {
     Texture lists;    // R32UI
     Texture segments; // RGBA32UI, CITY_SEGMENT_TEXELS per segment
     Texture terrain{1, 1, 1, {0u}}; // R32UI, terrain.samplesX x samplesZ, float bits (default: flat at y = 0)
+    Texture roofs{3, 1, 4, std::vector<uint32_t>(12, 0u)}; // RGBA32UI, CITY_ROOF_TEXELS per roof triangle (v3)
 };
 
 // The ground height the terrain texture defines at local (x, z): bilinear, clamped (gpu_layout.h).
@@ -89,9 +101,19 @@ float bitsFloat(uint32_t bits);
 // Texture dimensions for n list entries / n segments, following gpu_layout.h.
 std::array<uint32_t, 2> listTextureSize(uint64_t entries);
 std::array<uint32_t, 2> segmentTextureSize(uint64_t segments);
+std::array<uint32_t, 2> roofTextureSize(uint64_t roofs);
 
 void writeSegment(Texture& segments, uint32_t id, const Segment& segment);
 Segment readSegment(const Texture& segments, uint32_t id);
 uint32_t listEntry(const Texture& lists, uint64_t index);
+
+void writeRoof(Texture& roofs, uint32_t id, const RoofTriangle& roof);
+RoofTriangle readRoof(const Texture& roofs, uint32_t id);
+// Twice the signed area of the roof's XZ projection: > 0 for the counter-clockwise order the format needs.
+double roofWinding(const RoofTriangle& roof);
+// The highest point of the roof triangle over the rectangle [x0, x1] x [z0, z1] (the triangle clipped to
+// it, in double, rounded up to float), or -infinity where they do not meet. The bake stores it as the
+// cell height; the validator checks it.
+float roofTopInRectangle(const RoofTriangle& roof, float x0, float z0, float x1, float z1);
 
 } // namespace city

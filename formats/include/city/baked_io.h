@@ -13,7 +13,7 @@ namespace city {
 enum class TextureFileFormat { Exr, Binary, Both };
 
 // The data textures of a baked folder (layouts in gpu_layout.h). Terrain since format v2.
-enum class TextureKind { Grid, Lists, Segments, Terrain };
+enum class TextureKind { Grid, Lists, Segments, Terrain, Roofs };
 
 // File names inside a baked folder; see formats/FORMAT.md.
 inline constexpr const char* kManifestFileName = "manifest.json";

@@ -9,8 +9,11 @@
  *  grid     RG32UI, cellsX x cellsZ texels, texel (i, j) is cell (i, j).
  *           R = count << CITY_CELL_OFFSET_BITS | offset   (count of segments, first index in lists)
  *           G = bits of a float32: the highest ymax of any segment listed in the cell (0 when empty)
+ *           (v3: the highest point of any wall or roof triangle listed in the cell, within the cell)
  *  lists    R32UI, CITY_ROW_TEXELS wide (or less for a small scene), entry k at (k % width, k / width).
- *           Each entry is a segment id below 2^CITY_CELL_OFFSET_BITS; the high bits are zero.
+ *           Each entry is a segment id below 2^CITY_CELL_OFFSET_BITS, or (v3) CITY_LIST_ROOF_BIT | a roof
+ *           triangle id below 2^CITY_CELL_OFFSET_BITS; the other high bits are zero. A cell lists its
+ *           segments first (ascending), then its roof triangles (ascending).
  *  segments RGBA32UI, CITY_SEGMENT_TEXELS texels per segment, CITY_ROW_SEGMENTS segments per row
  *           (or fewer for a small scene); segment s starts at texel
  *           (CITY_SEGMENT_TEXELS * (s % rowSegments), s / rowSegments).
@@ -26,12 +29,22 @@
  *           Between samples the ground is the bilinear interpolation of the four surrounding samples;
  *           outside the sampled rectangle it continues the nearest edge (clamp i and j). A flat scene
  *           has a 1x1 terrain: the ground is its one sample everywhere. Every sample >= groundHeight.
+ *  roofs    RGBA32UI (v3), CITY_ROOF_TEXELS texels per roof triangle, laid out like the segments
+ *           (CITY_ROW_ROOFS a row, or fewer for a small scene); triangle r starts at texel
+ *           (CITY_ROOF_TEXELS * (r % rowRoofs), r / rowRoofs). A roof triangle is a piece of the input's
+ *           upward-facing surface (a roof, flat or sloped), corners a, b, c in local metres:
+ *           texel 0 = float bits of (a.x, a.z, b.x, b.z)
+ *           texel 1 = float bits of (c.x, c.z, a.y, b.y)
+ *           texel 2 = (float bits of c.y, building index, flags (0), 0)
+ *           Seen from above the corners run counter-clockwise in the XZ plane as the renderer walks it:
+ *           (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x) > 0. The triangle is never vertical.
  */
 #ifndef CITY_GPU_LAYOUT_H
 #define CITY_GPU_LAYOUT_H
 
-/* v1: grid, lists, segments. v2: adds the terrain texture and the manifest's "terrain" object. */
-#define CITY_FORMAT_VERSION 2
+/* v1: grid, lists, segments. v2: adds the terrain texture and the manifest's "terrain" object.
+ * v3: adds the roofs texture, roof entries in the lists and counts.roofs. */
+#define CITY_FORMAT_VERSION 3
 
 #define CITY_CELL_OFFSET_BITS 24
 #define CITY_CELL_OFFSET_MASK 0xFFFFFFu
@@ -43,6 +56,11 @@
 #define CITY_ROW_TEXELS 4096
 #define CITY_SEGMENT_TEXELS 3
 #define CITY_ROW_SEGMENTS 4096
+#define CITY_ROOF_TEXELS 3
+#define CITY_ROW_ROOFS 4096
+#define CITY_MAX_ROOFS 16777216u
+/* A list entry with this bit names a roof triangle (its low CITY_CELL_OFFSET_BITS bits), else a segment. */
+#define CITY_LIST_ROOF_BIT 0x80000000u
 
 /* Segment flags (texel 2, channel G). */
 #define CITY_FLAG_SHOP 1u
@@ -53,6 +71,8 @@
 #define CITY_CLASS_SHOP 2
 #define CITY_CLASS_CEILING 3
 #define CITY_CLASS_SKY 4
+/* A piece of the input's own roof (a roof triangle, v3); the class view shows it as CEILING does. */
+#define CITY_CLASS_ROOF 5
 
 /* The player's GPU bindings and buffer layouts (cityplay and its shaders only; not stored in baked files).
  * Texture units: */
@@ -68,7 +88,8 @@
 #define CITY_TEX_HEIGHT_PYRAMID 9
 #define CITY_TEX_SPANS 10         /* the recorded spans, read by the resolve pass */
 #define CITY_TEX_WEDGE_FIXED 11   /* R32F: wedge boundaries' fixed vertices */
-#define CITY_TEX_UNITS 12
+#define CITY_TEX_ROOFS 12
+#define CITY_TEX_UNITS 13
 /* Image units: */
 #define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
 /* Linear texel arrays (spans, fixed vertices) wrap at this many texels a row. */
