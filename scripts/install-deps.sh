@@ -6,6 +6,7 @@ packages=(
   libopenmesh-dev libglm-dev libopenexr-dev zlib1g-dev libpng-dev nlohmann-json3-dev libcxxopts-dev
   libglfw3-dev libepoxy-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libsimdjson-dev libcitygml-dev # CityJSON and CityGML readers
+  libglu1-mesa-dev # the GLU tessellator: roof polygons into triangles
   libgtest-dev
   gnuplot-nox
   clang libclang-rt-14-dev # the libFuzzer build (scripts/test.sh fuzz, scripts/fuzz.sh); gcc's sanitizers come with g++

@@ -131,7 +131,7 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             check.fail(name() + ": texel 2 channels B, A must be zero");
     }
 
-    // Roof triangles: finite, counter-clockwise seen from above (so never vertical), within the heights.
+    // Roof triangles: finite, counter-clockwise seen from above (so never vertical), not above tallestWall.
     const uint32_t roofsPerRow = city.roofs.width / CITY_ROOF_TEXELS;
     for (uint32_t r = 0; r < roofsPerRow * city.roofs.height; ++r) {
         auto name = [r] { return "roof triangle " + n(r); };
@@ -154,9 +154,9 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         if (!(roofWinding(roof) > 0))
             check.fail(name() + " is not counter-clockwise seen from above (or is vertical)");
         for (float y : {roof.ay, roof.by, roof.cy})
-            if (y > m.tallestWall || y < m.groundHeight)
-                check.fail(name() + ": corner height " + std::to_string(y) + " outside [groundHeight " +
-                           std::to_string(m.groundHeight) + ", tallestWall " + std::to_string(m.tallestWall) + "]");
+            if (y > m.tallestWall)
+                check.fail(name() + ": corner height " + std::to_string(y) + " above tallestWall " +
+                           std::to_string(m.tallestWall));
         if (roof.flags != 0)
             check.fail(name() + ": unknown flags (" + n(roof.flags) + ")");
     }

@@ -90,6 +90,8 @@ int main(int argc, char** argv) {
         ("terrain-max-samples", "most samples the terrain's fitted field may hold (default: half the segment "
             "texture's bytes, at least 65536)", cxxopts::value<uint64_t>())
         ("keep-inside-out", "do not flip closed buildings whose faces all point inwards")
+        ("no-roofs", "walls only: leave out the input's roof faces (format v3 roof triangles); the player then "
+                     "draws the thesis' flat lid at the top of each building's walls")
         ("keep-hidden-walls", "keep back-to-back walls that no viewer can see")
         ("tolerance-sweep", "also report walls and represented wall area for wall tolerances 0.05, 0.1, 0.25, 0.5, 1 "
             "and 2 m (summary and --report)")
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
         if (args.count("terrain-max-samples"))
             o.bake.terrain.maxSamples = std::max<uint64_t>(args["terrain-max-samples"].as<uint64_t>(), 4);
         o.bake.extract.fixInsideOut = args.count("keep-inside-out") == 0;
+        o.bake.roofs = args.count("no-roofs") == 0;
         o.bake.hidden.enabled = args.count("keep-hidden-walls") == 0;
         o.toleranceSweep = args.count("tolerance-sweep") > 0;
         if (!(o.bake.extract.wallTolerance > 0) || !(o.bake.extract.angleTolerance >= 0) ||

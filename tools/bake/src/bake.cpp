@@ -1,6 +1,7 @@
 #include "city/bake.h"
 #include "city/error.h"
 #include "city/grid_rasterizer.h"
+#include "city/roof_rasterizer.h"
 #include "city/texture_assignment.h"
 
 #include <algorithm>
@@ -94,7 +95,8 @@ std::string describeCell(const CellOverflow& cell, const GridSpec& grid, const s
            std::to_string(CITY_MAX_SEGMENTS_PER_CELL);
 }
 
-Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector<Segment>& segments) {
+Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector<Segment>& segments,
+                 const std::vector<RoofTriangle>& roofs) {
     Texture t;
     t.width = grid.cellsX;
     t.height = grid.cellsZ;
@@ -103,8 +105,17 @@ Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector
     for (size_t c = 0; c + 1 < lists.first.size(); ++c) {
         const uint32_t first = lists.first[c], count = lists.first[c + 1] - first;
         float top = 0;
-        for (uint32_t k = first; k < first + count; ++k)
-            top = std::max(top, segments[lists.ids[k]].ymax);
+        for (uint32_t k = first; k < first + count; ++k) {
+            const uint32_t id = lists.ids[k];
+            if (id & CITY_LIST_ROOF_BIT) {
+                const float x0 = grid.originX + float(c % grid.cellsX) * grid.cellSize;
+                const float z0 = grid.originZ + float(c / grid.cellsX) * grid.cellSize;
+                top = std::max(top, roofTopInRectangle(roofs[id & ~CITY_LIST_ROOF_BIT], x0, z0, x0 + grid.cellSize,
+                                                       z0 + grid.cellSize));
+            } else {
+                top = std::max(top, segments[id].ymax);
+            }
+        }
         t.texels[2 * c] = packCell(count, count ? first : 0);
         t.texels[2 * c + 1] = floatBits(top);
     }
@@ -125,6 +136,15 @@ Texture packSegments(const std::vector<Segment>& segments) {
     t.texels.assign(size_t(w) * h * 4, 0);
     for (uint32_t id = 0; id < segments.size(); ++id)
         writeSegment(t, id, segments[id]);
+    return t;
+}
+
+Texture packRoofs(const std::vector<RoofTriangle>& roofs) {
+    const auto [w, h] = roofTextureSize(roofs.size());
+    Texture t{w, h, 4, {}};
+    t.texels.assign(size_t(w) * h * 4, 0);
+    for (uint32_t id = 0; id < roofs.size(); ++id)
+        writeRoof(t, id, roofs[id]);
     return t;
 }
 
@@ -155,6 +175,21 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.secondsExtract = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
+    std::vector<RoofTriangle> roofs;
+    if (options.roofs) {
+        const RoofResult extractedRoofs = extractRoofs(scene, options.extract);
+        report.roofFaces = extractedRoofs.faces;
+        report.roofPlanArea = extractedRoofs.planArea;
+        report.roofSurfaceArea = extractedRoofs.surfaceArea;
+        roofs = localRoofs(extractedRoofs.triangles, m.origin, report.roofsFlattenedByRounding);
+        if (roofs.size() > CITY_MAX_ROOFS)
+            throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(roofs.size()) +
+                                             " roof triangles, more than the format's " + std::to_string(CITY_MAX_ROOFS));
+    }
+    report.roofTriangles = roofs.size();
+    report.secondsRoofs = secondsSince(start);
+
+    start = std::chrono::steady_clock::now();
     const bool automatic = !(options.cellSize > 0);
     GridSpec grid = fitGrid(segments, options.cellSize);
     CellLists lists;
@@ -173,6 +208,11 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
             continue;
         }
         lists = rasterizeSegments(segments, grid, options.dilation, options.threads);
+        if (!roofs.empty()) {
+            const CellLists roofLists = rasterizeRoofs(roofs, grid, options.dilation);
+            report.roofListEntries = roofLists.ids.size();
+            lists = mergeCellLists(lists, roofLists);
+        }
         CellOverflow worst;
         if (!findOverflow(lists, grid, worst))
             break;
@@ -249,7 +289,10 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     }
     std::copy(lo, lo + 3, m.sceneMin);
     std::copy(hi, hi + 3, m.sceneMax);
+    for (const RoofTriangle& r : roofs)
+        hi[1] = std::max({hi[1], r.ay, r.by, r.cy});
     m.tallestWall = hi[1];
+    m.roofCount = roofs.size();
     m.inputName = scene.sourceName;
     {
         // The three textures are independent: pack them side by side (the largest, the grid, here).
@@ -261,12 +304,13 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
                 try {
                     city.segments = packSegments(segments);
                     city.lists = packLists(lists);
+                    city.roofs = packRoofs(roofs);
                 } catch (...) {
                     failure = std::current_exception();
                 }
             });
         try {
-            city.grid = packGrid(lists, grid, segments);
+            city.grid = packGrid(lists, grid, segments, roofs);
         } catch (...) {
             if (other.joinable())
                 other.join();
@@ -277,6 +321,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         else {
             city.segments = packSegments(segments);
             city.lists = packLists(lists);
+            city.roofs = packRoofs(roofs);
         }
         if (failure)
             std::rethrow_exception(failure);
@@ -298,6 +343,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.gridBytes = city.grid.bytes();
     report.listBytes = city.lists.bytes();
     report.segmentBytes = city.segments.bytes();
+    report.roofBytes = city.roofs.bytes();
     report.secondsPack = secondsSince(start);
     return city;
 }

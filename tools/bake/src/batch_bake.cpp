@@ -243,11 +243,18 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
             t << " " << row.tolerance << ": " << row.walls << ", " << 100.0 * row.coverage.share() << "%, "
               << row.coverage.outsideArea << ";";
     }
+    t << "\n  roofs: " << r.roofTriangles << " triangles from " << r.roofFaces[size_t(RoofFaceFate::Roof)]
+      << " faces, " << r.roofPlanArea << " m2 in plan (" << r.roofSurfaceArea << " m2 sloped); not roofs: "
+      << r.roofFaces[size_t(RoofFaceFate::Downward)] << " downward, " << r.roofFaces[size_t(RoofFaceFate::Degenerate)]
+      << " degenerate, " << r.roofFaces[size_t(RoofFaceFate::Untriangulated)] << " untriangulated faces";
+    if (r.roofsFlattenedByRounding)
+        t << ", " << r.roofsFlattenedByRounding << " triangles flattened by float rounding";
     t << "\n  grid " << r.cellsX << " x " << r.cellsZ << " cells of " << r.cellSize << " m; " << r.nonEmptyCells
       << " non-empty; segments per cell max " << r.maxSegmentsPerCell << ", mean " << r.meanSegmentsPerNonEmptyCell
-      << " (non-empty cells); " << r.listEntries << " list entries\n";
+      << " (non-empty cells); " << r.listEntries << " list entries (" << r.roofListEntries << " roof)\n";
     t << "  bytes: grid " << humanBytes(r.gridBytes) << ", lists " << humanBytes(r.listBytes) << ", segments "
-      << humanBytes(r.segmentBytes) << ", terrain " << humanBytes(r.terrainBytes) << "\n";
+      << humanBytes(r.segmentBytes) << ", terrain " << humanBytes(r.terrainBytes) << ", roofs "
+      << humanBytes(r.roofBytes) << "\n";
     t << "  terrain " << r.terrainSamplesX << " x " << r.terrainSamplesZ << " samples";
     if (r.terrainCellSize > 0)
         t << " every " << r.terrainCellSize << " m";
@@ -261,7 +268,7 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
       << r.terrainMaxBurial << " m (" << r.terrainMaxBurialOffStep << " m leaving out the " << r.terrainStepFeet
       << " with a foot over " << TerrainOptions{}.footTolerance << " m higher within a terrain cell)\n";
     t << std::setprecision(3) << "  seconds: read " << r.secondsRead << ", extract " << r.secondsExtract
-      << ", rasterize " << r.secondsRasterize << ", terrain " << r.secondsTerrain << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
+      << ", roofs " << r.secondsRoofs << ", rasterize " << r.secondsRasterize << ", terrain " << r.secondsTerrain << ", pack " << r.secondsPack << ", write " << r.secondsWrite << "\n";
     for (const std::string& note : r.notes)
         t << "  note: " << note << "\n";
     return t.str();
@@ -271,6 +278,15 @@ std::string reportJson(const BakeReport& r) {
     nlohmann::json discarded = nlohmann::json::object();
     for (size_t k = 0; k < r.discarded.size(); ++k)
         discarded[discardReasonName(DiscardReason(k))] = r.discarded[k];
+    nlohmann::json roofFaces = nlohmann::json::object();
+    for (size_t k = 0; k < r.roofFaces.size(); ++k)
+        roofFaces[roofFaceFateName(RoofFaceFate(k))] = r.roofFaces[k];
+    const nlohmann::json roofs = {{"triangles", r.roofTriangles},
+                                  {"list_entries", r.roofListEntries},
+                                  {"faces", roofFaces},
+                                  {"flattened_by_rounding", r.roofsFlattenedByRounding},
+                                  {"plan_area", r.roofPlanArea},
+                                  {"surface_area", r.roofSurfaceArea}};
     nlohmann::json j = {
         {"input", r.input},
         {"input_faces", r.inputFaces},
@@ -282,7 +298,8 @@ std::string reportJson(const BakeReport& r) {
         {"max_segments_per_cell", r.maxSegmentsPerCell},
         {"mean_segments_per_non_empty_cell", r.meanSegmentsPerNonEmptyCell},
         {"list_entries", r.listEntries},
-        {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}, {"terrain", r.terrainBytes}}},
+        {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}, {"terrain", r.terrainBytes}, {"roofs", r.roofBytes}}},
+        {"roofs", roofs},
         {"terrain",
          {{"samples_x", r.terrainSamplesX},
           {"samples_z", r.terrainSamplesZ},
@@ -300,6 +317,7 @@ std::string reportJson(const BakeReport& r) {
         {"seconds",
          {{"read", r.secondsRead},
           {"extract", r.secondsExtract},
+          {"roofs", r.secondsRoofs},
           {"rasterize", r.secondsRasterize},
           {"terrain", r.secondsTerrain},
           {"pack", r.secondsPack},

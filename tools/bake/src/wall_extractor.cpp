@@ -284,6 +284,8 @@ struct PendingWall {
     uint32_t firstFace;
 };
 
+} // namespace
+
 // Closed buildings (vector area ~ 0) with a negative signed volume are inside out.
 std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& opt, uint64_t& flipped) {
     flipped = 0;
@@ -337,6 +339,8 @@ std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOp
     }
     return flip;
 }
+
+namespace {
 
 // Rectangle test of a vertex loop with normal N (same as analyzeFace's last step).
 bool loopIsRectangle(const InputScene& scene, const uint32_t* loop, size_t n, const glm::dvec3& N, const ExtractOptions& opt) {

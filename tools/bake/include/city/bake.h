@@ -5,6 +5,7 @@
 #include "city/input_scene.h"
 #include "city/terrain_builder.h"
 #include "city/hidden_walls.h"
+#include "city/roof_extractor.h"
 #include "city/wall_extractor.h"
 
 #include <array>
@@ -22,6 +23,8 @@ struct BakeOptions {
     double dilation = 1e-3;  // metres each cell grows by when deciding coverage (hard case 1)
     ExtractOptions extract;
     TerrainOptions terrain;
+    bool roofs = true;       // the input's upward faces become roof triangles (format v3); false: walls only,
+                             // the renderer's flat lids stand in for every roof (the thesis' model)
     unsigned threads = 0;    // for rasterization (by rows); 0 = one per core. The result does not depend on it
     HiddenWallOptions hidden; // back-to-back walls removed after extraction
     // The format's limits (gpu_layout.h); a value above them is clamped. Tests lower them, because a scene
@@ -42,7 +45,12 @@ struct BakeReport {
     double meanSegmentsPerNonEmptyCell = 0;
     uint64_t nonEmptyCells = 0;
     uint64_t listEntries = 0;
-    uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0, terrainBytes = 0;
+    uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0, terrainBytes = 0, roofBytes = 0;
+    uint64_t roofTriangles = 0;     // kept (format v3 roofs texture)
+    uint64_t roofListEntries = 0;   // of listEntries, those naming roof triangles
+    std::array<uint64_t, size_t(RoofFaceFate::Count)> roofFaces{}; // non-wall faces by what became of them
+    uint64_t roofsFlattenedByRounding = 0; // triangles that float rounding turned over or flattened (dropped)
+    double roofPlanArea = 0, roofSurfaceArea = 0; // square metres of the kept triangles
     uint32_t terrainSamplesX = 1, terrainSamplesZ = 1;
     double terrainCellSize = 0;  // metres between terrain samples (0 for a flat 1x1 terrain)
     double terrainTolerance = 0; // the options' tolerance the step was chosen by
@@ -57,7 +65,7 @@ struct BakeReport {
     HiddenWallStats hidden;         // back-to-back walls removed (segments and bytes saved)
     std::vector<ToleranceSweepRow> toleranceSweep; // filled by citybake --tolerance-sweep (empty otherwise)
     std::vector<std::string> notes; // decisions the baker took, e.g. a finer grid after a cell overflowed
-    double secondsRead = 0, secondsExtract = 0, secondsRasterize = 0, secondsTerrain = 0, secondsPack = 0, secondsWrite = 0;
+    double secondsRead = 0, secondsExtract = 0, secondsRoofs = 0, secondsRasterize = 0, secondsTerrain = 0, secondsPack = 0, secondsWrite = 0;
 };
 
 // Runs extraction, rasterization, the terrain fit (buildTerrain over terrainSamples; shop textures go to

@@ -121,6 +121,10 @@ struct ExtractResult {
 //   (counted as roof_surface and ground_surface); a Wall face leaning at most angleTolerance is judged as
 //   if it were vertical (a rectangle on its own, a triangle pair's half); Unknown faces follow the normal.
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& options = {});
+
+// Per building: 1 if it is closed and inside out (its faces are taken reversed), with fixInsideOut.
+// `flipped` counts them. extractWalls and extractRoofs use it.
+std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& options, uint64_t& flipped);
 //
 // With wall covering (the defaults since issue 5), everything above holds except the rectangle test for
 // groups: faces that lean at most angleTolerance are grouped (edge-connected, same building and texture
