@@ -25,7 +25,7 @@ vec3 classColor(uint cls)
     return cls == uint(CITY_CLASS_GROUND)    ? rgb(CITY_COLOR_GROUND)
            : cls == uint(CITY_CLASS_WALL)    ? rgb(CITY_COLOR_WALL)
            : cls == uint(CITY_CLASS_SHOP)    ? rgb(CITY_COLOR_SHOP)
-           : cls == uint(CITY_CLASS_CEILING) ? rgb(CITY_COLOR_CEILING)
+           : cls == uint(CITY_CLASS_CEILING) || cls == uint(CITY_CLASS_ROOF) ? rgb(CITY_COLOR_CEILING)
                                              : rgb(CITY_COLOR_SKY);
 }
 const vec3 kSun = vec3(0.42, 0.80, 0.43);
@@ -89,6 +89,27 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             float slice = float(layer) - layers * floor(float(layer) / layers);
             vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, slice)) : texture(uFacades, vec3(s, t, slice));
             color = texel.rgb * shade(normal);
+        }
+    } else if (cls == uint(CITY_CLASS_ROOF)) {
+        // The roof triangle's plane seen through this pixel.
+        vec2 a, b, c;
+        vec3 h;
+        roofCorners(id, a, b, c, h);
+        vec3 pa = vec3(a.x, h.x, a.y);
+        vec3 normal = normalize(cross(vec3(c.x, h.z, c.y) - pa, vec3(b.x, h.y, b.y) - pa)); // up: y > 0
+        vec3 r = viewRay(fragCoord);
+        float den = dot(normal, r);
+        float t = abs(den) > 1e-9 ? dot(normal, pa - uEye) / den : -1.0;
+        if (!(t > 0.0) || t > uFarDistance) {
+            t = uFarDistance;
+        }
+        vec3 p = uEye + r * t;
+        depth = windowDepth(p);
+        if (uClassShading != 0) {
+            color = classColor(cls);
+        } else {
+            vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
+            color = mix(vec3(0.55, 0.30, 0.24), ground, 0.25) * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         float planeY = uGroundHeight;

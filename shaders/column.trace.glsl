@@ -37,6 +37,9 @@
 //   CITY_HEIGHT_PYRAMID  the walk skips blocks of 2^L x 2^L cells in which nothing can rise above
 //                        lastPoint (maximum mipmaps over the grid, terrain included; see traverse())
 //   CITY_COUNTERS        per-frame work counters (CITY_SSBO_COUNTERS)
+//   CITY_ROOFS           roof triangles (format v3) listed in a cell are hit: inside a footprint the ray
+//                        meets the input's roof surface, not the ground; else roof entries are skipped and
+//                        the thesis' flat lid (a back face's ceiling) is the only roof
 //   CITY_TERRAIN         the ground is the baked height field, not the plane y = uGroundHeight: as the
 //                        ray walks, the ground between consecutive steps rises to the terrain height at
 //                        each step (Voxel Space), and walls stand on it
@@ -140,7 +143,7 @@ float projectNdcY(vec2 xz, float y)
 int rowAt(float t, float y) { return ndcToRow(projectNdcY(gEye + gDir * t, y)); }
 
 // Fills rows [gLast, top) with one span, if top is above gLast.
-void span(int top, uint cls, uint segment, vec2 hit)
+void emitSpan(int top, uint cls, uint segment, vec2 hit)
 {
     top = min(top, uViewport.y);
     if (top <= gLast) {
@@ -150,6 +153,48 @@ void span(int top, uint cls, uint segment, vec2 hit)
     gLast = top;
     gLastClass = cls;
 }
+
+#ifdef CITY_ROOFS
+// A roof whose near edge projects above lastPoint (an eave overhanging its wall, a wall a few centimetres
+// behind the roof's outline, a carport): the rows below that edge show what lies beyond it, so the roof
+// waits there (rows [gRoofNear, gRoofTop)) until a later span rises past its edge. Not kept across passes.
+bool gRoofPending = false;
+int gRoofNear = 0, gRoofTop = 0;
+uint gRoofId = 0u;
+vec2 gRoofHit = vec2(0.0);
+#endif
+
+// Fills rows [gLast, top) with one span, if top is above gLast (below a waiting roof's edge, then the roof).
+void span(int top, uint cls, uint segment, vec2 hit)
+{
+#ifdef CITY_ROOFS
+    if (gRoofPending && min(top, uViewport.y) > gRoofNear) {
+        emitSpan(gRoofNear, cls, segment, hit);
+        gRoofPending = false;
+        emitSpan(gRoofTop, uint(CITY_CLASS_ROOF), gRoofId, gRoofHit);
+    }
+#endif
+    emitSpan(top, cls, segment, hit);
+}
+
+#ifdef CITY_ROOFS
+// A roof piece seen from row `near` (its near edge) up to row `top`.
+void roofSpan(int near, int top, uint id, vec2 hit)
+{
+    if (gRoofPending) { // one waiting roof at a time: pieces met while one waits join it
+        gRoofNear = min(gRoofNear, max(near, gLast));
+        gRoofTop = max(gRoofTop, top);
+    } else if (near <= gLast) {
+        emitSpan(top, uint(CITY_CLASS_ROOF), id, hit);
+    } else if (top > gLast) {
+        gRoofPending = true;
+        gRoofNear = near;
+        gRoofTop = top;
+        gRoofId = id;
+        gRoofHit = hit;
+    }
+}
+#endif
 
 bool columnDone() { return gLast >= uViewport.y || outputFull(); }
 
@@ -208,6 +253,85 @@ bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint 
     return true;
 }
 
+#ifdef CITY_ROOFS
+// Clips the ray's interval to the part left of the edge p -> q (inside a counter-clockwise triangle):
+// range.xy grown by the hit slack, so that neighbouring triangles overlap instead of leaving a crack;
+// range.z the exact entry distance, which orders the roof among the walls met there.
+void clipToEdge(vec2 p, vec2 q, inout vec3 range)
+{
+    vec2 e = q - p;
+    vec2 ep = gEye - p;
+    float f0 = e.x * ep.y - e.y * ep.x;        // cross(e, eye - p): > 0 left of the edge
+    float f1 = e.x * gDir.y - e.y * gDir.x;    // its change per metre along the ray
+    float slack = kHitSlack * length(e);
+    if (abs(f1) <= 1e-9 * length(e)) {
+        if (f0 < -slack) {
+            range.y = -kInf; // parallel and outside
+        }
+    } else if (f1 > 0.0) {
+        range.x = max(range.x, (-slack - f0) / f1);
+        range.z = max(range.z, -f0 / f1);
+    } else {
+        range.y = min(range.y, (-slack - f0) / f1);
+    }
+}
+
+// The ray's distances over roof triangle `id` inside [tEnter, tExit] (range.xy, with the slack; range.z
+// the exact entry), and the roof's heights at range.x and range.y.
+bool roofPiece(uint id, float tEnter, float tExit, out vec3 range, out float yLo, out float yHi)
+{
+    vec2 a, b, c;
+    vec3 h;
+    roofCorners(id, a, b, c, h);
+    range = vec3(tEnter, tExit, tEnter);
+    clipToEdge(a, b, range);
+    clipToEdge(b, c, range);
+    clipToEdge(c, a, range);
+    vec2 ab = b - a, ac = c - a;
+    float det = ab.x * ac.y - ab.y * ac.x; // > 0 (the format's winding)
+    vec2 grad = vec2((h.y - h.x) * ac.y - (h.z - h.x) * ab.y, (h.z - h.x) * ab.x - (h.y - h.x) * ac.x) / det;
+    yLo = h.x + dot(grad, gEye + gDir * range.x - a);
+    yHi = h.x + dot(grad, gEye + gDir * range.y - a);
+    return range.y > range.x;
+}
+
+// Ray against roof triangle `id` inside the cell: it counts from where the ray enters it. Roofs sort after
+// walls at the same distance (the wall under an eave comes first, then the roof above it).
+bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key)
+{
+#ifdef CITY_SKIP_SEGMENTS
+    vec2 a, b, c;
+    vec3 h;
+    roofCorners(id, a, b, c, h);
+    if (!canRise(max(h.x, max(h.y, h.z)), tEnter, tExit)) {
+        return false; // its highest corner stays below what the column already shows
+    }
+#endif
+    CITY_COUNT(gCountTests);
+    vec3 range;
+    float yLo, yHi;
+    if (!roofPiece(id, tEnter, tExit, range, yLo, yHi)) {
+        return false;
+    }
+    t = min(range.z, range.y);
+    key = 3u << 30 | (id & ((1u << CITY_SORT_ID_BITS) - 1u));
+    return true;
+}
+#endif
+
+// A list entry (segment, or roof triangle with CITY_LIST_ROOF_BIT) against the ray.
+bool intersectEntry(uint entry, float tEnter, float tExit, out float t, out uint key)
+{
+    if ((entry & CITY_LIST_ROOF_BIT) != 0u) {
+#ifdef CITY_ROOFS
+        return intersectRoof(entry & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key);
+#else
+        return false;
+#endif
+    }
+    return intersectSegment(entry, tEnter, tExit, t, key);
+}
+
 // Distances within a few ulps are ties: back-to-back walls are stored with swapped ends, and their hit
 // distances differ by rounding only.
 // A back face met within the hit slack of its end and a front face a few millimetres apart are a ray
@@ -223,9 +347,29 @@ bool before(float ta, uint ka, float tb, uint kb)
     return abs(ta - tb) <= tie ? ka < kb : ta < tb;
 }
 
-void generateLines(uint id, float t, uint key)
+#ifdef CITY_ROOFS
+// The roof seen across its piece: from lastPoint up to the higher of its ends' rows (a piece rising away
+// from the eye shows its whole slope; one falling away shows nothing above its near edge).
+void generateRoof(uint id, float tEnter, float tExit)
+{
+    vec3 range;
+    float yLo, yHi;
+    if (roofPiece(id, tEnter, tExit, range, yLo, yHi)) {
+        int near = rowAt(range.x, yLo);
+        roofSpan(min(near, uViewport.y), min(max(near, rowAt(range.y, yHi)), uViewport.y), id, gEye + gDir * range.x);
+    }
+}
+#endif
+
+void generateLines(uint id, float t, uint key, float tEnter, float tExit)
 {
     CITY_COUNT(gCountHits);
+#ifdef CITY_ROOFS
+    if ((id & CITY_LIST_ROOF_BIT) != 0u) {
+        generateRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit);
+        return;
+    }
+#endif
     vec2 hit = gEye + gDir * t;
     uvec4 heights = texelFetch(uSegments, segmentTexel(id, 1), 0);
     float ymin = uintBitsToFloat(heights.r);
@@ -298,7 +442,7 @@ void processCell(uvec2 g, float tEnter, float tExit)
         uint id = listEntry(offset + i);
         float t;
         uint key;
-        if (!intersectSegment(id, tEnter, tExit, t, key)) {
+        if (!intersectEntry(id, tEnter, tExit, t, key)) {
             continue;
         }
         if (n == kMaxHits) {
@@ -322,7 +466,7 @@ void processCell(uvec2 g, float tEnter, float tExit)
         CITY_ITERATE;
         for (int j = 0; j < n && !columnDone(); ++j) {
             CITY_ITERATE;
-            generateLines(hitId[j], hitT[j], hitKey[j]);
+            generateLines(hitId[j], hitT[j], hitKey[j], tEnter, tExit);
         }
         return;
     }
@@ -341,7 +485,7 @@ void processCell(uvec2 g, float tEnter, float tExit)
             uint id = listEntry(offset + i);
             float t;
             uint key;
-            if (intersectSegment(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
+            if (intersectEntry(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
                 (!found || before(t, key, bestT, bestKey))) {
                 bestT = t;
                 bestKey = key;
@@ -352,7 +496,7 @@ void processCell(uvec2 g, float tEnter, float tExit)
         if (!found) {
             break;
         }
-        generateLines(bestId, bestT, bestKey);
+        generateLines(bestId, bestT, bestKey, tEnter, tExit);
         lastT = bestT;
         lastKey = bestKey;
     }

@@ -130,6 +130,8 @@ int main(int argc, char** argv)
             ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
+            ("flat-roofs", "ignore the baked roof triangles: every roof is the thesis' flat lid at the top of its back wall "
+                           "(for comparison; a bake without roofs draws that way anyway)")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty, pyramid (all are on by default)",
              cxxopts::value<std::string>(), "LIST")
@@ -229,6 +231,7 @@ int main(int argc, char** argv)
             usage("--wedge-width must be between 0.05 and 4 pixels");
         }
         settings.renderer.gpuCounters = args.count("counters") > 0;
+        settings.renderer.roofs = args.count("flat-roofs") == 0;
         if (args.count("disable")) {
             std::stringstream list(args["disable"].as<std::string>());
             std::string item;

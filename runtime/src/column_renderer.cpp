@@ -195,7 +195,7 @@ std::vector<uint16_t> emptyCellDistance(const Texture& grid)
 
 struct ColumnRenderer::Impl {
     Manifest manifest;
-    bool listsOneRow = true, segmentsOneRow = true; // else CITY_ROW_TEXELS / CITY_ROW_SEGMENTS a row
+    bool listsOneRow = true, segmentsOneRow = true, roofsOneRow = true; // else CITY_ROW_TEXELS / _SEGMENTS / _ROOFS a row
     int spansPerPass = 0;
     ColumnRendererOptions options;
     GLuint program = 0, vao = 0, passBuffer = 0, counterBuffer = 0;
@@ -206,7 +206,8 @@ struct ColumnRenderer::Impl {
     int spanCapacity = kInitialSpanCapacity; // texels per ray in spanTexture; grows when a ray needs more
     GLint maxTextureSize = 0;
     int iterationBudget = 0;
-    GLuint grid = 0, lists = 0, segments = 0, emptyDistance = 0, terrain = 0, heightPyramid = 0;
+    GLuint grid = 0, lists = 0, segments = 0, roofs = 0, emptyDistance = 0, terrain = 0, heightPyramid = 0;
+    bool hasRoofs = false;
     int pyramidTop = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
@@ -230,7 +231,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     if (city.grid.width != grid.cellsX || city.grid.height != grid.cellsZ || city.grid.channels != 2 ||
         (city.lists.channels != 1 && !city.lists.texels.empty()) ||
         (city.segments.channels != 4 && !city.segments.texels.empty()) ||
-        city.segments.width % CITY_SEGMENT_TEXELS != 0) {
+        city.segments.width % CITY_SEGMENT_TEXELS != 0 || (city.roofs.channels != 4 && !city.roofs.texels.empty()) ||
+        city.roofs.width % CITY_ROOF_TEXELS != 0) {
         throw Error(ExitCode::Input, "baked city textures do not match the manifest's grid or the layouts of gpu_layout.h");
     }
     GLint maxTexture = 0, maxComponents = 0, maxVertices = 0, gsBuffers = 0;
@@ -253,6 +255,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.grid = uploadIntegerTexture(city.grid, GL_RG32UI, GL_RG_INTEGER, "grid", maxTexture);
     s.lists = uploadIntegerTexture(city.lists, GL_R32UI, GL_RED_INTEGER, "lists", maxTexture);
     s.segments = uploadIntegerTexture(city.segments, GL_RGBA32UI, GL_RGBA_INTEGER, "segments", maxTexture);
+    s.roofs = uploadIntegerTexture(city.roofs, GL_RGBA32UI, GL_RGBA_INTEGER, "roofs", maxTexture);
+    s.hasRoofs = city.manifest.roofCount > 0 && options.roofs;
     {
         const uint32_t width = std::max(city.grid.width, 1u), height = std::max(city.grid.height, 1u);
         std::vector<uint16_t> distance = city.grid.width == 0 ? std::vector<uint16_t>{65535} : emptyCellDistance(city.grid);
@@ -293,9 +297,11 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     // The shaders address lists and segments with shifts: one row, or rows of exactly the format's width.
     s.listsOneRow = city.lists.height <= 1;
     s.segmentsOneRow = city.segments.height <= 1;
+    s.roofsOneRow = city.roofs.height <= 1;
     if ((!s.listsOneRow && city.lists.width != CITY_ROW_TEXELS) ||
-        (!s.segmentsOneRow && city.segments.width != CITY_SEGMENT_TEXELS * CITY_ROW_SEGMENTS)) {
-        throw Error(ExitCode::Input, "baked city: list or segment texture rows are not the format's width (gpu_layout.h)");
+        (!s.segmentsOneRow && city.segments.width != CITY_SEGMENT_TEXELS * CITY_ROW_SEGMENTS) ||
+        (!s.roofsOneRow && city.roofs.width != CITY_ROOF_TEXELS * CITY_ROW_ROOFS)) {
+        throw Error(ExitCode::Input, "baked city: list, segment or roof texture rows are not the format's width (gpu_layout.h)");
     }
 
     const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
@@ -315,7 +321,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         // Over terrain a jump over empty cells would sample the ground at its end only, which changes the
         // ground's silhouette; the height pyramid skips there exactly (only where the ground cannot rise).
         {options.emptySpaceSkipping && !s.hasTerrain, "CITY_EMPTY_SPACE"}, {s.hasTerrain, "CITY_TERRAIN"},
-        {s.heightPyramid != 0, "CITY_HEIGHT_PYRAMID"},
+        {s.heightPyramid != 0, "CITY_HEIGHT_PYRAMID"}, {s.hasRoofs, "CITY_ROOFS"},
     };
     for (const auto& [on, name] : flags) {
         if (on) {
@@ -374,7 +380,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain, s.heightPyramid};
+    const GLuint textures[] = {s.grid,  s.lists,         s.segments, s.roofs,         s.facades,      s.shops,
+                               s.ground, s.sky,          s.emptyDistance, s.terrain, s.heightPyramid};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
@@ -432,6 +439,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glProgramUniform2i(q, glGetUniformLocation(q, "uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
         glProgramUniform1i(q, glGetUniformLocation(q, "uListsOneRow"), s.listsOneRow ? 1 : 0);
         glProgramUniform1i(q, glGetUniformLocation(q, "uSegmentsOneRow"), s.segmentsOneRow ? 1 : 0);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uRoofsOneRow"), s.roofsOneRow ? 1 : 0);
         glProgramUniformMatrix4fv(q, glGetUniformLocation(q, "uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
         glProgramUniform3fv(q, glGetUniformLocation(q, "uEye"), 1, glm::value_ptr(camera.eye));
         glProgramUniform3fv(q, glGetUniformLocation(q, "uForward"), 1, glm::value_ptr(camera.forward));
@@ -522,6 +530,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_GRID] = s.grid;
     units[CITY_TEX_LISTS] = s.lists;
     units[CITY_TEX_SEGMENTS] = s.segments;
+    units[CITY_TEX_ROOFS] = s.roofs;
     units[CITY_TEX_FACADES] = s.facades;
     units[CITY_TEX_SHOPS] = s.shops;
     units[CITY_TEX_GROUND] = s.ground;

@@ -185,7 +185,7 @@ template <typename Real> struct Walk {
             const uint32_t id = listEntry(city.lists, uint64_t(offset) + i);
             Real t = 0;
             uint32_t key = 0;
-            if (!intersectSegment(id, tEnter, tExit, t, key)) {
+            if ((id & CITY_LIST_ROOF_BIT) != 0u || !intersectSegment(id, tEnter, tExit, t, key)) { // walls only
                 continue;
             }
             if (n == kMaxHits) {
@@ -220,7 +220,7 @@ template <typename Real> struct Walk {
                 const uint32_t id = listEntry(city.lists, uint64_t(offset) + i);
                 Real t = 0;
                 uint32_t key = 0;
-                if (intersectSegment(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
+                if ((id & CITY_LIST_ROOF_BIT) == 0u && intersectSegment(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
                     (!found || before(t, key, bestT, bestKey))) {
                     bestT = t;
                     bestKey = key;

@@ -21,6 +21,11 @@ ReferenceScene referenceSceneFromBaked(const BakedCity& city) {
     scene.walls.reserve(size_t(city.manifest.segmentCount));
     for (uint64_t id = 0; id < city.manifest.segmentCount; ++id)
         scene.walls.push_back(readSegment(city.segments, uint32_t(id)));
+    // The roof triangles (format v3), as stored.
+    for (uint64_t id = 0; id < city.manifest.roofCount; ++id) {
+        const RoofTriangle r = readRoof(city.roofs, uint32_t(id));
+        scene.roofs.push_back({{r.ax, r.ay, r.az}, {r.bx, r.by, r.bz}, {r.cx, r.cy, r.cz}});
+    }
     // The terrain, unless it is the plane at groundHeight (or not a usable texture: the column renderer
     // then draws that plane too).
     const TerrainSpec& spec = city.manifest.terrain;

@@ -354,7 +354,9 @@ TEST(Terrain, LinzTileGroundLiesUnderEveryBuildingsLowestWall) {
 
 TEST(Bake, EveryTextureIsCheckedAgainstTheTextureLimit) {
     // 8 segments: a segment texture 24 texels wide. A limit of 16 fits the grid (automatic cells) but not it.
+    // Walls only (the counts below); the roof texture's own limit is checked in RoofTextureIsChecked....
     BakeOptions options;
+    options.roofs = false;
     options.maxTextureSize = 16;
     BakeReport report;
     try {
@@ -382,6 +384,38 @@ TEST(Bake, EveryTextureIsCheckedAgainstTheTextureLimit) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("exceeds the texture limit of 64"), std::string::npos) << e.what();
     }
+}
+
+TEST(Bake, RoofTextureIsCheckedAgainstTheTextureLimit) {
+    // One box (4 segments: 12 texels) with 40 more up-facing triangles over its roof: 42 roof triangles,
+    // a roof texture 126 texels wide (3 a triangle), over a limit of 100 that everything else fits.
+    InputScene many;
+    many.sourceName = "roofy";
+    addBox(many, 0, 0, 10, 10, 0, 10);
+    for (int k = 0; k < 40; ++k) {
+        const uint32_t base = uint32_t(many.vertices.size());
+        const double x = 0.25 * k;
+        many.vertices.insert(many.vertices.end(), {{x, 10, 0}, {x + 0.2, 10, 10}, {x + 0.2, 10, 0}});
+        InputFace f;
+        f.firstCorner = uint32_t(many.cornerVertex.size());
+        f.cornerCount = 3;
+        f.building = 0;
+        many.cornerVertex.insert(many.cornerVertex.end(), {base, base + 1, base + 2});
+        many.faces.push_back(f);
+    }
+    BakeOptions options;
+    options.maxTextureSize = 100;
+    options.cellSize = 20;
+    BakeReport report;
+    try {
+        (void)bakeScene(many, options, report);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("roofy: the roof texture would be 126 x 1 texels"), std::string::npos)
+            << e.what();
+    }
+    options.roofs = false;
+    EXPECT_NO_THROW((void)bakeScene(many, options, report));
 }
 
 TEST(Bake, SameInputAndSeedGiveIdenticalTextures) {
@@ -441,6 +475,7 @@ TEST(Bake, MoreWallsOrListEntriesThanTheFormatHoldsIsAnError) {
         addBox(s, 10.0 * k, 0, 10.0 * k + 5, 5, 0, 10);
     const auto bakeWith = [&](uint64_t maxSegments, uint64_t maxListEntries) {
         BakeOptions options;
+        options.roofs = false; // walls only: the counts below
         options.cellSize = 100;
         options.maxSegments = maxSegments;
         options.maxListEntries = maxListEntries;

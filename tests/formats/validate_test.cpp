@@ -211,7 +211,7 @@ TEST(FormatsValidate, RoofRules) {
     expectInvalid(changed([](RoofTriangle& r) { r.cx = r.ax, r.cz = r.az; }), "roof triangle 0 is not counter-clockwise");
     expectInvalid(changed([](RoofTriangle& r) { r.ay = std::numeric_limits<float>::quiet_NaN(); }),
                   "roof triangle 0 has a corner that is not finite");
-    expectInvalid(changed([](RoofTriangle& r) { r.ay = 13; }), "corner height 13.000000 outside");
+    expectInvalid(changed([](RoofTriangle& r) { r.ay = 13; }), "corner height 13.000000 above tallestWall 12.250000");
     expectInvalid(changed([](RoofTriangle& r) { r.flags = 2; }), "roof triangle 0: unknown flags (2)");
     // Raising a corner the cell heights did not account for (within tallestWall) breaks cell (0,1).
     expectInvalid(changed([](RoofTriangle& r) {

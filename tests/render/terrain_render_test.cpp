@@ -120,15 +120,14 @@ TEST_F(GlTest, TerrainSlopingStreetMatchesReference) {
 
 // The Linz tile (its ground slopes ~25 m across), baked with its fitted terrain: what citybench's
 // "mismatch vs modelled" measures. Walls as baked, floating where the input puts them (a facade
-// stacked on a shop must not be extended down into it), roofs the input's up-facing faces. Beyond the
+// stacked on a shop must not be extended down into it), roofs the baked roof triangles (sloped ones too). Beyond the
 // grid the column renderer marches the terrain (clamped beyond its samples, as the format defines);
 // before it did, it showed sky above the grid's last ground: 2.6 and 4.0 % interior on linz_2 and
 // linz_3, now 0.20-0.26 % on every view (roof and wall details that are not terrain).
 TEST_F(GlTest, TerrainLinzTileMatchesReference) {
     static const Scenario s = [] {
         Scenario l = bakeWithTerrain(readObj(std::filesystem::path(CITY_SHARED_DIR) / "data/linz/linz_a_00_10.obj"));
-        l.reference = referenceSceneFromBaked(l.baked);
-        l.reference.roofs = upFacingPolygons(l.input, l.baked.manifest.origin);
+        l.reference = referenceSceneFromBaked(l.baked); // its roofs: the baked roof triangles (format v3)
         return l;
     }();
     ASSERT_FALSE(s.reference.terrainHeights.empty()) << "the Linz tile baked without terrain";

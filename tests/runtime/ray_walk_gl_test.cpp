@@ -77,6 +77,7 @@ struct Rendered {
 
 Rendered renderClasses(const BakedCity& city, const CameraPose& pose, const Viewport& view,
                        ColumnRendererOptions options) {
+    options.roofs = false; // the mirror walks walls only (ray_walk.h)
     ColumnRenderer renderer(city, std::move(options));
     RenderTarget target(view.width, view.height);
     target.bind();

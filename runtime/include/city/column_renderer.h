@@ -71,6 +71,9 @@ struct ColumnRendererOptions {
     // The walk skips whole blocks of 2^L x 2^L cells in which nothing can rise above the filled rows
     // (a maximum-height pyramid over the grid, terrain included, derived at upload): long rays from above.
     bool heightPyramid = true;
+    // The baked roof triangles (format v3) are hit, so a ray inside a footprint meets the input's roof, not
+    // the ground. false: the thesis' model, every roof a flat lid at the top of the back wall.
+    bool roofs = true;
     // Loop iterations a ray's walk may spend in one pass before it pauses at a cell boundary and the next
     // pass resumes it: 0 = automatic (Mesa llvmpipe ends every loop of an invocation for good after 65535
     // iterations in all, so a budget that keeps it below that there; no limit elsewhere), < 0 = no limit.

@@ -8,7 +8,8 @@
 // Templated on the scalar type: RayWalker<float> does the shader's float arithmetic in the shader's
 // order (so its spans equal the GPU's), RayWalker<double> the same rules in double. The chapter-6
 // optimisations (skipped cells and segments, early exit, empty-space jumps) are left out: each leaves the
-// image unchanged. There is no loop budget and no pass: a CPU walk runs to its end.
+// image unchanged. There is no loop budget and no pass: a CPU walk runs to its end. Roof triangles (format
+// v3) are not mirrored: it walks the walls as the renderer does with ColumnRendererOptions::roofs off.
 #pragma once
 
 #include "city/baked_city.h"

@@ -35,8 +35,8 @@ struct ReferenceScene {
 
 // The walls of a baked city, exactly as stored in its segment texture, with its origin and ground: its
 // terrain when some sample differs from groundHeight (what makes the column renderer draw the terrain),
-// else the plane at groundHeight. A baked city holds no roofs: add them from the input (see the render
-// tests) where they matter.
+// else the plane at groundHeight, and its roof triangles (format v3; none for a bake without roofs: add
+// roofs from the input where they matter, see the render tests).
 ReferenceScene referenceSceneFromBaked(const BakedCity& city);
 
 // Triangulates a simple polygon (convex or not, either winding, no holes) by ear clipping in its

@@ -241,6 +241,8 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
                      std::to_string(segmentTextureSize(segments.size())[0]) + " (rows of " +
                      std::to_string(CITY_ROW_SEGMENTS) + " segments), or split the city");
     checkTexture("list", listTextureSize(lists.ids.size()), "use a larger --cell-size, or split the city");
+    checkTexture("roof", roofTextureSize(roofs.size()),
+                 std::to_string(roofs.size()) + " roof triangles need a larger limit, or --no-roofs, or split the city");
     report.secondsRasterize = secondsSince(start);
 
     start = std::chrono::steady_clock::now();

@@ -1,0 +1,139 @@
+// Roofs as the input has them (format v3): the column renderer's class view against a depth-buffered
+// rasterization of the ORIGINAL input mesh (MeshRenderer: every face, gables and sloped roofs included),
+// not against our own model of it. A generated block of gabled houses on flat ground, seen from the
+// street and from above. The same frames with the thesis' flat lids (ColumnRendererOptions::roofs off)
+// must be clearly worse, so the comparison can fail where roofs are missing.
+//
+// Set CITY_TEST_ARTIFACTS=folder to save every compared pair as <test>.png (column, mesh, diff).
+#include "city/bake.h"
+#include "city/column_renderer.h"
+#include "city/image_compare.h"
+#include "city/mesh_renderer.h"
+#include "city/render_target.h"
+#include "city/scene_generator.h"
+
+#include "gl_fixture.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+namespace city::test {
+namespace {
+
+constexpr Viewport kView{320, 180};
+
+struct GabledBlock {
+    InputScene input;
+    BakeReport report;
+    BakedCity baked;
+};
+
+// 4 x 4 houses of 20 m with 10 m streets, every one gabled (ridge 2-5 m above 8-20 m eaves), with
+// floors facing down (which must not become roofs).
+const GabledBlock& gabledBlock() {
+    static const GabledBlock s = [] {
+        SceneSpec spec;
+        spec.kind = SceneKind::Boxes;
+        spec.boxesX = spec.boxesZ = 4;
+        spec.boxSize = 20;
+        spec.streetWidth = 10;
+        spec.minHeight = 8;
+        spec.maxHeight = 20;
+        spec.gableShare = 1.0;
+        spec.floors = true;
+        GabledBlock b;
+        b.input = generateScene(spec);
+        b.baked = bakeScene(b.input, BakeOptions{}, b.report);
+        return b;
+    }();
+    return s;
+}
+
+ImageRGBA8 renderColumn(const BakedCity& baked, const CameraPose& pose, bool roofs) {
+    ColumnRendererOptions options;
+    options.roofs = roofs;
+    ColumnRenderer renderer(baked, options);
+    RenderTarget target(kView.width, kView.height);
+    target.bind();
+    renderer.render(pose, kView, Shading::Classes, true);
+    EXPECT_EQ(target.countFragments(), uint64_t(kView.width) * uint64_t(kView.height)) << "fragments per pixel is not 1";
+    return target.readColor();
+}
+
+ImageRGBA8 renderMesh(const GabledBlock& s, const CameraPose& pose) {
+    MeshRendererOptions o;
+    o.origin = s.baked.manifest.origin;
+    o.groundHeight = s.baked.manifest.groundHeight;
+    MeshRenderer mesh(o);
+    std::vector<glm::dvec3> corners;
+    for (const InputFace& f : s.input.faces) {
+        corners.clear();
+        for (uint32_t k = 0; k < f.cornerCount; ++k)
+            corners.push_back(s.input.corner(f, k));
+        mesh.addPolygon(corners);
+    }
+    RenderTarget target(kView.width, kView.height);
+    target.bind();
+    mesh.render(pose, kView);
+    return target.readColor();
+}
+
+struct Pair {
+    ImageComparison roofs, flat;
+};
+
+Pair compare(const CameraPose& pose, const std::string& name) {
+    const GabledBlock& s = gabledBlock();
+    const ImageRGBA8 mesh = renderMesh(s, pose);
+    const ImageRGBA8 withRoofs = renderColumn(s.baked, pose, true);
+    const ImageRGBA8 flat = renderColumn(s.baked, pose, false);
+    Pair p{compareClassImages(withRoofs, mesh), compareClassImages(flat, mesh)};
+    if (const auto dir = artifactDir()) {
+        writeComparisonPng(withRoofs, mesh, *dir / ("RoofRender." + name + ".png"));
+        writeComparisonPng(flat, mesh, *dir / ("RoofRender." + name + ".flat.png"));
+    }
+    std::printf("[ roofs    ] %s: roofs %s\n[ roofs    ] %s: flat  %s\n", name.c_str(), describe(p.roofs).c_str(),
+                name.c_str(), describe(p.flat).c_str());
+    return p;
+}
+
+TEST_F(GlTest, RoofBakeKeepsSlopesAndDropsFloors) {
+    const GabledBlock& s = gabledBlock();
+    // 16 houses: two slopes each, as the generator writes them (triangles), and 16 floors facing down.
+    EXPECT_EQ(s.report.roofFaces[size_t(RoofFaceFate::Downward)], 16u);
+    EXPECT_GE(s.report.roofFaces[size_t(RoofFaceFate::Roof)], 32u);
+    EXPECT_EQ(s.baked.manifest.roofCount, s.report.roofTriangles);
+    // Seen from above the roofs cover the footprints: 16 x 20 x 20 m.
+    EXPECT_NEAR(s.report.roofPlanArea, 16 * 400.0, 1.0);
+    EXPECT_GT(s.baked.manifest.tallestWall, 20.0f); // a ridge above the highest eave
+}
+
+TEST_F(GlTest, RoofsMatchTheOriginalMeshFromTheStreetAndFromAbove) {
+    // Boxes start at (0, 0) in x and z: streets run along x = 25, 55, 85 and z = 25, 55, 85.
+    const struct {
+        const char* name;
+        CameraPose pose;
+        bool fromAbove; // the flat lids must be clearly wrong here (the gables are seen from above)
+    } cameras[] = {
+        {"street", {{-15, 1.7, 25}, 0, 5}, false},
+        {"street_up", {{25, 1.7, -10}, 90, 15}, false},
+        {"fly_25", {{-15, 40, 55}, 0, -25}, true},
+        {"fly_45", {{10, 60, 40}, 20, -45}, true},
+        {"down_60", {{40, 70, 40}, 45, -60}, true},
+    };
+    for (const auto& c : cameras) {
+        const Pair p = compare(c.pose, c.name);
+        EXPECT_LE(p.roofs.interiorFraction(), 0.005) << c.name << ": " << describe(p.roofs);
+        EXPECT_LE(p.roofs.seeThrough, p.flat.seeThrough) << c.name << ": " << describe(p.roofs);
+        // Without roofs the column shows flat lids at eave height and the gable walls' stepped covering
+        // rectangles where the mesh shows slopes: measured 1.1-2.2 % differing against 0.6-1.0 % with roofs.
+        if (c.fromAbove) {
+            EXPECT_GT(double(p.flat.differing), 1.3 * double(p.roofs.differing)) << c.name << ": " << describe(p.flat);
+        }
+    }
+}
+
+} // namespace
+} // namespace city::test
