@@ -109,7 +109,9 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             color = classColor(cls);
         } else {
             vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
-            color = mix(vec3(0.55, 0.30, 0.24), ground, 0.25) * shade(normal);
+            // Flat roofs as the lids always were (grey, gravel-like); sloped ones tiled red-brown.
+            vec3 tone = normal.y > 0.99 ? vec3(0.45, 0.42, 0.40) : vec3(0.55, 0.30, 0.24);
+            color = mix(tone, ground, normal.y > 0.99 ? 0.35 : 0.25) * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         float planeY = uGroundHeight;

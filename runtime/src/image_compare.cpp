@@ -97,6 +97,19 @@ ImageComparison compareClassImages(const ImageRGBA8& test, const ImageRGBA8& ref
     return s;
 }
 
+ImageRGBA8 shopsAsWalls(const ImageRGBA8& image) {
+    ImageRGBA8 out = image;
+    for (size_t i = 0; i + 3 < out.pixels.size(); i += 4) {
+        uint8_t* p = out.pixels.data() + i;
+        if ((uint32_t(p[0]) << 16 | uint32_t(p[1]) << 8 | p[2]) == CITY_COLOR_SHOP) {
+            p[0] = uint8_t(CITY_COLOR_WALL >> 16);
+            p[1] = uint8_t((CITY_COLOR_WALL >> 8) & 255);
+            p[2] = uint8_t(CITY_COLOR_WALL & 255);
+        }
+    }
+    return out;
+}
+
 ImageRGBA8 diffImage(const ImageRGBA8& test, const ImageRGBA8& reference) {
     const std::vector<uint8_t> kind = classify(test, reference, nullptr);
     ImageRGBA8 out;

@@ -46,6 +46,10 @@ struct ImageComparison {
 // Compares `test` with `reference`; both must have the same size (throws city::Error otherwise).
 ImageComparison compareClassImages(const ImageRGBA8& test, const ImageRGBA8& reference);
 
+// The image with shop pixels recoloured as walls: for comparisons of buildings only (wall, roof, not a
+// building), where which storey texture a facade got does not matter.
+ImageRGBA8 shopsAsWalls(const ImageRGBA8& image);
+
 // A picture of the differences, same size: matching pixels are the reference colour dimmed to a
 // quarter, edge differences are grey, interior differences red, see-through pixels magenta and
 // unclassified colours white.

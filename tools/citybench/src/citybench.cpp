@@ -333,7 +333,9 @@ BenchFrame measure(Renderers& r, const CameraPose& pose, const Viewport& viewpor
         f.samplingFloor = compareClassImages(target.readColor(), modelledImage).differingFraction();
     }
     const ImageComparison m = compareClassImages(columnImage, modelledImage);
-    const ImageComparison o = compareClassImages(columnImage, meshImage);
+    // Against the input as given, buildings only (issue 11): a wall is a wall whichever storey texture
+    // (shop or facade) the two renderers picked from their different grounds.
+    const ImageComparison o = compareClassImages(shopsAsWalls(columnImage), shopsAsWalls(meshImage));
     f.mismatchModelled = m.differingFraction();
     f.interiorModelled = m.interiorFraction();
     f.seeThroughModelled = m.pixels ? double(m.seeThrough) / double(m.pixels) : 0.0;
@@ -421,8 +423,9 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         // The modelled scene: the walls exactly as baked (a raised wall floats where the input puts it: the
         // column renderer draws ground below it; extending it down would make stacked walls, e.g. a facade
         // above a shop, overlap and z-fight) plus the input's flat roofs, on the baked terrain.
-        ReferenceScene modelled = referenceSceneFromBaked(baked);
-        modelled.roofs = flatRoofs(input, baked.manifest.origin);
+        ReferenceScene modelled = referenceSceneFromBaked(baked); // with the baked roof triangles (format v3)
+        if (baked.manifest.roofCount == 0)
+            modelled.roofs = flatRoofs(input, baked.manifest.origin); // a walls-only bake: its lids
         r.modelled = std::make_unique<ReferenceRenderer>(modelled);
         if (r.modelled->badRoofPolygons() > 0)
             sd.notes.push_back(std::to_string(r.modelled->badRoofPolygons()) + " of " +
