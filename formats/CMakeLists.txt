@@ -9,6 +9,7 @@ add_library(city_formats
   src/binary_texture_file.cpp
   src/exr_texture_file.cpp
   src/manifest_json.cpp
+  src/buildings_json.cpp
   src/staging_folder.cpp
   src/baked_validate.cpp
   src/baked_io.cpp

@@ -3,6 +3,7 @@
 #include "city/baked_io.h"
 
 #include "binary_texture_file.h"
+#include "buildings_json.h"
 #include "city/error.h"
 #include "exr_texture_file.h"
 #include "file_io.h"
@@ -23,7 +24,7 @@ using namespace detail;
 namespace {
 
 std::vector<std::string> bakedFileNames() {
-    std::vector<std::string> names{kManifestFileName};
+    std::vector<std::string> names{kManifestFileName, kBuildingsFileName};
     for (TextureKind kind : kAllTextures)
         for (TextureFileFormat format : {TextureFileFormat::Exr, TextureFileFormat::Binary})
             names.push_back(textureFileName(kind, format));
@@ -36,6 +37,26 @@ struct FileTask {
     TextureFileFormat format = TextureFileFormat::Binary;
     uint64_t cost = 0; // bytes, for ordering: largest first
 };
+
+// v3: buildings.json, recorded (count, CRC) in the manifest `file`.
+void writeBuildingsFile(const BakedCity& city, const fs::path& folder, ManifestFile& file) {
+    const std::string text = buildingsToJson(city);
+    file.buildings = {city.buildings.size(), textCrc32(text)};
+    OutputFile out = OutputFile::create(folder / kBuildingsFileName);
+    out.write(text.data(), text.size());
+    out.syncAndClose();
+}
+
+// Reads buildings.json into `city`: its bytes must have the manifest's CRC, then it must parse.
+void readBuildingsFile(const fs::path& folder, const BuildingsRecord& record, BakedCity& city) {
+    const fs::path path = folder / kBuildingsFileName;
+    const std::string text = readSmallFile(path, kMaxBuildingsBytes);
+    const uint32_t crc = textCrc32(text);
+    if (crc != record.crc32)
+        throw Error(ExitCode::Input, path.string() + ": CRC32 " + hex32(crc) + " differs from the manifest's " +
+                                         hex32(record.crc32) + " (damaged, edited or from another bake)");
+    parseBuildings(text, path, record.count, city);
+}
 
 // Writes every file of the folder (textures in parallel, each fsynced and closed, then the manifest), and
 // returns the manifest record it wrote.
@@ -75,6 +96,7 @@ ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, 
         else
             writeBinaryTexture(path, textureOf(city, t.kind), info);
     });
+    writeBuildingsFile(city, folder, file);
     const std::string text = manifestToJson(file);
     OutputFile manifest = OutputFile::create(folder / kManifestFileName);
     manifest.write(text.data(), text.size());
@@ -91,6 +113,10 @@ void verifyFolderContents(const BakedCity& city, const fs::path& folder, const M
     const ManifestFile file = parseManifest(readSmallFile(manifestPath, kMaxManifestBytes), manifestPath);
     if (file.bakeId != written.bakeId || manifestToJson(file) != manifestToJson(written))
         throw Error(ExitCode::Input, manifestPath.string() + ": does not read back as written");
+    {
+        BakedCity buildings;
+        readBuildingsFile(folder, file.buildings, buildings);
+    }
     std::vector<FileTask> tasks;
     for (TextureKind kind : kAllTextures) {
         const TextureRecord& record = file.textures[size_t(kind)];
@@ -183,6 +209,7 @@ BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
         textureOf(city, kind) = readTexture(folder, info, record, prefer); // its texels' CRC is record.crc32
         crcs[size_t(kind)] = record.crc32;
     }
+    readBuildingsFile(folder, file.buildings, city);
     const uint64_t bakeId = bakeIdValue(city, crcs);
     if (bakeId != file.bakeId)
         throw Error(ExitCode::Input, manifestPath.string() + ": bake id " + hex64(file.bakeId) +

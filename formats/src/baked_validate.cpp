@@ -94,6 +94,12 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
                                              : std::string(" is not finite")));
         }
 
+    // v3: the building table. Each building names one of the files.
+    for (size_t b = 0; b < city.buildings.size(); ++b)
+        if (city.buildings[b].file >= city.buildingFiles.size())
+            check.fail("building " + n(b) + " (" + city.buildings[b].id + "): file " + n(city.buildings[b].file) +
+                       " past the " + n(city.buildingFiles.size()) + " files of the building table");
+
     // Segments first: the cells' height check below reads them.
     const Texture& segments = city.segments;
     const uint32_t segmentCount = uint32_t(m.segmentCount);
@@ -127,8 +133,11 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         if (seg.textureLayer >= layers)
             check.fail(name() + ": texture layer " + n(seg.textureLayer) + " out of range (" +
                        (shop ? "shop" : "facade") + " textures: " + n(layers) + ")");
-        if (texel[10] != 0 || texel[11] != 0)
-            check.fail(name() + ": texel 2 channels B, A must be zero");
+        if (seg.building >= city.buildings.size())
+            check.fail(name() + ": building " + n(seg.building) + " past the building table (" +
+                       n(city.buildings.size()) + " buildings)");
+        if (texel[11] != 0)
+            check.fail(name() + ": texel 2 channel A must be zero");
     }
 
     const Texture& lists = city.lists;

@@ -149,6 +149,7 @@ std::string manifestToJson(const ManifestFile& file) {
                                        {"crc32", hex32(r.crc32)}};
     }
     j["textures"] = textures;
+    j["buildings"] = {{"file", kBuildingsFileName}, {"count", file.buildings.count}, {"crc32", hex32(file.buildings.crc32)}};
     j["provenance"] = {{"inputName", m.inputName},
                        {"inputHash", m.inputHash},
                        {"bakeOptions", options},
@@ -252,6 +253,16 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
         if (!record.hasExr && !record.hasBinary)
             r.fail(key + ".files", "lists no file");
     }
+
+    // v3: the building table (only the canonical name, as for the textures).
+    const json& buildings = r.at(j, "", "buildings");
+    if (r.str(r.at(buildings, "buildings", "file"), "buildings.file") != kBuildingsFileName)
+        r.fail("buildings.file", "must be \"" + std::string(kBuildingsFileName) + "\"");
+    file.buildings.count = r.u64(r.at(buildings, "buildings", "count"), "buildings.count",
+                                 std::numeric_limits<uint32_t>::max());
+    const std::string buildingsCrc = r.str(r.at(buildings, "buildings", "crc32"), "buildings.crc32");
+    if (!parseHex32(buildingsCrc, file.buildings.crc32))
+        r.fail("buildings.crc32", "must be 8 lower-case hex digits (" + buildingsCrc + ")");
 
     const json& provenance = r.at(j, "", "provenance");
     m.inputName = r.str(r.at(provenance, "provenance", "inputName"), "provenance.inputName");

@@ -2,6 +2,7 @@
 // example: formats/FORMAT.md. Private to city_formats.
 #pragma once
 
+#include "buildings_json.h"
 #include "texture_file.h"
 
 #include <array>
@@ -23,6 +24,7 @@ struct ManifestFile {
     Manifest manifest;       // manifest.bakeId filled in
     uint64_t bakeId = 0;
     std::array<TextureRecord, 4> textures; // indexed by TextureKind
+    BuildingsRecord buildings;             // v3: buildings.json
 };
 
 // The manifest's text: deterministic (fixed key order, shortest round-trip numbers, no time stamps),

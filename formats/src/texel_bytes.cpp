@@ -1,5 +1,7 @@
 #include "texel_bytes.h"
 
+#include "buildings_json.h"
+
 #include "city/error.h"
 
 #include <bit>
@@ -153,6 +155,9 @@ uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, 4>& crcs)
         h.add(uint64_t(t.channels));
         h.add(uint64_t(crcs[size_t(kind)]));
     }
+    // v3: the building table (buildings.json), by its count and the CRC of its canonical text.
+    h.add(uint64_t(city.buildings.size()));
+    h.add(uint64_t(textCrc32(buildingsToJson(city))));
     return h.state;
 }
 

@@ -6,6 +6,7 @@ city_add_test(formats_test
     corruption_test.cpp
     validate_test.cpp
     output_test.cpp
+    buildings_test.cpp
   LIBS city_formats OpenEXR::OpenEXR ZLIB::ZLIB)
 # Suites are named Formats*: run them with `ctest -R Formats`.
 # The tests also reach the private file readers/writers (to write an uncompressed EXR, to fill /dev/full).

@@ -67,11 +67,11 @@ TEST(FormatsOutput, RefusesToReplaceAFolderThatIsNotABake) {
 TEST(FormatsOutput, ReplacesAnEarlierBakeCompletely) {
     const fs::path base = freshFolder();
     writeBakedCity(smallCity(), base / "baked", TextureFileFormat::Both);
-    EXPECT_EQ(namesIn(base / "baked").size(), 9u);
+    EXPECT_EQ(namesIn(base / "baked").size(), 10u);
     const BakedCity city = biggerCity();
     writeBakedCity(city, base / "baked", TextureFileFormat::Binary);
-    EXPECT_EQ(namesIn(base / "baked"),
-              (std::vector<std::string>{"grid.bin", "lists.bin", "manifest.json", "segments.bin", "terrain.bin"}));
+    EXPECT_EQ(namesIn(base / "baked"), (std::vector<std::string>{"buildings.json", "grid.bin", "lists.bin", "manifest.json",
+                                                                 "segments.bin", "terrain.bin"}));
     expectSameCity(city, readBakedCity(base / "baked"));
     EXPECT_EQ(namesIn(base), std::vector<std::string>{"baked"}); // no temporary or old folder left
     fs::create_directories(base / "empty");

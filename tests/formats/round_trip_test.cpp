@@ -114,7 +114,7 @@ TEST(FormatsDeterminism, SameCitySameBytes) {
         EXPECT_EQ(readBytes(a / name), readBytes(c / name)) << name;
         ++files;
     }
-    EXPECT_EQ(files, 9u); // manifest + 4 textures x 2 formats
+    EXPECT_EQ(files, 10u); // manifest + buildings.json + 4 textures x 2 formats
 }
 
 TEST(FormatsDeterminism, ExrCarriesOnlyKnownAttributes) {

@@ -1,5 +1,6 @@
 #include "test_city.h"
 
+#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,6 +32,16 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     const uint32_t perRow = uint32_t(std::min<size_t>(std::max<size_t>(segments.size(), 1), 4096));
     const uint32_t segHeight = uint32_t((std::max<size_t>(segments.size(), 1) + perRow - 1) / perRow);
     city.segments = {perRow * 3, segHeight, 4, std::vector<uint32_t>(size_t(perRow) * 3 * segHeight * 4, 0)};
+
+    // v3: one building per index the segments use, named after it.
+    city.buildingFiles = {"hand-built.obj"};
+    for (const Segment& segment : segments)
+        while (city.buildings.size() <= segment.building)
+            {
+            char id[32]; // snprintf: GCC 12's -Wrestrict misfires on "b" + std::to_string here
+            std::snprintf(id, sizeof id, "b%zu", city.buildings.size());
+            city.buildings.emplace_back().id = id;
+        }
 
     float tallest = 0;
     for (uint32_t s = 0; s < segments.size(); ++s) {
@@ -67,7 +78,14 @@ BakedCity smallCity() {
     segments[1] = {3, 0, 3, 4.5f, 0, 12.25f, 1.5f, 3.75f, 19, 0};
     segments[2] = {3, 4.5f, 0.1f, 4.5f, -0.5f, 7, 0.333f, 2, 19, CITY_FLAG_SHOP};
     segments[3] = {0.1f, 4.5f, 0, 0, 0, 3, 2, 1, 7, 0};
+    segments[1].building = 2;
+    segments[2].building = 1;
+    segments[3].building = 2;
     BakedCity city = buildCity(3, 2, segments, {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    // Every optional attribute present on some building, none on another; ids that need JSON escapes.
+    city.buildingFiles.push_back("zweite \"Datei\".city.json");
+    city.buildings[1] = {"gml_\u00e9\\1", 1, 12.75, "1130", 1932};
+    city.buildings[2].height = 0.1;
     city.manifest.terrain = {-1.5f, -2.25f, 4.5f, 3, 2};
     city.terrain = {3, 2, 1, {}};
     for (float h : {0.0f, 0.5f, 1.25f, 2.0f, 3.5f, 6.125f})
@@ -136,6 +154,15 @@ void expectSameCity(const BakedCity& a, const BakedCity& b) {
     EXPECT_EQ(x.inputName, y.inputName);
     EXPECT_EQ(x.inputHash, y.inputHash);
     EXPECT_EQ(x.bakerVersion, y.bakerVersion);
+    EXPECT_EQ(a.buildingFiles, b.buildingFiles);
+    ASSERT_EQ(a.buildings.size(), b.buildings.size());
+    for (size_t i = 0; i < a.buildings.size(); ++i) {
+        EXPECT_EQ(a.buildings[i].id, b.buildings[i].id) << i;
+        EXPECT_EQ(a.buildings[i].file, b.buildings[i].file) << i;
+        EXPECT_EQ(a.buildings[i].height, b.buildings[i].height) << i;
+        EXPECT_EQ(a.buildings[i].roofType, b.buildings[i].roofType) << i;
+        EXPECT_EQ(a.buildings[i].year, b.buildings[i].year) << i;
+    }
     for (const auto* pair : {&a.grid, &a.lists, &a.segments, &a.terrain}) {
         const Texture& t = *pair;
         const Texture& u = pair == &a.grid ? b.grid : pair == &a.lists ? b.lists : pair == &a.segments ? b.segments : b.terrain;

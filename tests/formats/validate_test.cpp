@@ -98,8 +98,11 @@ TEST(FormatsValidate, SegmentValues) {
         expectInvalid(city, c.message);
     }
     BakedCity city = smallCity();
-    city.segments.texels[1 * 12 + 10] = 1; // texel 2, channel B of segment 1
-    expectInvalid(city, "segment 1: texel 2 channels B, A must be zero");
+    city.segments.texels[1 * 12 + 11] = 1; // texel 2, channel A of segment 1
+    expectInvalid(city, "segment 1: texel 2 channel A must be zero");
+    city = smallCity();
+    city.segments.texels[1 * 12 + 10] = 3; // texel 2, channel B of segment 1: its building (v3)
+    expectInvalid(city, "segment 1: building 3 past the building table (3 buildings)");
 }
 
 TEST(FormatsValidate, CellHeights) {

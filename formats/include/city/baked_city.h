@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,17 @@ struct Segment {
     float sRepeat = 1, tRepeat = 1;
     uint32_t textureLayer = 0;
     uint32_t flags = 0; // CITY_FLAG_*
+    uint32_t building = 0; // index into BakedCity::buildings (v3: segment texel 2, channel B)
+};
+
+// One building of the input, as buildings.json records it (format v3; FORMAT.md "Buildings"). Every
+// wall (and roof) keeps the index of its building; this says which one that is.
+struct Building {
+    std::string id;               // as the input spells it: CityJSON key, gml:id, OBJ `o`/`g` name, Barcelona record
+    uint32_t file = 0;            // index into BakedCity::buildingFiles
+    std::optional<double> height; // metres, where the input gives one (measuredHeight)
+    std::string roofType;         // as the input spells it, where given (empty: not given)
+    std::optional<int64_t> year;  // year of construction, where given
 };
 
 // A 2D texture of 32-bit unsigned texels with 1, 2 or 4 channels, row-major, row 0 first.
@@ -72,6 +84,10 @@ struct BakedCity {
     Texture lists;    // R32UI
     Texture segments; // RGBA32UI, CITY_SEGMENT_TEXELS per segment
     Texture terrain{1, 1, 1, {0u}}; // R32UI, terrain.samplesX x samplesZ, float bits (default: flat at y = 0)
+    // v3: buildings.json. The input files the buildings come from (by name, no folders) and the buildings,
+    // indexed by Segment::building.
+    std::vector<std::string> buildingFiles;
+    std::vector<Building> buildings;
 };
 
 // The ground height the terrain texture defines at local (x, z): bilinear, clamped (gpu_layout.h).

@@ -17,6 +17,7 @@ enum class TextureKind { Grid, Lists, Segments, Terrain };
 
 // File names inside a baked folder; see formats/FORMAT.md.
 inline constexpr const char* kManifestFileName = "manifest.json";
+inline constexpr const char* kBuildingsFileName = "buildings.json"; // v3: the building table
 // "grid.exr", "lists.bin", ...; `format` must be Exr or Binary (throws std::invalid_argument for Both).
 std::string textureFileName(TextureKind kind, TextureFileFormat format);
 

@@ -19,7 +19,9 @@
  *                     face's counter-clockwise winding seen from outside.
  *           texel 1 = float bits of (ymin, ymax, sRepeat, tRepeat): heights in local metres and the
  *                     number of texture repeats across the wall's width and height.
- *           texel 2 = (texture layer, flags, 0, 0): layer in the facade or shop array, CITY_FLAG_*.
+ *           texel 2 = (texture layer, flags, building, 0): layer in the facade or shop array, CITY_FLAG_*,
+ *                     and (v3) the wall's building: an index into buildings.json's "buildings", below its
+ *                     count (FORMAT.md "Buildings").
  *  terrain  R32UI, samplesX x samplesZ texels (manifest "terrain"; v2). Texel (i, j) = float bits of the
  *           ground height (local y, metres) at the local point
  *           (terrain.originX + i * terrain.cellSize, terrain.originZ + j * terrain.cellSize).
@@ -78,9 +80,11 @@
 #define CITY_SSBO_COUNTERS 1   /* CITY_COUNTER_WORDS uints: cells, segment tests, hits, spans, rays */
 #define CITY_SSBO_WEDGES 2     /* vec4 per wedge boundary: (t_k, 0, t of wedge k's middle line, 0) */
 #define CITY_SSBO_RAY_STATES 4 /* CITY_RAY_STATE_WORDS words per ray (column.rays.glsl RayState) */
+#define CITY_SSBO_PICK 5       /* CITY_PICK_WORDS uints: found (0 none, 1 sky fill, 2 span), span info word */
 #define CITY_PASS_WORDS 2
 #define CITY_COUNTER_WORDS 5
 #define CITY_RAY_STATE_WORDS 8
+#define CITY_PICK_WORDS 2
 /* Hit sort key (column.trace.glsl intersectSegment): order class << 30 | whole metres above the ground
  * (8 bits) << CITY_SORT_ID_BITS | the segment id's low CITY_SORT_ID_BITS bits (ties only). */
 #define CITY_SORT_ID_BITS 22
