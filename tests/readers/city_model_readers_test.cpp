@@ -106,6 +106,49 @@ std::string twoBoxesCityJson(double tx, double ty) {
     return s.str();
 }
 
+// The same two boxes as CityGML 2.0 (gml:id "A" and "B", WallSurface / RoofSurface / GroundSurface
+// boundedBy surfaces, lod2MultiSurface), translated by (tx, ty); B has measuredHeight, roofType and
+// yearOfConstruction. Rings counter-clockwise seen from outside, z up.
+std::string twoBoxesCityGml(double tx, double ty) {
+    std::ostringstream s;
+    s.precision(17);
+    const auto ring = [&](std::initializer_list<glm::dvec3> corners) {
+        s << "<gml:Polygon><gml:exterior><gml:LinearRing><gml:posList>";
+        for (int pass = 0; pass < 2; ++pass)
+            for (const glm::dvec3& c : corners) {
+                s << c.x + tx << ' ' << c.y + ty << ' ' << c.z + 5.5 << ' ';
+                if (pass == 1)
+                    break; // closed: the first corner again
+            }
+        s << "</gml:posList></gml:LinearRing></gml:exterior></gml:Polygon>";
+    };
+    const auto surface = [&](const char* type, std::initializer_list<glm::dvec3> corners) {
+        s << "<bldg:boundedBy><bldg:" << type << "><bldg:lod2MultiSurface><gml:MultiSurface><gml:surfaceMember>";
+        ring(corners);
+        s << "</gml:surfaceMember></gml:MultiSurface></bldg:lod2MultiSurface></bldg:" << type << "></bldg:boundedBy>";
+    };
+    const auto box = [&](const char* id, double x0, double y0, double x1, double y1, double z1, const char* attributes) {
+        s << "<cityObjectMember><bldg:Building gml:id=\"" << id << "\">" << attributes;
+        const double z0 = 0;
+        surface("WallSurface", {{x0, y0, z0}, {x1, y0, z0}, {x1, y0, z1}, {x0, y0, z1}}); // south, -y
+        surface("WallSurface", {{x1, y0, z0}, {x1, y1, z0}, {x1, y1, z1}, {x1, y0, z1}}); // east, +x
+        surface("WallSurface", {{x1, y1, z0}, {x0, y1, z0}, {x0, y1, z1}, {x1, y1, z1}}); // north, +y
+        surface("WallSurface", {{x0, y1, z0}, {x0, y0, z0}, {x0, y0, z1}, {x0, y1, z1}}); // west, -x
+        surface("RoofSurface", {{x0, y0, z1}, {x1, y0, z1}, {x1, y1, z1}, {x0, y1, z1}});
+        surface("GroundSurface", {{x0, y1, z0}, {x1, y1, z0}, {x1, y0, z0}, {x0, y0, z0}});
+        s << "</bldg:Building></cityObjectMember>";
+    };
+    s << R"(<?xml version="1.0" encoding="UTF-8"?>)"
+      << R"(<CityModel xmlns="http://www.opengis.net/citygml/2.0" xmlns:bldg="http://www.opengis.net/citygml/building/2.0" )"
+      << R"(xmlns:gml="http://www.opengis.net/gml">)";
+    box("A", 0, 0, 10, 8, 12, "");
+    box("B", 30, 40, 36, 46, 20,
+        "<bldg:yearOfConstruction>1932</bldg:yearOfConstruction><bldg:roofType>1000</bldg:roofType>"
+        "<bldg:measuredHeight uom=\"urn:adv:uom:m\">20.5</bldg:measuredHeight>");
+    s << "</CityModel>";
+    return s.str();
+}
+
 glm::dvec3 faceNormal(const InputScene& s, const InputFace& f) {
     glm::dvec3 n(0);
     for (uint32_t k = 0; k < f.cornerCount; ++k)
@@ -201,6 +244,100 @@ TEST(CityJson, SwissCoordinatesBakeAsPreciselyAsAtTheOrigin) {
     EXPECT_DOUBLE_EQ(c1.manifest.origin[0], 2677116.0);
     EXPECT_DOUBLE_EQ(c1.manifest.origin[2], 1241839.0);
     EXPECT_EQ(c1.segments.texels, c2.segments.texels) << "local segments identical to the bit";
+}
+
+// Berlin-sized coordinates (EPSG:25833, x ~ 390 km, north ~ 5.82 Mm) through the CityGML reader: the baked
+// walls are those of the same scene at the origin, to the bit (issue 13: the same test as the UTM one).
+TEST(CityGml, BerlinCoordinatesBakeAsPreciselyAsAtTheOrigin) {
+    TempDir dir;
+    CityModelReadReport r1, r2;
+    const InputScene far = readCityGml(dir.write("far.gml", twoBoxesCityGml(390123.375, 5820456.025)), {}, r1);
+    const InputScene home = readCityGml(dir.write("home.gml", twoBoxesCityGml(0.375, 0.025)), {}, r2);
+    ASSERT_EQ(far.vertices.size(), home.vertices.size());
+    ASSERT_EQ(far.faces.size(), 12u);
+    for (std::size_t i = 0; i < far.vertices.size(); ++i) {
+        EXPECT_NEAR(far.vertices[i].x - 390123.0, home.vertices[i].x, 1e-9);
+        EXPECT_NEAR(far.vertices[i].z - 5820456.0, home.vertices[i].z, 1e-9);
+        EXPECT_EQ(far.vertices[i].y, home.vertices[i].y);
+    }
+    BakeReport b1, b2;
+    const BakedCity c1 = bakeScene(far, BakeOptions{}, b1), c2 = bakeScene(home, BakeOptions{}, b2);
+    EXPECT_DOUBLE_EQ(c1.manifest.origin[0], 390123.0);
+    EXPECT_DOUBLE_EQ(c1.manifest.origin[2], 5820456.0);
+    EXPECT_EQ(c1.manifest.segmentCount, 8u);
+    EXPECT_EQ(c1.segments.texels, c2.segments.texels) << "local segments identical to the bit";
+    EXPECT_EQ(c1.grid.texels, c2.grid.texels);
+}
+
+// Building identity (issue 13): every reader names its buildings as the input does and keeps the
+// attributes worth showing; each baked wall keeps its building's index.
+TEST(CityGml, GmlIdsAndAttributesFillTheBuildingTable) {
+    TempDir dir;
+    CityModelReadReport r;
+    const InputScene s = readCityGml(dir.write("two.gml", twoBoxesCityGml(0, 0)), {}, r);
+    ASSERT_EQ(s.buildings.size(), 2u);
+    EXPECT_EQ(s.buildings[0].id, "A");
+    EXPECT_EQ(s.buildings[1].id, "B");
+    EXPECT_FALSE(s.buildings[0].height);
+    EXPECT_EQ(s.buildings[0].roofType, "");
+    EXPECT_EQ(s.buildings[1].height, 20.5);
+    EXPECT_EQ(s.buildings[1].roofType, "1000");
+    EXPECT_EQ(s.buildings[1].year, 1932);
+    BakeReport b;
+    const BakedCity city = bakeScene(s, BakeOptions{}, b);
+    EXPECT_EQ(city.buildingFiles, std::vector<std::string>{"two.gml"});
+    ASSERT_EQ(city.buildings.size(), 2u);
+    EXPECT_EQ(city.buildings[1].year, 1932);
+    for (uint32_t i = 0; i < city.manifest.segmentCount; ++i) {
+        const Segment seg = readSegment(city.segments, i);
+        EXPECT_EQ(seg.building, (seg.x0 + seg.x1) / 2 < 20 ? 0u : 1u) << "A lies west of x = 20, B east";
+    }
+    // The shared Berlin sample: its gml:ids and bldg:roofType (libcitygml spells it "bldg:rooftype").
+    CityModelReadReport rb;
+    const InputScene berlin = readCityGml(kCityGml / "berlin_open_data_sample_data.citygml", {}, rb);
+    ASSERT_EQ(berlin.buildings.size(), 61u);
+    EXPECT_EQ(berlin.buildings[0].id, "BLDG_0003000e002837e8");
+    EXPECT_EQ(berlin.buildings[0].roofType, "1130");
+    for (size_t i = 0; i < berlin.buildings.size(); ++i)
+        EXPECT_EQ(berlin.buildings[i].id, rb.buildingIds[i]);
+}
+
+TEST(CityJson, KeysAndAttributesFillTheBuildingTable) {
+    TempDir dir;
+    CityModelReadReport r;
+    const InputScene s = readJsonText(dir, "two.city.json", twoBoxesCityJson(0, 0), r);
+    ASSERT_EQ(s.buildings.size(), 2u);
+    EXPECT_EQ(s.buildings[0].id, "A");
+    EXPECT_EQ(s.buildings[1].id, "B");
+    // The Hague sample: the Building's own key (its BuildingParts join it) and its roofType.
+    CityModelReadReport rh;
+    const InputScene hague = readCityJson(kCityJson / "DH_01_subs.city.json", {}, rh);
+    ASSERT_EQ(hague.buildings.size(), rh.buildingIds.size());
+    bool found = false;
+    for (const Building& b : hague.buildings) {
+        EXPECT_EQ(b.id.rfind("GUID_", 0), 0u) << b.id;
+        if (b.id == "GUID_3D7D60B9-8F3A-4D3B-A3E5-CD9B5565A5B2") {
+            found = true;
+            EXPECT_EQ(b.roofType, "1030");
+        }
+    }
+    EXPECT_TRUE(found);
+    // Attributes by their CityJSON names, numbers or strings.
+    std::string text = twoBoxesCityJson(0, 0);
+    const std::string key = R"("B":{"type":"Building",)";
+    text.insert(text.find(key) + key.size(),
+                R"("attributes":{"measuredHeight":20.5,"roofType":1000,"yearOfConstruction":"1932"},)");
+    const InputScene t = readJsonText(dir, "attributes.city.json", text, r);
+    ASSERT_EQ(t.buildings.size(), 2u);
+    EXPECT_EQ(t.buildings[1].height, 20.5);
+    EXPECT_EQ(t.buildings[1].roofType, "1000");
+    EXPECT_EQ(t.buildings[1].year, 1932);
+    EXPECT_FALSE(t.buildings[0].height);
+    // CityJSONSeq: the feature's building keys.
+    CityModelReadReport rs;
+    const InputScene seq = readCityJsonSeq(kCityJson / "3dbag_small.city.jsonl", {}, rs);
+    ASSERT_EQ(seq.buildings.size(), 3u);
+    EXPECT_EQ(seq.buildings[0].id, "NL.IMBAG.Pand.0503100000012869");
 }
 
 TEST(CityJson, SolidsMultiSolidsCompositeSurfacesHolesTemplatesAndSkippedTypes) {

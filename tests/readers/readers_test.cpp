@@ -105,6 +105,9 @@ TEST(DataFiles, BarcelonaCounts) {
         EXPECT_EQ(s.vertices.size(), c.corners) << c.file; // one vertex per corner in this format
         EXPECT_TRUE(s.hasUVs()) << c.file;
         for (const InputFace& f : s.faces) EXPECT_GT(f.sourceLine, 0u);
+        // The building table names each record by its number, from 0 (as the reader's messages do).
+        ASSERT_EQ(s.buildings.size(), c.buildings) << c.file;
+        EXPECT_EQ(s.buildings.back().id, std::to_string(c.buildings - 1)) << c.file;
     }
 }
 
@@ -522,12 +525,23 @@ TEST(ObjOpenMesh, GroupsMaterialsAndUVs) {
     EXPECT_EQ(s.cornerUV[s.faces[3].firstCorner + 2], glm::dvec2(0, 0));
     EXPECT_EQ(s.cornerVertex[s.faces[1].firstCorner], 0u); // -4 of 4 vertices
     EXPECT_EQ(report.ignoredStatements, 2u);             // mtllib, s
+    // Building ids (buildings.json): the `g` names as written; faces before the first group: "".
+    ASSERT_EQ(s.buildings.size(), 3u);
+    EXPECT_EQ(s.buildings[0].id, "");
+    EXPECT_EQ(s.buildings[1].id, "wall");
+    EXPECT_EQ(s.buildings[2].id, "roof");
     // `o` objects, when present, are the buildings and `g` only groups their parts.
     const fs::path q = dir.write("objects.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\no A\ng a\nf 1 2 3\ng b\nf 1 2 3\no B\nf 1 2 3\n");
     const InputScene t = readObj(q);
     EXPECT_EQ(t.buildingCount, 2u);
     EXPECT_EQ(t.faces[1].building, 0u);
     EXPECT_EQ(t.faces[2].building, 1u);
+    ASSERT_EQ(t.buildings.size(), 2u);
+    EXPECT_EQ(t.buildings[0].id, "A"); // the `o` names, not the `g` parts
+    EXPECT_EQ(t.buildings[1].id, "B");
+    const InputScene spaced = readObj(dir.write("spaced.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\no Haus 12 (Nord)\nf 1 2 3\n"));
+    ASSERT_EQ(spaced.buildings.size(), 1u);
+    EXPECT_EQ(spaced.buildings[0].id, "Haus 12 (Nord)"); // the rest of the line, as the file spells it
     // No groups at all: one building.
     EXPECT_EQ(readObj(dir.write("plain.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n")).buildingCount, 1u);
 }

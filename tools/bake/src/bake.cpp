@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <thread>
 
@@ -49,8 +50,23 @@ std::vector<Segment> makeSegments(const std::vector<Wall>& walls, const std::arr
         s.ymax = float(w.ymax - origin[1]);
         s.sRepeat = float(w.sRepeat);
         s.tRepeat = float(w.tRepeat);
+        s.building = w.building;
     }
     return segments;
+}
+
+// buildings.json: every building of the input in index order (those without a kept wall too, so that
+// indices stay the input's), from the one input file. A reader that named none gives each its index.
+void fillBuildingTable(const InputScene& scene, const std::vector<Wall>& walls, BakedCity& city) {
+    size_t count = std::max<size_t>(scene.buildingCount, scene.buildings.size());
+    for (const Wall& w : walls)
+        count = std::max<size_t>(count, size_t(w.building) + 1);
+    city.buildingFiles = {std::filesystem::path(scene.sourceName).filename().string()};
+    city.buildings.assign(scene.buildings.begin(), scene.buildings.begin() + std::ptrdiff_t(std::min(count, scene.buildings.size())));
+    for (Building& b : city.buildings)
+        b.file = 0;
+    while (city.buildings.size() < count)
+        city.buildings.emplace_back().id = std::to_string(city.buildings.size());
 }
 
 // A shop texture for a wall starting less than shopHeight above the ground under its midpoint.
@@ -251,6 +267,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     std::copy(hi, hi + 3, m.sceneMax);
     m.tallestWall = hi[1];
     m.inputName = scene.sourceName;
+    fillBuildingTable(scene, extracted.walls, city);
     {
         // The three textures are independent: pack them side by side (the largest, the grid, here).
         const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());

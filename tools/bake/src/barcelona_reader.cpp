@@ -59,6 +59,7 @@ InputScene readBarcelona(const std::filesystem::path& file) {
             in.fail("truncated file: expected " + std::to_string(buildings) + " buildings, found " + std::to_string(b));
         const int64_t faces = in.parseInteger(in.nextToken(), 0, kMaxFacesPerBuilding, "face count");
         expectEndOfLine(in, [b] { return "the face count of building " + std::to_string(b); });
+        scene.buildings.emplace_back().id = std::to_string(b); // the record number, from 0 as in messages
 
         for (int64_t f = 0; f < faces; ++f) {
             if (!nextContentLine(in))

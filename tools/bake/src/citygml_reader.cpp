@@ -16,6 +16,7 @@
 #include <citygml/linearring.h>
 #include <citygml/polygon.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -108,6 +109,35 @@ class CityGmlSceneBuilder {
         }
     }
 
+    // The id and the attributes worth showing (buildings.json): bldg:measuredHeight, bldg:roofType and
+    // bldg:yearOfConstruction where the Building gives them (libcitygml keeps them as attributes).
+    static Building buildingInfo(const CityObject& building) {
+        Building info;
+        info.id = building.getId();
+        const auto& attributes = building.getAttributes();
+        // libcitygml 2.4 names them in lower case with their prefix ("bldg:rooftype"): compare so.
+        const auto text = [&](std::string name) -> std::string {
+            for (char& c : name)
+                c = char(std::tolower(static_cast<unsigned char>(c)));
+            for (const std::string& key : {name, "bldg:" + name}) {
+                const auto it = attributes.find(key);
+                if (it != attributes.end())
+                    return it->second.asString();
+            }
+            return "";
+        };
+        const std::string height = text("measuredHeight");
+        char* end = nullptr;
+        const double h = std::strtod(height.c_str(), &end);
+        if (!height.empty() && end == height.c_str() + height.size() && std::isfinite(h))
+            info.height = h;
+        info.roofType = text("roofType");
+        const std::string year = text("yearOfConstruction");
+        if (!year.empty() && year.size() < 10 && year.find_first_not_of("0123456789") == std::string::npos)
+            info.year = std::stoll(year);
+        return info;
+    }
+
     void readBuilding(const CityObject& building) {
         std::set<unsigned> lods;
         collectLods(building, lods);
@@ -117,6 +147,7 @@ class CityGmlSceneBuilder {
                 chosen = lod; // the set is ordered: keep the highest
         const uint32_t index = uint32_t(report_.buildingIds.size());
         report_.buildingIds.push_back(building.getId());
+        scene_.buildings.push_back(buildingInfo(building));
         if (!chosen) {
             ++report_.buildingsWithoutGeometry;
             return;

@@ -371,6 +371,28 @@ class CityJsonSceneBuilder {
                type == "MultiSolid" || type == "CompositeSolid";
     }
 
+    // The attributes worth showing (buildings.json), from the standard CityJSON names where the Building
+    // gives them: measuredHeight, roofType, yearOfConstruction. Other types and names are not read.
+    static void readAttributes(dom::object object, Building& info) {
+        dom::object attributes;
+        if (object["attributes"].get_object().get(attributes))
+            return;
+        double height = 0;
+        if (!attributes["measuredHeight"].get_double().get(height) && std::isfinite(height))
+            info.height = height;
+        std::string_view text;
+        int64_t number = 0;
+        if (!attributes["roofType"].get_string().get(text))
+            info.roofType = std::string(text);
+        else if (!attributes["roofType"].get_int64().get(number))
+            info.roofType = std::to_string(number);
+        if (!attributes["yearOfConstruction"].get_int64().get(number))
+            info.year = number;
+        else if (!attributes["yearOfConstruction"].get_string().get(text) && !text.empty() && text.size() < 10 &&
+                 text.find_first_not_of("0123456789") == std::string_view::npos)
+            info.year = std::stoll(std::string(text));
+    }
+
     void readBuilding(std::string_view id,
                       const std::vector<std::pair<std::string_view, dom::object>>& members,
                       JsonPlace& place) {
@@ -405,6 +427,11 @@ class CityJsonSceneBuilder {
         }
         const uint32_t building = uint32_t(report_.buildingIds.size());
         report_.buildingIds.emplace_back(id);
+        Building& info = scene_.buildings.emplace_back();
+        info.id = std::string(id);
+        for (const auto& [memberId, object] : members)
+            if (memberId == id)
+                readAttributes(object, info);
         if (!chosen)
             ++report_.buildingsWithoutGeometry;
         else

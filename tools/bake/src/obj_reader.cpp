@@ -62,12 +62,15 @@ class NameTable {
 public:
     uint32_t intern(std::string_view name) {
         auto [it, inserted] = ids_.try_emplace(std::string(name), uint32_t(ids_.size()));
+        if (inserted) names_.emplace_back(name);
         return it->second;
     }
     uint32_t size() const { return uint32_t(ids_.size()); }
+    const std::string& name(uint32_t id) const { return names_[id]; }
 
 private:
     std::unordered_map<std::string, uint32_t> ids_;
+    std::vector<std::string> names_; // by id
 };
 
 // Resolves one OBJ index (1-based, or negative relative to the current end) against `count` entries.
@@ -282,10 +285,13 @@ PrePass prePass(const std::string& name, const std::string& data, ObjReadReport&
     // Buildings: the `o` objects when the file has any (then `g` only groups parts of a building),
     // otherwise the `g` groups; numbered in order of their first face. A file without either is one building.
     const std::vector<uint32_t>& key = pp.anyObject ? pp.faceObject : pp.faceGroup;
+    // Each building's id is its `o` (or `g`) name as the file spells it; faces before the first one: "".
+    const NameTable& names = pp.anyObject ? objects : groups;
     std::unordered_map<uint32_t, uint32_t> buildingOf;
     for (std::size_t i = 0; i < scene.faces.size(); ++i) {
         auto [it, inserted] = buildingOf.try_emplace(key[i], uint32_t(buildingOf.size()));
         scene.faces[i].building = it->second;
+        if (inserted) scene.buildings.emplace_back().id = key[i] == kNoIndex ? std::string() : names.name(key[i]);
     }
     scene.buildingCount = uint32_t(buildingOf.size());
 

@@ -1,6 +1,8 @@
 // Input geometry as read from a file, in double precision world coordinates, before anything is dropped.
 #pragma once
 
+#include "city/baked_city.h"
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -31,6 +33,10 @@ struct InputScene {
     std::vector<glm::dvec2> cornerUV;   // per corner texture coordinates; empty when the file has none
     std::vector<InputFace> faces;
     uint32_t buildingCount = 0;
+    // Per building index: the id as the input spells it (CityJSON key, gml:id, OBJ `o`/`g` name, Barcelona
+    // record number) and the attributes it gives; Building::file stays 0 (this file). Every reader fills
+    // it (buildings.size() == buildingCount); the bake names a building missing here by its index.
+    std::vector<Building> buildings;
 
     bool hasUVs() const { return !cornerUV.empty(); }
     const glm::dvec3& corner(const InputFace& f, uint32_t k) const { return vertices[cornerVertex[f.firstCorner + k]]; }
