@@ -5,13 +5,19 @@
 // and shades it (column.shade.glsl). Neighbouring pixels belong to neighbouring rays, so texture
 // derivatives see both screen axes. Location 1 receives 1.0 for a pixel that found its span, 0.0 for
 // one that did not (RenderTarget's fragment counter: exactly 1.0 per pixel when the trace is right).
+//
+// Picking (ColumnRenderer::pick): the one pixel at uPickPixel (window coordinates, -1 when not picking)
+// also writes the info word of the span it shaded, so a pick reports exactly what drew that pixel.
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out float outCount;
 
 layout(binding = CITY_TEX_SPANS) uniform usampler2D uSpanTexture;
 
+layout(std430, binding = CITY_SSBO_PICK) buffer PickResult { uint pickWords[CITY_PICK_WORDS]; };
+
 uniform int uRayCount;
+uniform ivec2 uPickPixel;
 uniform vec2 uWedgeAngles; // wedge k spans the angles [-x + k y, -x + (k + 1) y] of tan^-1(t)
 
 // Where wedge boundary k crosses the middle of row `row` (its vertices at row and row + 1 are exact).
@@ -61,4 +67,8 @@ void main()
     gl_FragDepth = depth;
     outColor = vec4(color, 1.0);
     outCount = found >= 0 ? 1.0 : 0.0;
+    if (p == uPickPixel) {
+        pickWords[0] = found >= 0 ? 2u : 1u;
+        pickWords[1] = span.x;
+    }
 }

@@ -5,6 +5,8 @@
 #include <cxxopts.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -86,9 +88,18 @@ Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ..
 from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
 azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
 
+Picking (--pick X,Y): renders offscreen like --screenshot would (same --size, --camera, --yaw, --pitch,
+--path) and prints what the resolve pass shaded at that pixel of the last frame, X from the left and Y
+from the top (0,0 is the top-left pixel of the screenshot), e.g.
+  {"pixel":[640,360],"class":"wall","building":{"index":3,"id":"BLDG_0003000e002837e8",
+   "file":"berlin.citygml","roofType":"1130"}}
+with the id as the input spells it (CityJSON key, gml:id, OBJ o/g name, Barcelona record number), and
+height, roofType and year where the input gives them; "building":null for ground and sky. Exact: the
+building is that of the wall (or roof) that drew the pixel. A pixel outside the image is a usage error.
+
 Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
-R reset view, P or F12 screenshot, C class view, K print the pose as a camera path line on stdout, Esc
-quit. To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one
+R reset view, P or F12 screenshot, C class view, K print the pose as a camera path line on stdout, left
+click show the building at the centre of the view in the title (the mouse looks around), Esc quit. To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one
 frame a pose, no in-between: press K often, or write the poses with a script as data/README.md does).
 The title shows the wall-clock time per frame, the GPU timer's time in brackets (it misses work a
 driver defers, e.g. llvmpipe's) and frames per second.
@@ -130,6 +141,8 @@ int main(int argc, char** argv)
             ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
+            ("pick", "render offscreen and print, as one line of JSON, the building whose wall or roof drew pixel X,Y of the "
+                     "last frame (x from the left, y from the TOP, as in the screenshot; see Picking below)", cxxopts::value<std::string>(), "X,Y")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty, pyramid (all are on by default)",
              cxxopts::value<std::string>(), "LIST")
@@ -191,6 +204,20 @@ int main(int argc, char** argv)
             settings.offscreen = true; // a recording is always rendered offscreen
         }
         if (args.count("stats")) settings.stats = args["stats"].as<std::string>();
+        if (args.count("pick")) {
+            const std::string text = args["pick"].as<std::string>();
+            const auto v = numbers(text, 2, "pick");
+            if (v[0] != std::floor(v[0]) || v[1] != std::floor(v[1])) {
+                usage("--pick '" + text + "': pixel coordinates are whole numbers");
+            }
+            if (v[0] < 0 || v[1] < 0 || v[0] >= settings.size.width || v[1] >= settings.size.height) {
+                usage("--pick '" + text + "': pixel outside the " + std::to_string(settings.size.width) + "x" +
+                      std::to_string(settings.size.height) + " image (x 0 to " + std::to_string(settings.size.width - 1) +
+                      " from the left, y 0 to " + std::to_string(settings.size.height - 1) + " from the top)");
+            }
+            settings.pick = std::array<int, 2>{int(v[0]), int(v[1])};
+            settings.offscreen = true; // a pick is always rendered offscreen
+        }
         if (args.count("textures")) settings.textures = args["textures"].as<std::string>();
         const std::string format = args["format"].as<std::string>();
         if (format == "exr") {
@@ -222,6 +249,9 @@ int main(int argc, char** argv)
                 }
             } else if (spans != "resolve") {
                 usage("--spans '" + spans + "': expected resolve or quads");
+            }
+            if (settings.pick && settings.renderer.spanOutput == city::SpanOutput::Quads) {
+                usage("--pick needs --spans resolve (quads have no resolve pass to pick from)");
             }
         }
         settings.renderer.wedgeWidth = args["wedge-width"].as<float>();
@@ -266,6 +296,10 @@ int main(int argc, char** argv)
                 std::fflush(stderr);
             };
             const city::OffscreenReport report = city::runOffscreen(settings);
+            if (settings.pick) { // stdout is the answer alone, for scripts
+                std::printf("%s\n", report.pickJson.c_str());
+                return 0;
+            }
             std::printf("cityplay: %d frame(s) %dx%d on %s: %.2f ms median (GPU %.2f ms), %.4f fragments/pixel, %u pass(es)\n",
                         report.frames, settings.size.width, settings.size.height, report.renderer.c_str(),
                         report.wallMsMedian, report.gpuMsMedian, report.fragmentsPerPixel, report.passesMax);

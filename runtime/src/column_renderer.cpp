@@ -216,6 +216,7 @@ struct ColumnRenderer::Impl {
     bool hasStatistics = false;
     GLuint wedgeBuffer = 0;
     GLuint resolveProgram = 0; // 0 with SpanOutput::Quads
+    GLuint pickBuffer = 0;     // CITY_SSBO_PICK: what the resolve pass shaded at uPickPixel
     size_t wedgeBufferBytes = 0;
     int subpixelBits = 8;
 
@@ -349,6 +350,11 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     glCreateBuffers(1, &s.passBuffer); // column.trace.glsl Passes: pending rays, most output of a ray
     glNamedBufferStorage(s.passBuffer, CITY_PASS_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateBuffers(1, &s.rayStateBuffer);
+    glCreateBuffers(1, &s.pickBuffer);
+    glNamedBufferStorage(s.pickBuffer, CITY_PICK_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    if (s.resolveProgram != 0) {
+        glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), -1, -1);
+    }
     s.maxTextureSize = maxTexture;
     if (options.iterationBudget > 0) {
         s.iterationBudget = options.iterationBudget;
@@ -378,6 +384,7 @@ ColumnRenderer::~ColumnRenderer()
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
+    glDeleteBuffers(1, &s.pickBuffer);
     glDeleteTextures(1, &s.spanTexture);
     glDeleteTextures(1, &s.fixedTexture);
     if (s.counterBuffer != 0) {
@@ -403,11 +410,25 @@ std::string ColumnRenderer::glRenderer() const
     return name ? name : "";
 }
 
-FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments)
+FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments,
+                                  std::optional<std::array<int, 2>> pickPixel)
 {
     Impl& s = *impl_;
     if (viewport.width <= 0 || viewport.height <= 0) {
         throw Error(ExitCode::Usage, "viewport must be at least 1x1");
+    }
+    if (pickPixel) {
+        const auto [px, py] = *pickPixel;
+        if (s.resolveProgram == 0) {
+            throw Error(ExitCode::Usage, "picking needs the resolve pass (not --spans quads)");
+        }
+        if (px < 0 || py < 0 || px >= viewport.width || py >= viewport.height) {
+            throw Error(ExitCode::Usage, "pick pixel (" + std::to_string(px) + ", " + std::to_string(py) + ") outside the " +
+                                             std::to_string(viewport.width) + "x" + std::to_string(viewport.height) + " image");
+        }
+        const uint32_t zeros[CITY_PICK_WORDS] = {};
+        glNamedBufferSubData(s.pickBuffer, 0, sizeof zeros, zeros);
+        glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), px, py);
     }
     CameraPose clamped = pose;
     clamped.pitchDegrees = std::clamp(pose.pitchDegrees, -89.0, 89.0);
@@ -615,7 +636,18 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         if (statistics) {
             glBeginQuery(GL_FRAGMENT_SHADER_INVOCATIONS_ARB, s.statsQuery);
         }
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PICK, s.pickBuffer);
         glDrawArrays(GL_TRIANGLES, 0, 3);
+        if (pickPixel) {
+            glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+            uint32_t words[CITY_PICK_WORDS] = {};
+            glGetNamedBufferSubData(s.pickBuffer, 0, sizeof words, words);
+            glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), -1, -1);
+            if (words[0] == 0) {
+                throw Error(ExitCode::Runtime, "column renderer: the resolve pass did not shade the pick pixel");
+            }
+            stats.picked = PickedSpan{words[1], words[0] == 2};
+        }
     }
     glViewport(savedViewport[0], savedViewport[1], savedViewport[2], savedViewport[3]);
     if (s.counterBuffer != 0) {

@@ -1,6 +1,8 @@
 // The offscreen side of cityplay: camera path, frames, screenshot and statistics.
 #include "city/player.h"
 
+#include "city/picking.h"
+
 #include "city/error.h"
 #include "city/frame_recorder.h"
 #include "city/gl_context.h"
@@ -163,7 +165,16 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
     for (int frame = 0; frame < frames; ++frame) {
         target.bind();
         const auto start = std::chrono::steady_clock::now();
-        const FrameStats stats = renderer.render(poses[size_t(frame) % poses.size()], settings.size, settings.shading, true);
+        // The last frame also picks (top-left pixel coordinates to GL's bottom-left ones).
+        std::optional<std::array<int, 2>> pickPixel;
+        if (settings.pick && frame == frames - 1) {
+            pickPixel = std::array<int, 2>{(*settings.pick)[0], settings.size.height - 1 - (*settings.pick)[1]};
+        }
+        const FrameStats stats =
+            renderer.render(poses[size_t(frame) % poses.size()], settings.size, settings.shading, true, pickPixel);
+        if (stats.picked) {
+            report.pickJson = pickJson(city, (*settings.pick)[0], (*settings.pick)[1], *stats.picked);
+        }
         glFinish();
         const auto end = std::chrono::steady_clock::now();
         wall.push_back(std::chrono::duration<double, std::milli>(end - start).count());

@@ -1,6 +1,7 @@
 // The interactive player: a GLFW window, walk / fly controls, class view toggle, screenshots.
 // Frames are drawn into a RenderTarget (so the fragment counter exists) and blitted to the window.
 #include "city/error.h"
+#include "city/picking.h"
 #include "city/player.h"
 #include "city/render_target.h"
 #include "city/window_title.h"
@@ -32,6 +33,7 @@ struct Controls {
     bool haveMouse = false;
     bool screenshotRequested = false;
     bool posePrintRequested = false;
+    bool pickRequested = false; // left click: the building at the centre of the view, in the title
     int screenshots = 0;
 };
 
@@ -53,6 +55,14 @@ void onKey(GLFWwindow* window, int key, int /*scancode*/, int action, int /*mods
     case GLFW_KEY_F12: c->screenshotRequested = true; break;
     case GLFW_KEY_K: c->posePrintRequested = true; break;
     default: break;
+    }
+}
+
+void onMouseButton(GLFWwindow* window, int button, int action, int /*mods*/)
+{
+    auto* c = static_cast<Controls*>(glfwGetWindowUserPointer(window));
+    if (button == GLFW_MOUSE_BUTTON_LEFT && action == GLFW_PRESS) {
+        c->pickRequested = true;
     }
 }
 
@@ -114,6 +124,7 @@ void runWindow(const PlayerSettings& settings)
     glfwSetWindowUserPointer(window, &controls);
     glfwSetKeyCallback(window, onKey);
     glfwSetCursorPosCallback(window, onMouse);
+    glfwSetMouseButtonCallback(window, onMouseButton);
     glfwSetInputMode(window, GLFW_CURSOR, GLFW_CURSOR_DISABLED);
 
     {
@@ -166,8 +177,21 @@ void runWindow(const PlayerSettings& settings)
                 target = std::make_unique<RenderTarget>(width, height);
             }
             target->bind();
+            // The mouse looks around (the cursor is hidden): a click picks the centre of the view.
+            std::optional<std::array<int, 2>> pickPixel;
+            if (controls.pickRequested) {
+                controls.pickRequested = false;
+                if (settings.renderer.spanOutput == SpanOutput::Resolve) {
+                    pickPixel = std::array<int, 2>{width / 2, height / 2};
+                } else {
+                    title.note = "picking needs --spans resolve";
+                }
+            }
             const FrameStats stats = renderer.render(controls.pose, {width, height},
-                                                     controls.classes ? Shading::Classes : Shading::Textured);
+                                                     controls.classes ? Shading::Classes : Shading::Textured, false, pickPixel);
+            if (stats.picked) {
+                title.note = pickNote(city, *stats.picked);
+            }
             glBlitNamedFramebuffer(target->framebuffer(), 0, 0, 0, width, height, 0, 0, width, height,
                                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
             if (controls.screenshotRequested) {

@@ -23,3 +23,6 @@ city_add_test(ray_walk_gl_test SOURCES ray_walk_gl_test.cpp scene_fixture.cpp
 city_add_test(far_field_residual_test SOURCES far_field_residual_test.cpp ../render/test_scenes.cpp
   LIBS city_bench city_runtime city_bake city_scenegen glm::glm LABELS gl)
 target_include_directories(far_field_residual_test PRIVATE ../render)
+
+# Building identity (issue 13): a baked city of named buildings picked at pixels known from geometry.
+city_add_test(picking_test SOURCES picking_test.cpp LIBS city_runtime city_bake glm::glm LABELS gl)

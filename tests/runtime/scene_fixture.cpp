@@ -1,5 +1,6 @@
 #include "scene_fixture.h"
 
+#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -29,6 +30,7 @@ std::vector<Segment> boxWalls(const std::vector<Box>& boxes)
             s.tRepeat = std::max(1.0f, std::round(b.height / 3.0f));
             s.textureLayer = uint32_t(segments.size() / 4) % CITY_FACADE_TEXTURES;
             s.flags = b.shop ? CITY_FLAG_SHOP : 0u;
+            s.building = uint32_t(&b - boxes.data()); // each box is a building
             segments.push_back(s);
         }
     }
@@ -92,6 +94,15 @@ BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::op
     m.sceneMax[1] = top;
     m.sceneMax[2] = maxZ;
     m.segmentCount = segments.size();
+    // v3: a building table covering every index the segments use (b0, b1, ...).
+    city.buildingFiles = {"test"};
+    for (const Segment& s : segments)
+        while (city.buildings.size() <= s.building)
+            {
+            char id[32]; // snprintf: GCC 12's -Wrestrict misfires on "b" + std::to_string here
+            std::snprintf(id, sizeof id, "b%zu", city.buildings.size());
+            city.buildings.emplace_back().id = id;
+        }
 
     const GridSpec& g = m.grid;
     std::vector<uint32_t> ids;

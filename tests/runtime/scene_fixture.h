@@ -16,11 +16,12 @@ struct Box {
     bool shop = false;
 };
 
-// Four walls per box (outward normals), plus any extra segments given as is.
+// Four walls per box (outward normals), plus any extra segments given as is. Box k is building k.
 std::vector<Segment> boxWalls(const std::vector<Box>& boxes);
 
 // Packs the segments into a baked city. Without `grid`, a grid of `cellSize` cells fits the segments with
-// one cell of margin. Every cell whose square (grown by 1 mm) a segment touches lists it.
+// one cell of margin. Every cell whose square (grown by 1 mm) a segment touches lists it. The building
+// table names every index the segments use "b<index>", from the file "test".
 BakedCity makeCity(const std::vector<Segment>& segments, float cellSize = 2.0f, std::optional<GridSpec> grid = {});
 
 // A camera at world (x, y, z) looking along yaw and pitch (degrees).

@@ -9,6 +9,7 @@
 #include "city/camera.h"
 #include "city/texture_set.h"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -87,6 +88,15 @@ struct GpuCounters {
     uint64_t rays = 0;         // rays traced: screen columns, or screen lines through the vanishing point
 };
 
+// What the resolve pass shaded at one pixel (FrameStats::picked): the info word of the span, as the trace
+// recorded it (column.spans.glsl: class << 24 | id; the id is a segment for wall, shop and ceiling).
+struct PickedSpan {
+    uint32_t info = 0;
+    bool recorded = false; // false: no span covered the pixel, which was filled as sky (info: sky)
+    uint32_t spanClass() const { return info >> 24; }
+    uint32_t id() const { return info & 0xFFFFFFu; }
+};
+
 struct FrameStats {
     double gpuMilliseconds = 0; // GL timer query around all passes of the draw
     // GL_FRAGMENT_SHADER_INVOCATIONS pipeline-statistics query (only when counting was requested): a
@@ -96,6 +106,7 @@ struct FrameStats {
     uint32_t maxColumnSpans = 0; // the most spans (recorded spans, or strip quads) any ray needed
     uint32_t traces = 0;         // Resolve: times the frame was traced (more than 1 when the span capacity grew)
     GpuCounters counters;
+    std::optional<PickedSpan> picked; // set when render() was given a pick pixel
 };
 
 // Empty-space skipping's distance field, derived from a baked grid (RG32UI, cellsX x cellsZ): for each
@@ -113,7 +124,12 @@ public:
 
     // Renders one frame of viewport size into the bound framebuffer (colour + depth), with the depth test
     // (GL_LEQUAL) on. Exactly one fragment per pixel of the viewport.
-    FrameStats render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments = false);
+    // With `pickPixel` (window coordinates: x from the left, y from the BOTTOM, as gl_FragCoord) the frame also
+    // reports the span its resolve pass shaded at that pixel (FrameStats::picked): exact picking, the
+    // very span that drew the pixel. Throws Error(Usage) for a pixel outside the viewport or with
+    // SpanOutput::Quads (no resolve pass).
+    FrameStats render(const CameraPose& pose, const Viewport& viewport, Shading shading, bool countFragments = false,
+                      std::optional<std::array<int, 2>> pickPixel = std::nullopt);
 
     int spansPerPass() const; // K: spans per column and pass (SpanOutput::Quads)
     std::string glRenderer() const;

@@ -6,6 +6,7 @@
 #include "city/camera.h"
 #include "city/column_renderer.h"
 
+#include <array>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -31,6 +32,9 @@ struct PlayerSettings {
     std::function<void(int written, int frames, const std::filesystem::path& file)> onFrameRecorded;
     std::filesystem::path textures;    // folder of PNGs instead of the procedural set
     bool fly = false;                  // window: start in fly mode
+    // Offscreen: the pixel (x from the left, y from the TOP, as in the screenshot) whose building the last
+    // frame reports (OffscreenReport::pickJson; picking.h).
+    std::optional<std::array<int, 2>> pick;
     // Projection, traversal flags and GPU counters (textures come from `textures` above).
     ColumnRendererOptions renderer;
 };
@@ -58,6 +62,7 @@ struct OffscreenReport {
     uint32_t passesMax = 0;
     uint32_t maxColumnSpans = 0;
     GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
+    std::string pickJson; // with settings.pick: what drew that pixel in the last frame (pickJson in picking.h)
 };
 
 // Renders offscreen, records every frame if asked (the folder is prepared before rendering starts), writes
