@@ -1,7 +1,7 @@
 // Fuzz target for cityplay's input: readBakedCity on a baked folder with one file replaced by the fuzz
 // input. A known-good folder (data/cube.bcn, baked once at start-up with both texture formats) is the
 // base; the first input byte picks the file to replace (its low 4 bits, modulo the number of files in the
-// base folder, sorted by name: grid.bin, grid.exr, lists.bin, ..., manifest.json, ...) and the
+// base folder, sorted by name: buildings.json, grid.bin, grid.exr, ..., manifest.json, ...) and the
 // format the reader prefers (bits 4-5: binary, EXR, both); the rest of the input is that file's content.
 // `CITY_FUZZ_WRITE_SEEDS=DIR` writes one seed per file of the base folder into DIR and exits.
 #include "fuzz_common.h"

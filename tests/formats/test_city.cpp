@@ -1,6 +1,6 @@
 #include "test_city.h"
+#include "../common/building_table.h"
 
-#include <cstdio>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,14 +34,7 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     city.segments = {perRow * 3, segHeight, 4, std::vector<uint32_t>(size_t(perRow) * 3 * segHeight * 4, 0)};
 
     // v3: one building per index the segments use, named after it.
-    city.buildingFiles = {"hand-built.obj"};
-    for (const Segment& segment : segments)
-        while (city.buildings.size() <= segment.building)
-            {
-            char id[32]; // snprintf: GCC 12's -Wrestrict misfires on "b" + std::to_string here
-            std::snprintf(id, sizeof id, "b%zu", city.buildings.size());
-            city.buildings.emplace_back().id = id;
-        }
+    addBuildingTable(city, segments, "hand-built.obj");
 
     float tallest = 0;
     for (uint32_t s = 0; s < segments.size(); ++s) {

@@ -1,6 +1,6 @@
 #include "scene_fixture.h"
+#include "../common/building_table.h"
 
-#include <cstdio>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -95,14 +95,7 @@ BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::op
     m.sceneMax[2] = maxZ;
     m.segmentCount = segments.size();
     // v3: a building table covering every index the segments use (b0, b1, ...).
-    city.buildingFiles = {"test"};
-    for (const Segment& s : segments)
-        while (city.buildings.size() <= s.building)
-            {
-            char id[32]; // snprintf: GCC 12's -Wrestrict misfires on "b" + std::to_string here
-            std::snprintf(id, sizeof id, "b%zu", city.buildings.size());
-            city.buildings.emplace_back().id = id;
-        }
+    addBuildingTable(city, segments, "test");
 
     const GridSpec& g = m.grid;
     std::vector<uint32_t> ids;
