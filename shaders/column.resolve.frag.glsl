@@ -6,8 +6,8 @@
 // derivatives see both screen axes. Location 1 receives 1.0 for a pixel that found its span, 0.0 for
 // one that did not (RenderTarget's fragment counter: exactly 1.0 per pixel when the trace is right).
 //
-// Picking (ColumnRenderer::pick): the one pixel at uPickPixel (window coordinates, -1 when not picking)
-// also writes the info word of the span it shaded, so a pick reports exactly what drew that pixel.
+// Picking (ColumnRenderer::render with a pick pixel): the one pixel at uPickPixel (window coordinates,
+// -1 when not picking) also writes the info word of the span it shaded: exactly what drew that pixel.
 
 layout(location = 0) out vec4 outColor;
 layout(location = 1) out float outCount;

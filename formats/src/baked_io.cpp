@@ -38,7 +38,7 @@ struct FileTask {
     uint64_t cost = 0; // bytes, for ordering: largest first
 };
 
-// v3: buildings.json, recorded (count, CRC) in the manifest `file`.
+// v3: buildings.json; its count and CRC go into the manifest record `file`.
 void writeBuildingsFile(const BakedCity& city, const fs::path& folder, ManifestFile& file) {
     const std::string text = buildingsToJson(city);
     file.buildings = {city.buildings.size(), textCrc32(text)};
