@@ -15,7 +15,9 @@ namespace {
 using ordered = nlohmann::ordered_json;
 using json = nlohmann::json;
 
-std::string dump(const ordered& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+std::string dump(const ordered& j) {
+    return j.dump(-1, ' ', false, json::error_handler_t::replace);
+}
 
 } // namespace
 
@@ -58,7 +60,8 @@ uint32_t textCrc32(const std::string& text) {
     return uint32_t(crc);
 }
 
-void parseBuildings(const std::string& text, const std::filesystem::path& path, uint64_t expectedCount, BakedCity& city) {
+void parseBuildings(const std::string& text, const std::filesystem::path& path, uint64_t expectedCount,
+                    BakedCity& city) {
     const auto fail = [&](const std::string& key, const std::string& what) {
         throw Error(ExitCode::Input, path.string() + ": " + key + ": " + what);
     };
@@ -89,8 +92,9 @@ void parseBuildings(const std::string& text, const std::filesystem::path& path, 
         fail("format", "is not \"" + std::string(kBuildingsFormatName) + "\"");
     const json& version = at(j, "", "formatVersion");
     if (!version.is_number_integer() || version.get<int64_t>() != CITY_FORMAT_VERSION)
-        throw Error(ExitCode::Input, path.string() + ": file v" + version.dump() + ", this program supports v" +
-                                         std::to_string(CITY_FORMAT_VERSION) + ": re-bake");
+        throw Error(ExitCode::Input, path.string() + ": file v" + version.dump() +
+                                         ", this program supports v" + std::to_string(CITY_FORMAT_VERSION) +
+                                         ": re-bake");
     const json& files = at(j, "", "files");
     if (!files.is_array())
         fail("files", "must be an array of file names");
@@ -102,12 +106,14 @@ void parseBuildings(const std::string& text, const std::filesystem::path& path, 
     }
     const uint64_t count = index(at(j, "", "count"), "count", std::numeric_limits<uint64_t>::max(), "2^64");
     if (count != expectedCount)
-        fail("count", std::to_string(count) + " buildings, the manifest records " + std::to_string(expectedCount));
+        fail("count",
+             std::to_string(count) + " buildings, the manifest records " + std::to_string(expectedCount));
     const json& list = at(j, "", "buildings");
     if (!list.is_array())
         fail("buildings", "must be an array");
     if (list.size() != count)
-        fail("buildings", "holds " + std::to_string(list.size()) + " buildings, count says " + std::to_string(count));
+        fail("buildings",
+             "holds " + std::to_string(list.size()) + " buildings, count says " + std::to_string(count));
     std::vector<Building> buildings(list.size());
     for (size_t i = 0; i < list.size(); ++i) {
         const std::string key = "buildings[" + std::to_string(i) + "]";

@@ -28,6 +28,7 @@ uint32_t textCrc32(const std::string& text);
 
 // Parses `text` into city.buildingFiles / city.buildings, checking types, the format version and that it
 // holds `expectedCount` buildings (the manifest's). Throws Error(Input, "<path>: <key>: <what>").
-void parseBuildings(const std::string& text, const std::filesystem::path& path, uint64_t expectedCount, BakedCity& city);
+void parseBuildings(const std::string& text, const std::filesystem::path& path, uint64_t expectedCount,
+                    BakedCity& city);
 
 } // namespace city::detail

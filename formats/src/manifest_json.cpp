@@ -149,7 +149,9 @@ std::string manifestToJson(const ManifestFile& file) {
                                        {"crc32", hex32(r.crc32)}};
     }
     j["textures"] = textures;
-    j["buildings"] = {{"file", kBuildingsFileName}, {"count", file.buildings.count}, {"crc32", hex32(file.buildings.crc32)}};
+    j["buildings"] = {{"file", kBuildingsFileName},
+                      {"count", file.buildings.count},
+                      {"crc32", hex32(file.buildings.crc32)}};
     j["provenance"] = {{"inputName", m.inputName},
                        {"inputHash", m.inputHash},
                        {"bakeOptions", options},

@@ -91,7 +91,7 @@ azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is g
 Picking (--pick X,Y): renders offscreen like --screenshot would (same --size, --camera, --yaw, --pitch,
 --path) and prints what the resolve pass shaded at that pixel of the last frame, X from the left and Y
 from the top (0,0 is the top-left pixel of the screenshot), e.g.
-  {"pixel":[640,360],"class":"wall","building":{"index":3,"id":"BLDG_0003000e002837e8",
+  {"pixel":[640,360],"class":"wall","building":{"index":0,"id":"BLDG_0003000e002837e8",
    "file":"berlin.citygml","roofType":"1130"}}
 with the id as the input spells it (CityJSON key, gml:id, OBJ o/g name, Barcelona record number), and
 height, roofType and year where the input gives them; "building":null for ground and sky. Exact: the
@@ -99,8 +99,9 @@ building is that of the wall (or roof) that drew the pixel. A pixel outside the 
 
 Window keys: WASD move, mouse look, F walk/fly (E/Q up/down in fly mode), Shift faster, Ctrl slower,
 R reset view, P or F12 screenshot, C class view, K print the pose as a camera path line on stdout, left
-click show the building at the centre of the view in the title (the mouse looks around), Esc quit. To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one
-frame a pose, no in-between: press K often, or write the poses with a script as data/README.md does).
+click show the building at the centre of the view in the title (the mouse looks around), Esc quit.
+To make a path by walking it: cityplay BAKED > walk.path, K at each pose (a recording shows one frame
+a pose, no in-between: press K often, or write the poses with a script as data/README.md does).
 The title shows the wall-clock time per frame, the GPU timer's time in brackets (it misses work a
 driver defers, e.g. llvmpipe's) and frames per second.
 
@@ -141,8 +142,9 @@ int main(int argc, char** argv)
             ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
-            ("pick", "render offscreen and print, as one line of JSON, the building whose wall or roof drew pixel X,Y of the "
-                     "last frame (x from the left, y from the TOP, as in the screenshot; see Picking below)", cxxopts::value<std::string>(), "X,Y")
+            ("pick", "render offscreen and print, as one line of JSON, the building whose wall or roof drew pixel X,Y "
+                     "of the last frame (x from the left, y from the TOP, as in the screenshot; see Picking below)",
+             cxxopts::value<std::string>(), "X,Y")
             ("counters", "count the shader's work (cells visited, segment tests, hits, spans) into the --stats JSON")
             ("disable", "comma-separated traversal optimisations to turn off: cells, segments, exit, empty, pyramid (all are on by default)",
              cxxopts::value<std::string>(), "LIST")

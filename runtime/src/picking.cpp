@@ -6,20 +6,24 @@
 
 namespace city {
 
-const char* spanClassName(uint32_t spanClass)
-{
+const char* spanClassName(uint32_t spanClass) {
     switch (spanClass) {
-    case CITY_CLASS_GROUND: return "ground";
-    case CITY_CLASS_WALL: return "wall";
-    case CITY_CLASS_SHOP: return "shop";
-    case CITY_CLASS_CEILING: return "ceiling";
-    case CITY_CLASS_SKY: return "sky";
-    default: return "unknown";
+    case CITY_CLASS_GROUND:
+        return "ground";
+    case CITY_CLASS_WALL:
+        return "wall";
+    case CITY_CLASS_SHOP:
+        return "shop";
+    case CITY_CLASS_CEILING:
+        return "ceiling";
+    case CITY_CLASS_SKY:
+        return "sky";
+    default:
+        return "unknown";
     }
 }
 
-std::optional<uint32_t> buildingOfSpan(const BakedCity& city, uint32_t info)
-{
+std::optional<uint32_t> buildingOfSpan(const BakedCity& city, uint32_t info) {
     const uint32_t spanClass = info >> 24, id = info & 0xFFFFFFu;
     std::optional<uint32_t> building;
     switch (spanClass) {
@@ -43,8 +47,7 @@ std::optional<uint32_t> buildingOfSpan(const BakedCity& city, uint32_t info)
 
 namespace {
 
-nlohmann::ordered_json buildingJson(const BakedCity& city, uint32_t index)
-{
+nlohmann::ordered_json buildingJson(const BakedCity& city, uint32_t index) {
     const Building& b = city.buildings[index];
     nlohmann::ordered_json j;
     j["index"] = index;
@@ -64,8 +67,7 @@ nlohmann::ordered_json buildingJson(const BakedCity& city, uint32_t index)
 
 } // namespace
 
-std::string pickJson(const BakedCity& city, int x, int y, const PickedSpan& picked)
-{
+std::string pickJson(const BakedCity& city, int x, int y, const PickedSpan& picked) {
     nlohmann::ordered_json j;
     j["pixel"] = {x, y};
     j["class"] = spanClassName(picked.spanClass());
@@ -74,8 +76,7 @@ std::string pickJson(const BakedCity& city, int x, int y, const PickedSpan& pick
     return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
-std::string pickNote(const BakedCity& city, const PickedSpan& picked)
-{
+std::string pickNote(const BakedCity& city, const PickedSpan& picked) {
     const std::optional<uint32_t> building = buildingOfSpan(city, picked.info);
     if (!building) {
         return spanClassName(picked.spanClass());

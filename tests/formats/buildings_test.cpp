@@ -21,7 +21,8 @@ std::string hex(uint32_t v) {
 }
 
 uint32_t crcOf(const std::string& bytes) {
-    return uint32_t(crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), uInt(bytes.size())));
+    return uint32_t(
+        crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), uInt(bytes.size())));
 }
 
 // Replaces buildings.json by `text` and makes the manifest's CRC agree, so that the reader gets past the

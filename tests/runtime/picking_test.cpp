@@ -47,11 +47,14 @@ std::string boxesObj() {
     for (const NamedBox& b : kBoxes) {
         s << "o " << b.name << "\n";
         for (double y : {0.0, b.height})
-            s << "v " << b.x0 << ' ' << y << ' ' << b.z0 << "\nv " << b.x1 << ' ' << y << ' ' << b.z0 << "\nv " << b.x1
-              << ' ' << y << ' ' << b.z1 << "\nv " << b.x0 << ' ' << y << ' ' << b.z1 << "\n";
-        const int faces[6][4] = {{0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3}, {3, 7, 4, 0}, {4, 7, 6, 5}, {0, 1, 2, 3}};
+            s << "v " << b.x0 << ' ' << y << ' ' << b.z0 << "\nv " << b.x1 << ' ' << y << ' ' << b.z0
+              << "\nv " << b.x1 << ' ' << y << ' ' << b.z1 << "\nv " << b.x0 << ' ' << y << ' ' << b.z1
+              << "\n";
+        const int faces[6][4] = {{0, 4, 5, 1}, {1, 5, 6, 2}, {2, 6, 7, 3},
+                                 {3, 7, 4, 0}, {4, 7, 6, 5}, {0, 1, 2, 3}};
         for (const auto& f : faces)
-            s << "f " << base + f[0] << ' ' << base + f[1] << ' ' << base + f[2] << ' ' << base + f[3] << "\n";
+            s << "f " << base + f[0] << ' ' << base + f[1] << ' ' << base + f[2] << ' ' << base + f[3]
+              << "\n";
         base += 8;
     }
     return s.str();
@@ -74,8 +77,11 @@ CameraPose street() {
     return p;
 }
 
+// Bakes the boxes into a folder of the running test's own (ctest runs each test in a process of its own,
+// side by side).
 fs::path bakeBoxes() {
-    const fs::path work = fs::path(CITY_BINARY_DIR) / "picking_test";
+    const fs::path work = fs::path(CITY_BINARY_DIR) / "picking_test" /
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(work);
     fs::create_directories(work);
     std::ofstream(work / "named.obj") << boxesObj();
@@ -86,15 +92,14 @@ fs::path bakeBoxes() {
 }
 
 class Picking : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() { baked_ = new fs::path(bakeBoxes()); }
-    static void TearDownTestSuite() { delete baked_; }
-    static fs::path* baked_;
+  protected:
+    void SetUp() override { baked_ = bakeBoxes(); }
+    fs::path baked_;
 };
-fs::path* Picking::baked_ = nullptr;
 
 // Through the player as cityplay --pick runs it: top-left pixel coordinates, JSON out.
-nlohmann::json pickThroughPlayer(const fs::path& baked, std::array<int, 2> pixel, Pipeline pipeline = Pipeline::Geometry) {
+nlohmann::json pickThroughPlayer(const fs::path& baked, std::array<int, 2> pixel,
+                                 Pipeline pipeline = Pipeline::Geometry) {
     PlayerSettings settings;
     settings.baked = baked;
     settings.offscreen = true;
@@ -114,9 +119,10 @@ TEST_F(Picking, NamedBuildingsPickedAtPixelsKnownFromGeometry) {
         const char* building; // nullptr: none
     };
     const Case cases[] = {
-        {pixelOf(20, 5, -7), "wall", "Linkes Haus"},  // the middle of its front wall
+        {pixelOf(20, 5, -7), "wall", "Linkes Haus"}, // the middle of its front wall
         {pixelOf(20, 5, 7), "wall", "Rechtes Haus"},
-        {pixelOf(20, 0.5, 7), "wall", "Rechtes Haus"}, // low on the wall (a shop: the class is not the building)
+        {pixelOf(20, 0.5, 7), "wall",
+         "Rechtes Haus"}, // low on the wall (a shop: the class is not the building)
         {pixelOf(20, 12, -4), "wall", "Hinterhaus"},  // over the left house's top: the one behind
         {pixelOf(20, 6, -4), "wall", "Linkes Haus"},  // the same column lower: the front one
         {pixelOf(20, 10, 0), "sky", nullptr},         // the gap between the houses, up
@@ -126,7 +132,7 @@ TEST_F(Picking, NamedBuildingsPickedAtPixelsKnownFromGeometry) {
     };
     for (const Case& c : cases) {
         SCOPED_TRACE(std::to_string(c.pixel[0]) + "," + std::to_string(c.pixel[1]));
-        const nlohmann::json j = pickThroughPlayer(*baked_, c.pixel);
+        const nlohmann::json j = pickThroughPlayer(baked_, c.pixel);
         EXPECT_EQ(j["pixel"], nlohmann::json::array({c.pixel[0], c.pixel[1]}));
         const std::string cls = j["class"];
         if (std::string(c.cls) == "wall") {
@@ -144,32 +150,35 @@ TEST_F(Picking, NamedBuildingsPickedAtPixelsKnownFromGeometry) {
         }
     }
     // The compute pipeline resolves the same way.
-    EXPECT_EQ(pickThroughPlayer(*baked_, pixelOf(20, 5, 7), Pipeline::Compute)["building"]["id"], "Rechtes Haus");
+    EXPECT_EQ(pickThroughPlayer(baked_, pixelOf(20, 5, 7), Pipeline::Compute)["building"]["id"],
+              "Rechtes Haus");
 }
 
 // Exact: along a row crossing all three houses, each pick's class is the colour the class view shows at that
 // pixel, and its building is the one whose wall spans that direction.
 TEST_F(Picking, EveryPickIsWhatThePixelShows) {
     OffscreenContext context;
-    const BakedCity city = readBakedCity(*baked_);
+    const BakedCity city = readBakedCity(baked_);
     ColumnRenderer renderer(city);
     RenderTarget target(kWidth, kHeight);
     target.bind();
     renderer.render(street(), {kWidth, kHeight}, Shading::Classes);
     const ImageRGBA8 image = target.readColor();
-    const uint32_t colours[] = {CITY_COLOR_GROUND, CITY_COLOR_WALL, CITY_COLOR_SHOP, CITY_COLOR_CEILING, CITY_COLOR_SKY};
+    const uint32_t colours[] = {CITY_COLOR_GROUND, CITY_COLOR_WALL, CITY_COLOR_SHOP, CITY_COLOR_CEILING,
+                                CITY_COLOR_SKY};
     for (int row : {2, pixelOf(20, 11, 0)[1], pixelOf(20, 5, 0)[1], kHeight - 3}) {
         for (int x = 0; x < kWidth; x += 4) {
             SCOPED_TRACE(std::to_string(x) + "," + std::to_string(row));
             target.bind();
-            const FrameStats stats =
-                renderer.render(street(), {kWidth, kHeight}, Shading::Classes, false, std::array<int, 2>{x, kHeight - 1 - row});
+            const FrameStats stats = renderer.render(street(), {kWidth, kHeight}, Shading::Classes, false,
+                                                     std::array<int, 2>{x, kHeight - 1 - row});
             ASSERT_TRUE(stats.picked);
             const uint32_t cls = stats.picked->spanClass();
             ASSERT_LE(cls, uint32_t(CITY_CLASS_SKY));
             EXPECT_EQ(image.rgb(x, row), colours[cls]) << spanClassName(cls);
             const std::optional<uint32_t> building = buildingOfSpan(city, stats.picked->info);
-            EXPECT_EQ(building.has_value(), cls == CITY_CLASS_WALL || cls == CITY_CLASS_SHOP || cls == CITY_CLASS_CEILING);
+            EXPECT_EQ(building.has_value(),
+                      cls == CITY_CLASS_WALL || cls == CITY_CLASS_SHOP || cls == CITY_CLASS_CEILING);
             if (building && cls != CITY_CLASS_CEILING) {
                 // The pixel's direction z / x at the wall's segment: inside that building's z range there.
                 const Segment s = readSegment(city.segments, stats.picked->id());
@@ -201,10 +210,13 @@ TEST(PickingMap, SpanClassesMapToBuildings) {
     EXPECT_FALSE(buildingOfSpan(city, info(CITY_CLASS_GROUND, 0)));
     EXPECT_FALSE(buildingOfSpan(city, info(CITY_CLASS_SKY, 0)));
     EXPECT_FALSE(buildingOfSpan(city, info(CITY_CLASS_WALL, 2))) << "past the segments";
-    EXPECT_EQ(pickJson(city, 3, 4, PickedSpan{info(CITY_CLASS_SHOP, 1), true}),
-              R"({"pixel":[3,4],"class":"shop","building":{"index":1,"id":"zwei","file":"f.obj","height":21.5,"year":1901}})");
-    EXPECT_EQ(pickJson(city, 0, 0, PickedSpan{info(CITY_CLASS_SKY, 0), false}), R"({"pixel":[0,0],"class":"sky","building":null})");
-    EXPECT_EQ(pickNote(city, PickedSpan{info(CITY_CLASS_WALL, 1), true}), "building zwei (f.obj), 21.5 m, 1901");
+    EXPECT_EQ(
+        pickJson(city, 3, 4, PickedSpan{info(CITY_CLASS_SHOP, 1), true}),
+        R"({"pixel":[3,4],"class":"shop","building":{"index":1,"id":"zwei","file":"f.obj","height":21.5,"year":1901}})");
+    EXPECT_EQ(pickJson(city, 0, 0, PickedSpan{info(CITY_CLASS_SKY, 0), false}),
+              R"({"pixel":[0,0],"class":"sky","building":null})");
+    EXPECT_EQ(pickNote(city, PickedSpan{info(CITY_CLASS_WALL, 1), true}),
+              "building zwei (f.obj), 21.5 m, 1901");
     EXPECT_EQ(pickNote(city, PickedSpan{info(CITY_CLASS_GROUND, 0), true}), "ground");
 }
 

@@ -25,7 +25,8 @@ struct Segment {
 // One building of the input, as buildings.json records it (format v3; FORMAT.md "Buildings"). Every
 // wall (and roof) keeps the index of its building; this says which one that is.
 struct Building {
-    std::string id;               // as the input spells it: CityJSON key, gml:id, OBJ `o`/`g` name, Barcelona record
+    std::string id;               // as the input spells it: CityJSON key, gml:id, OBJ `o`/`g` name, Barcelona
+                                  // record number
     uint32_t file = 0;            // index into BakedCity::buildingFiles
     std::optional<double> height; // metres, where the input gives one (measuredHeight)
     std::string roofType;         // as the input spells it, where given (empty: not given)

@@ -19,7 +19,8 @@ const char* spanClassName(uint32_t spanClass);
 // none for ground and sky. The one place where a span's class and id are mapped to a building.
 std::optional<uint32_t> buildingOfSpan(const BakedCity& city, uint32_t info);
 
-// cityplay --pick's answer, one JSON object on one line: {"pixel":[x,y],"class":"wall","building":{"index":..,
+// cityplay --pick's answer, one JSON object on one line:
+// {"pixel":[x,y],"class":"wall","building":{"index":..,
 // "id":"..","file":"..","height":..,"roofType":"..","year":..}} (attributes only where given), or with
 // "building":null for ground and sky. `x`, `y` are the pixel as the user gave it (top-left origin).
 std::string pickJson(const BakedCity& city, int x, int y, const PickedSpan& picked);
