@@ -114,7 +114,7 @@ TEST(FormatsDeterminism, SameCitySameBytes) {
         EXPECT_EQ(readBytes(a / name), readBytes(c / name)) << name;
         ++files;
     }
-    EXPECT_EQ(files, 11u); // manifest + 5 textures x 2 formats
+    EXPECT_EQ(files, 12u); // manifest + buildings.json + 5 textures x 2 formats
 }
 
 TEST(FormatsDeterminism, ExrCarriesOnlyKnownAttributes) {
@@ -226,7 +226,7 @@ TEST(FormatsRoundTrip, RoofsBothFormats) {
         expectSameCity(city, back);
         // By hand: the second triangle's apex and building; cell (1,0) (x 1.5..4.5, z -2.25..0.75) = {0, 1, r1}.
         const RoofTriangle r = readRoof(back.roofs, 1);
-        EXPECT_EQ(r.building, 6u);
+        EXPECT_EQ(r.building, 2u);
         EXPECT_EQ(std::max({r.ay, r.by, r.cy}), 12.0f);
         EXPECT_EQ(back.manifest.roofCount, 2u);
         const uint32_t offset = cellOffset(back.grid.at(1, 0, 0));

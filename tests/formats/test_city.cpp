@@ -1,4 +1,5 @@
 #include "test_city.h"
+#include "../common/building_table.h"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +32,9 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     const uint32_t perRow = uint32_t(std::min<size_t>(std::max<size_t>(segments.size(), 1), 4096));
     const uint32_t segHeight = uint32_t((std::max<size_t>(segments.size(), 1) + perRow - 1) / perRow);
     city.segments = {perRow * 3, segHeight, 4, std::vector<uint32_t>(size_t(perRow) * 3 * segHeight * 4, 0)};
+
+    // v3: one building per index the segments use, named after it.
+    addBuildingTable(city, segments, "hand-built.obj");
 
     float tallest = 0;
     for (uint32_t s = 0; s < segments.size(); ++s) {
@@ -81,7 +85,17 @@ std::vector<Segment> smallCitySegments() {
     segments[1] = {3, 0, 3, 4.5f, 0, 12.25f, 1.5f, 3.75f, 19, 0};
     segments[2] = {3, 4.5f, 0.1f, 4.5f, -0.5f, 7, 0.333f, 2, 19, CITY_FLAG_SHOP};
     segments[3] = {0.1f, 4.5f, 0, 0, 0, 3, 2, 1, 7, 0};
+    segments[1].building = 2;
+    segments[2].building = 1;
+    segments[3].building = 2;
     return segments;
+}
+
+// Every optional attribute present on some building, none on another; ids that need JSON escapes.
+void addBuildingAttributes(BakedCity& city) {
+    city.buildingFiles.push_back("zweite \"Datei\".city.json");
+    city.buildings[1] = {"gml_\u00e9\\1", 1, 12.75, "1130", 1932};
+    city.buildings[2].height = 0.1;
 }
 
 void addTerrain(BakedCity& city) {
@@ -94,6 +108,7 @@ void addTerrain(BakedCity& city) {
 
 BakedCity smallCity() {
     BakedCity city = buildCity(3, 2, smallCitySegments(), {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+    addBuildingAttributes(city);
     addTerrain(city);
     return city;
 }
@@ -102,8 +117,8 @@ BakedCity roofedCity() {
     // Two roof triangles over the walls' rectangle (0..3 x 0..4.5): a shed from 7 m at x = 0 up to 12 m at
     // x = 1.5, and one down again to 7 m at x = 3, listed in the cells they cover.
     std::vector<RoofTriangle> roofs(2);
-    roofs[0] = {0, 7, 0, 1.5f, 12, 4.5f, 1.5f, 12, 0, 5, 0};
-    roofs[1] = {1.5f, 12, 0, 3, 7, 4.5f, 3, 7, 0, 6, 0};
+    roofs[0] = {0, 7, 0, 1.5f, 12, 4.5f, 1.5f, 12, 0, 1, 0};
+    roofs[1] = {1.5f, 12, 0, 3, 7, 4.5f, 3, 7, 0, 2, 0};
     for (RoofTriangle& r : roofs)
         if (roofWinding(r) < 0) {
             std::swap(r.bx, r.cx);
@@ -113,6 +128,7 @@ BakedCity roofedCity() {
     const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u, r1 = CITY_LIST_ROOF_BIT | 1u;
     BakedCity city =
         buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r1}, {1}, {3, 2, r0}, {r1}, {1, 2}}, roofs);
+    addBuildingAttributes(city);
     addTerrain(city);
     return city;
 }
@@ -179,6 +195,15 @@ void expectSameCity(const BakedCity& a, const BakedCity& b) {
     EXPECT_EQ(x.inputName, y.inputName);
     EXPECT_EQ(x.inputHash, y.inputHash);
     EXPECT_EQ(x.bakerVersion, y.bakerVersion);
+    EXPECT_EQ(a.buildingFiles, b.buildingFiles);
+    ASSERT_EQ(a.buildings.size(), b.buildings.size());
+    for (size_t i = 0; i < a.buildings.size(); ++i) {
+        EXPECT_EQ(a.buildings[i].id, b.buildings[i].id) << i;
+        EXPECT_EQ(a.buildings[i].file, b.buildings[i].file) << i;
+        EXPECT_EQ(a.buildings[i].height, b.buildings[i].height) << i;
+        EXPECT_EQ(a.buildings[i].roofType, b.buildings[i].roofType) << i;
+        EXPECT_EQ(a.buildings[i].year, b.buildings[i].year) << i;
+    }
     for (const auto* pair : {&a.grid, &a.lists, &a.segments, &a.terrain, &a.roofs}) {
         const Texture& t = *pair;
         const Texture& u = pair == &a.grid      ? b.grid

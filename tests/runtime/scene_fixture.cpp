@@ -1,4 +1,5 @@
 #include "scene_fixture.h"
+#include "../common/building_table.h"
 
 #include <algorithm>
 #include <array>
@@ -29,6 +30,7 @@ std::vector<Segment> boxWalls(const std::vector<Box>& boxes)
             s.tRepeat = std::max(1.0f, std::round(b.height / 3.0f));
             s.textureLayer = uint32_t(segments.size() / 4) % CITY_FACADE_TEXTURES;
             s.flags = b.shop ? CITY_FLAG_SHOP : 0u;
+            s.building = uint32_t(&b - boxes.data()); // each box is a building
             segments.push_back(s);
         }
     }
@@ -92,6 +94,8 @@ BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::op
     m.sceneMax[1] = top;
     m.sceneMax[2] = maxZ;
     m.segmentCount = segments.size();
+    // v3: a building table covering every index the segments use (b0, b1, ...).
+    addBuildingTable(city, segments, "test");
 
     const GridSpec& g = m.grid;
     std::vector<uint32_t> ids;

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,18 @@ struct Segment {
     float sRepeat = 1, tRepeat = 1;
     uint32_t textureLayer = 0;
     uint32_t flags = 0; // CITY_FLAG_*
+    uint32_t building = 0; // index into BakedCity::buildings (v3: segment texel 2, channel B)
+};
+
+// One building of the input, as buildings.json records it (format v3; FORMAT.md "Buildings"). Every
+// wall (and roof) keeps the index of its building; this says which one that is.
+struct Building {
+    std::string id;               // as the input spells it: CityJSON key, gml:id, OBJ `o`/`g` name, Barcelona
+                                  // record number
+    uint32_t file = 0;            // index into BakedCity::buildingFiles
+    std::optional<double> height; // metres, where the input gives one (measuredHeight)
+    std::string roofType;         // as the input spells it, where given (empty: not given)
+    std::optional<int64_t> year;  // year of construction, where given
 };
 
 // One piece of the input's roof as the renderer sees it (v3): a non-vertical triangle in local
@@ -84,6 +97,10 @@ struct BakedCity {
     Texture segments; // RGBA32UI, CITY_SEGMENT_TEXELS per segment
     Texture terrain{1, 1, 1, {0u}}; // R32UI, terrain.samplesX x samplesZ, float bits (default: flat at y = 0)
     Texture roofs{3, 1, 4, std::vector<uint32_t>(12, 0u)}; // RGBA32UI, CITY_ROOF_TEXELS per roof triangle (v3)
+    // v3: buildings.json. The input files the buildings come from (by name, no folders) and the buildings,
+    // indexed by Segment::building.
+    std::vector<std::string> buildingFiles;
+    std::vector<Building> buildings;
 };
 
 // The ground height the terrain texture defines at local (x, z): bilinear, clamped (gpu_layout.h).
