@@ -58,9 +58,9 @@ vec3 planePoint(float planeY, vec3 ray)
 
 float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
 
-// The colour and depth of the pixel at fragCoord (window coordinates) in a span of class and segment
-// `info` (class << 24 | id) with attribute `hit`.
-void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
+// The classic look (and the class view): the colour and depth of the pixel at fragCoord (window
+// coordinates) in a span of class and segment `info` (class << 24 | id) with attribute `hit`.
+void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
 {
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
@@ -125,5 +125,260 @@ void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out flo
             float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
             color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
         }
+    }
+}
+
+// ---- The natural look (ColumnRendererOptions::look): ground from the city's layout, one sun and haze
+// for every surface, linear light (textures are sRGB, decoded by the sampler; the output is encoded
+// here), texture gradients computed on the pixel's own surface. ----
+layout(binding = CITY_TEX_GROUND_LAYOUT) uniform usampler2D uGroundLayout; // ground_layout.h, RGBA8UI
+layout(binding = CITY_TEX_GROUND_MATERIALS) uniform sampler2DArray uGroundMaterials; // pavement, asphalt, earth, grass
+uniform int uLook; // 0: classic, 1: natural
+uniform vec2 uLayoutOrigin;
+uniform float uLayoutTexel;
+uniform ivec2 uLayoutSize;
+uniform float uHazeDistance; // metres over which the air's colour takes 63 % of the view
+
+const vec3 kSunColor = vec3(0.95, 0.90, 0.80);
+const vec3 kSkyLight = vec3(0.55, 0.60, 0.70);
+const vec3 kHaze = vec3(0.578, 0.753, 0.913); // the sky texture's horizon, sRGB (200, 225, 245), in linear
+const float kLayoutUnit = 0.25;               // ground_layout.h kGroundUnit
+
+vec3 srgbToLinear(vec3 c) { return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c)); }
+vec3 linearToSrgb(vec3 c)
+{
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
+}
+
+// The one lighting function of the natural look: sun and sky light on a surface of linear `albedo` at
+// local point p with unit normal n, then the haze between the eye and p. Walls, ground on any slope and
+// roofs all come here (a roof plane passes its own normal).
+vec3 lightSurface(vec3 albedo, vec3 p, vec3 n)
+{
+    float sun = max(dot(n, kSun), 0.0);
+    float sky = 0.5 + 0.5 * n.y; // the part of the sky a surface faces: all of it facing up, half facing sideways
+    vec3 lit = albedo * (kSunColor * sun + kSkyLight * sky);
+    float haze = 1.0 - exp(-length(p - uEye) / uHazeDistance);
+    return mix(lit, kHaze, haze);
+}
+
+// The ground's normal: the gradient of the bilinear height field (flat beyond its samples).
+vec3 groundNormal(vec2 xz)
+{
+#ifdef CITY_TERRAIN
+    vec2 g = (xz - uTerrainOrigin) / uTerrainCell;
+    vec2 gc = clamp(g, vec2(0.0), vec2(uTerrainSamples - 1));
+    ivec2 i = ivec2(floor(gc));
+    vec2 f = gc - vec2(i);
+    float h00 = terrainSample(i), h10 = terrainSample(i + ivec2(1, 0));
+    float h01 = terrainSample(i + ivec2(0, 1)), h11 = terrainSample(i + ivec2(1, 1));
+    vec2 slope = vec2(mix(h10 - h00, h11 - h01, f.y), mix(h01 - h00, h11 - h10, f.x)) / uTerrainCell;
+    slope *= vec2(g.x == gc.x ? 1.0 : 0.0, g.y == gc.y ? 1.0 : 0.0);
+    return normalize(vec3(-slope.x, 1.0, -slope.y));
+#else
+    return vec3(0.0, 1.0, 0.0);
+#endif
+}
+
+#ifdef CITY_TERRAIN
+// Where the view ray r meets the height field, from the plane y = startY (the terrain height where the
+// span ends): Newton steps on f(t) = eye.y + r.y t - h(eye + r t) with the bilinear gradient. The classic
+// fixed point (y = h(x(y))) diverges where the ground is steeper than the ray, as seen from above a
+// hillside: neighbouring pixels then settle on different heights (the classic look's moire bands).
+vec3 onTerrain(vec3 r, float startY)
+{
+    vec3 p = planePoint(startY, r);
+    float t = length(p - uEye);
+    for (int i = 0; i < 6; ++i) {
+        vec3 n = groundNormal(p.xz);
+        float f = uEye.y + r.y * t - terrainAt(p.xz);
+        float df = r.y + dot(n.xz, r.xz) / n.y; // d/dt of f: the ground's slope is -n.xz / n.y
+        if (!(df < -1e-5)) {
+            break;
+        }
+        t = clamp(t - f / df, 0.0, uFarDistance);
+        p = uEye + r * t;
+    }
+    return p;
+}
+#endif
+
+// Where the view ray through window point fc meets the plane through p with normal n (clamped to the far
+// distance): the pixel's neighbours on the pixel's own surface, for texture gradients that do not depend
+// on what the neighbouring pixels show.
+vec3 onPlane(vec2 fc, vec3 p, vec3 n)
+{
+    vec3 r = viewRay(fc);
+    float den = dot(r, n);
+    float t = abs(den) > 1e-7 ? dot(p - uEye, n) / den : uFarDistance;
+    t = t > 0.0 ? min(t, uFarDistance) : uFarDistance;
+    return uEye + r * t;
+}
+
+// The layout at local xz (ground_layout.h sampleGroundLayout): x = open (1) or street (0), y = distance
+// to the nearest wall, z = street width, w = signed offset from the centre line; angle: the wall's direction.
+vec4 groundLayoutAt(vec2 xz, out float angle)
+{
+    vec2 g = (xz - uLayoutOrigin) / uLayoutTexel - 0.5;
+    angle = 0.0;
+    if (any(lessThan(g, vec2(-0.5))) || any(greaterThan(g, vec2(uLayoutSize) - 0.5))) {
+        return vec4(1.0, 64.0, 0.0, 0.0);
+    }
+    ivec2 i = ivec2(floor(g));
+    vec2 f = g - vec2(i);
+    ivec2 top = uLayoutSize - 1;
+    uvec4 t00 = texelFetch(uGroundLayout, clamp(i, ivec2(0), top), 0);
+    uvec4 t10 = texelFetch(uGroundLayout, clamp(i + ivec2(1, 0), ivec2(0), top), 0);
+    uvec4 t01 = texelFetch(uGroundLayout, clamp(i + ivec2(0, 1), ivec2(0), top), 0);
+    uvec4 t11 = texelFetch(uGroundLayout, clamp(i + ivec2(1, 1), ivec2(0), top), 0);
+    // Open or street: the side the bilinear weights favour (a smooth boundary, not the texel grid), then
+    // the bilinear mean of that side's texels alone; the angle of its heaviest texel.
+    vec4 w = vec4((1.0 - f.x) * (1.0 - f.y), f.x * (1.0 - f.y), (1.0 - f.x) * f.y, f.x * f.y);
+    vec4 isOpen = vec4(equal(uvec4(t00.a, t10.a, t01.a, t11.a), uvec4(255u)));
+    bool open = dot(w, isOpen) >= 0.5;
+    vec4 side = open ? w * isOpen : w * (1.0 - isOpen);
+    vec2 ra = (side.x * vec2(t00.ra) + side.y * vec2(t10.ra) + side.z * vec2(t01.ra) + side.w * vec2(t11.ra)) / max(side.x + side.y + side.z + side.w, 1e-6);
+    float heaviest = max(max(side.x, side.y), max(side.z, side.w));
+    uint dir = side.x == heaviest ? t00.g : side.y == heaviest ? t10.g : side.z == heaviest ? t01.g : t11.g;
+    angle = float(dir) / 256.0 * 3.14159265;
+    if (open) {
+        return vec4(1.0, ra.x * kLayoutUnit, 0.0, 0.0);
+    }
+    float width = ra.y * kLayoutUnit, centre = (ra.x - 128.0) * kLayoutUnit;
+    return vec4(0.0, max(0.0, 0.5 * width - abs(centre)), width, centre);
+}
+
+// The part of a pixel footprint [v - w/2, v + w/2] beyond `edge` (a box filter of a step).
+float beyond(float edge, float v, float w) { return clamp((v - edge) / w + 0.5, 0.0, 1.0); }
+
+// Box-filtered dashes: the part of [a - w/2, a + w/2] where fract(a / period) < duty.
+float dashes(float a, float w, float period, float duty)
+{
+    float lo = a - 0.5 * w, hi = a + 0.5 * w;
+    float fl = floor(lo / period) * duty + min(fract(lo / period), duty);
+    float fh = floor(hi / period) * duty + min(fract(hi / period), duty);
+    return clamp((fh - fl) / max(hi / period - lo / period, 1e-6), 0.0, 1.0);
+}
+
+// The ground's linear albedo at p, its neighbours on the ground plane px (one pixel right) and py (up):
+// the classes of classifyGround (ground_layout.cpp), each edge box-filtered over the pixel's footprint.
+vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
+{
+    float angle;
+    vec4 l = groundLayoutAt(p.xz, angle);
+    vec2 along = vec2(cos(angle), sin(angle)), across = vec2(-along.y, along.x);
+    vec2 dx = px.xz - p.xz, dy = py.xz - p.xz;
+    float wAcross = max(abs(dot(dx, across)) + abs(dot(dy, across)), 0.02);
+    float wAlong = max(abs(dot(dx, along)) + abs(dot(dy, along)), 0.02);
+    float d = l.y;
+    // Weights: pavement, kerb, roadway, marking, earth, grass.
+    float pave, kerb = 0.0, road = 0.0, mark = 0.0, earth = 0.0, grass = 0.0;
+    if (l.x > 0.5) {
+        pave = 1.0 - beyond(2.5, d, wAcross);
+        earth = beyond(2.5, d, wAcross) - beyond(5.0, d, wAcross);
+        grass = beyond(5.0, d, wAcross);
+    } else if (l.z < 6.0) {
+        pave = 1.0;
+    } else {
+        float kerbAt = clamp(0.15 * l.z, 1.5, 4.0);
+        pave = 1.0 - beyond(kerbAt, d, wAcross);
+        road = beyond(kerbAt + 0.15, d, wAcross);
+        kerb = 1.0 - pave - road;
+        if (l.z >= 9.0) {
+            float line = beyond(-0.075, l.w, wAcross) - beyond(0.075, l.w, wAcross);
+            mark = road * line * dashes(dot(p.xz, along), wAlong, 6.0, 0.5);
+            road -= mark;
+        }
+    }
+    vec3 albedo = vec3(0.0);
+    if (pave > 0.0) {
+        // Slabs follow the nearest facade.
+        vec2 uv = vec2(dot(p.xz, along), dot(p.xz, across)) / 2.4;
+        vec2 gx = vec2(dot(dx, along), dot(dx, across)) / 2.4, gy = vec2(dot(dy, along), dot(dy, across)) / 2.4;
+        albedo += pave * textureGrad(uGroundMaterials, vec3(uv, 0.0), gx, gy).rgb;
+    }
+    if (road > 0.0) {
+        albedo += road * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 1.0), dx / 4.0, dy / 4.0).rgb;
+    }
+    if (earth > 0.0) {
+        albedo += earth * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 2.0), dx / 4.0, dy / 4.0).rgb;
+    }
+    if (grass > 0.0) {
+        albedo += grass * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 3.0), dx / 4.0, dy / 4.0).rgb;
+    }
+    return albedo + kerb * vec3(0.42, 0.41, 0.39) + mark * vec3(0.75, 0.75, 0.70);
+}
+
+void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
+{
+    uint cls = info >> 24;
+    uint id = info & 0xFFFFFFu;
+    if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
+        // As shadeClassic: the height on the hit's vertical line that projects to this row.
+        vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
+        vec4 B = uViewProj[1];
+        float ndcY = fragCoord.y / float(uViewport.y) * 2.0 - 1.0;
+        float den = B.y - ndcY * B.w;
+        float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
+        vec3 p = vec3(gHit.x, y, gHit.y);
+        depth = windowDepth(p);
+        vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+        vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
+        uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
+        vec2 along = ends.zw - ends.xy;
+        vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
+        vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
+        vec2 uv = vec2(dot(gHit - ends.xy, along) * scale.x, (y - h.x) * scale.y);
+        // Gradients on the wall's own plane, one pixel right and up.
+        vec3 q = onPlane(fragCoord, p, normal);
+        vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, normal), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, normal);
+        vec2 gx = vec2(dot(qx.xz - q.xz, along) * scale.x, (qx.y - q.y) * scale.y);
+        vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
+        float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
+        float slice = float(layer) - layers * floor(float(layer) / layers);
+        vec3 albedo = cls == uint(CITY_CLASS_SHOP) ? textureGrad(uShops, vec3(uv, slice), gx, gy).rgb
+                                                   : textureGrad(uFacades, vec3(uv, slice), gx, gy).rgb;
+        color = lightSurface(albedo, p, normal);
+    } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
+        vec3 r = viewRay(fragCoord);
+        float planeY = uGroundHeight;
+        if (cls == uint(CITY_CLASS_CEILING)) {
+            planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
+        }
+        vec3 p = planePoint(planeY, r);
+#ifdef CITY_TERRAIN
+        if (cls == uint(CITY_CLASS_GROUND)) {
+            p = onTerrain(r, gHit.x);
+        }
+#endif
+        depth = windowDepth(p);
+        vec3 n = cls == uint(CITY_CLASS_GROUND) ? groundNormal(p.xz) : vec3(0.0, 1.0, 0.0);
+        vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
+        vec3 albedo;
+        if (cls == uint(CITY_CLASS_GROUND)) {
+            albedo = groundAlbedo(p, px, py);
+        } else {
+            vec3 lid = textureGrad(uGroundTexture, p.xz / uGroundTile, (px.xz - p.xz) / uGroundTile, (py.xz - p.xz) / uGroundTile).rgb;
+            albedo = mix(vec3(0.18, 0.16, 0.14), lid, 0.35);
+        }
+        color = lightSurface(albedo, p, n);
+    } else {
+        depth = 1.0;
+        vec3 ray = viewRay(fragCoord);
+        float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
+        float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
+        color = textureLod(uSkyTexture, vec2(azimuth, elevation), 0.0).rgb; // smooth: no mip needed
+    }
+    color = linearToSrgb(color);
+}
+
+// The colour (display-encoded) and depth of the pixel at fragCoord in a span `info` with attribute `hit`.
+void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
+{
+    if (uLook == 0 || uClassShading != 0) {
+        shadeClassic(fragCoord, info, gHit, color, depth);
+    } else {
+        shadeNatural(fragCoord, info, gHit, color, depth);
     }
 }

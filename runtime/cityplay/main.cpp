@@ -114,6 +114,9 @@ int main(int argc, char** argv)
             ("pitch", "pitch in degrees: positive looks up, clamped to +-89 (default 0)", cxxopts::value<double>(), "DEG")
             ("screenshot", "write the last offscreen frame to this PNG (window: the file P / F12 write, numbered _1, _2, ... after the first)", cxxopts::value<std::string>(), "FILE")
             ("shading", "textured, or classes: flat class colours (ground green, wall yellow, shop orange, roof blue, sky cyan)", cxxopts::value<std::string>()->default_value("textured"), "textured|classes")
+            ("look", "textured view: natural (ground from the city: pavement, roadway, markings, grass; one sun and haze; "
+                     "linear light) or classic (one street texture everywhere, fixed wall shade: the look before issue 12)",
+             cxxopts::value<std::string>()->default_value("natural"), "natural|classic")
             ("frames", "offscreen: frames to render (default 1, or one per --path pose); more give steadier timings", cxxopts::value<int>(), "N")
             ("path", "offscreen: camera path file, one 'x y z yaw pitch' a line (see Camera path below)", cxxopts::value<std::string>(), "FILE")
             ("record", "render offscreen and write every frame as DIR/frame_000000.png, frame_000001.png, ... "
@@ -175,6 +178,12 @@ int main(int argc, char** argv)
             settings.shading = city::Shading::Classes;
         } else if (shading != "textured") {
             usage("--shading '" + shading + "': expected textured or classes");
+        }
+        const std::string look = args["look"].as<std::string>();
+        if (look == "classic") {
+            settings.renderer.look = city::Look::Classic;
+        } else if (look != "natural") {
+            usage("--look '" + look + "': expected natural or classic");
         }
         if (args.count("frames")) {
             settings.frames = args["frames"].as<int>();

@@ -5,6 +5,7 @@
 
 #include "city/error.h"
 #include "city/gpu_layout.h"
+#include "city/ground_layout.h"
 #include "city/height_pyramid.h"
 #include "city/wedge_fan.h"
 #include "gl_debug.h"
@@ -26,6 +27,25 @@ namespace {
 constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;
+// The natural look's two extra texture units, after gpu_layout.h's (column.shade.glsl).
+constexpr int kTexGroundLayout = CITY_TEX_UNITS, kTexGroundMaterials = CITY_TEX_UNITS + 1;
+constexpr float kHazeMetres = 2500.0f;
+
+// Anisotropic filtering where the driver has it (GL 4.6 core or GL_EXT/ARB_texture_filter_anisotropic),
+// at most `limit` samples.
+void setAnisotropy(GLuint texture, float limit)
+{
+    if (limit <= 1.0f) {
+        return;
+    }
+    if (epoxy_gl_version() < 46 && !epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic") &&
+        !epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic")) {
+        return;
+    }
+    GLfloat most = 1.0f;
+    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &most);
+    glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY, std::min(most, limit));
+}
 
 GLuint uploadIntegerTexture(const Texture& texture, GLenum internalFormat, GLenum format, const char* what, GLint maxSize)
 {
@@ -72,12 +92,12 @@ std::vector<uint8_t> bottomUp(const ImageRGBA8& image)
     return rows;
 }
 
-GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers)
+GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers, GLenum internalFormat = GL_RGBA8)
 {
     const int width = layers.front().width, height = layers.front().height;
     GLuint name = 0;
     glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &name);
-    glTextureStorage3D(name, mipLevels(width, height), GL_RGBA8, width, height, GLsizei(layers.size()));
+    glTextureStorage3D(name, mipLevels(width, height), internalFormat, width, height, GLsizei(layers.size()));
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     for (size_t i = 0; i < layers.size(); ++i) {
         const std::vector<uint8_t> rows = bottomUp(layers[i]);
@@ -91,11 +111,11 @@ GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers)
     return name;
 }
 
-GLuint uploadColor(const ImageRGBA8& image, bool repeat)
+GLuint uploadColor(const ImageRGBA8& image, bool repeat, GLenum internalFormat = GL_RGBA8)
 {
     GLuint name = 0;
     glCreateTextures(GL_TEXTURE_2D, 1, &name);
-    glTextureStorage2D(name, mipLevels(image.width, image.height), GL_RGBA8, image.width, image.height);
+    glTextureStorage2D(name, mipLevels(image.width, image.height), internalFormat, image.width, image.height);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     const std::vector<uint8_t> rows = bottomUp(image);
     glTextureSubImage2D(name, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
@@ -211,6 +231,8 @@ struct ColumnRenderer::Impl {
     bool hasTerrain = false;
     float terrainTop = 0;
     GLuint facades = 0, shops = 0, ground = 0, sky = 0;
+    GLuint groundLayout = 0, groundMaterials = 0; // Look::Natural
+    GroundLayout layout;                          // its placement (texels dropped after upload)
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
     bool hasStatistics = false;
@@ -301,14 +323,42 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
     options.textures.reset();
     s.options = options;
-    s.facades = uploadColorArray(textures.facades);
-    s.shops = uploadColorArray(textures.shops);
-    s.ground = uploadColor(textures.ground, true);
-    s.sky = uploadColor(textures.sky, false);
+    // The natural look shades in linear light: its colour textures are sRGB, decoded by the sampler.
+    const bool natural = options.look == Look::Natural;
+    const GLenum colorFormat = natural ? GL_SRGB8_ALPHA8 : GL_RGBA8;
+    s.facades = uploadColorArray(textures.facades, colorFormat);
+    s.shops = uploadColorArray(textures.shops, colorFormat);
+    s.ground = uploadColor(textures.ground, true, colorFormat);
+    s.sky = uploadColor(textures.sky, false, colorFormat);
+    if (natural) {
+        // Automatic: 8 samples, none on llvmpipe, whose anisotropic sampling code takes its shader
+        // compiler 15-20 s per shader variant here (the first frame of every program; measured).
+        const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+        const bool llvmpipe = rendererName != nullptr && std::string(rendererName).find("llvmpipe") != std::string::npos;
+        const float anisotropy = options.anisotropy > 0 ? float(options.anisotropy) : llvmpipe ? 1.0f : 8.0f;
+        for (const GLuint t : {s.facades, s.shops, s.ground}) {
+            setAnisotropy(t, anisotropy);
+        }
+        const std::vector<ImageRGBA8> materials =
+            textures.groundMaterials.empty() ? makeProceduralTextures().groundMaterials : textures.groundMaterials;
+        s.groundMaterials = uploadColorArray(materials, GL_SRGB8_ALPHA8);
+        setAnisotropy(s.groundMaterials, anisotropy);
+        s.layout = makeGroundLayout(city);
+        glCreateTextures(GL_TEXTURE_2D, 1, &s.groundLayout);
+        glTextureStorage2D(s.groundLayout, 1, GL_RGBA8UI, GLsizei(s.layout.width), GLsizei(s.layout.height));
+        glTextureParameteri(s.groundLayout, GL_TEXTURE_MIN_FILTER, GL_NEAREST); // an integer texture: else incomplete
+        glTextureParameteri(s.groundLayout, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+        glTextureSubImage2D(s.groundLayout, 0, 0, 0, GLsizei(s.layout.width), GLsizei(s.layout.height), GL_RGBA_INTEGER,
+                            GL_UNSIGNED_BYTE, s.layout.rgba.data());
+        s.layout.rgba = {};
+    }
     s.facadeLayers = int(textures.facades.size());
     s.shopLayers = int(textures.shops.size());
 
-    std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
+    std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n" +
+                          "#define CITY_TEX_GROUND_LAYOUT " + std::to_string(kTexGroundLayout) + "\n" +
+                          "#define CITY_TEX_GROUND_MATERIALS " + std::to_string(kTexGroundMaterials) + "\n";
     const std::pair<bool, const char*> flags[] = {
         {options.gpuCounters, "CITY_COUNTERS"},      {options.skipLowCells, "CITY_SKIP_CELLS"},
         {options.skipLowSegments, "CITY_SKIP_SEGMENTS"}, {options.earlyExit, "CITY_EARLY_EXIT"},
@@ -374,7 +424,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid, s.lists, s.segments, s.facades, s.shops, s.ground, s.sky, s.emptyDistance, s.terrain, s.heightPyramid};
+    const GLuint textures[] = {s.grid,          s.lists,   s.segments,     s.facades,      s.shops,
+                               s.ground,        s.sky,     s.emptyDistance, s.terrain,     s.heightPyramid,
+                               s.groundLayout, s.groundMaterials};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
@@ -455,6 +507,11 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glProgramUniform1i(q, glGetUniformLocation(q, "uFacadeLayers"), s.facadeLayers);
         glProgramUniform1i(q, glGetUniformLocation(q, "uShopLayers"), s.shopLayers);
         glProgramUniform1i(q, glGetUniformLocation(q, "uSpansPerPass"), s.spansPerPass);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uLook"), s.groundLayout != 0 ? 1 : 0);
+        glProgramUniform2f(q, glGetUniformLocation(q, "uLayoutOrigin"), s.layout.originX, s.layout.originZ);
+        glProgramUniform1f(q, glGetUniformLocation(q, "uLayoutTexel"), s.layout.texel);
+        glProgramUniform2i(q, glGetUniformLocation(q, "uLayoutSize"), GLint(s.layout.width), GLint(s.layout.height));
+        glProgramUniform1f(q, glGetUniformLocation(q, "uHazeDistance"), kHazeMetres);
     }
     const GLint passLocation = s.location("uPass");
 
@@ -531,6 +588,8 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_WEDGE_FIXED] = s.fixedTexture;
     units[CITY_TEX_HEIGHT_PYRAMID] = s.heightPyramid;
     glBindTextures(0, CITY_TEX_UNITS, units);
+    glBindTextureUnit(kTexGroundLayout, s.groundLayout);
+    glBindTextureUnit(kTexGroundMaterials, s.groundMaterials);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PASSES, s.passBuffer);
     if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {
         s.rayStateBytes = size_t(rays) * kRayStateBytes;

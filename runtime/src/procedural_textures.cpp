@@ -146,6 +146,40 @@ ImageRGBA8 ground()
     return image;
 }
 
+// The ground materials of the natural look (GroundMaterial order, one repeat each): paving slabs (4 x 4
+// slabs of 0.6 m: one repeat is 2.4 m), asphalt, earth and grass (one repeat 4 m). Low-contrast noise in
+// blocks of a few texels: detail that mipmapping keeps, not speckle that only aliases.
+ImageRGBA8 groundMaterial(int kind)
+{
+    constexpr int size = 256;
+    ImageRGBA8 image = blank(size, size);
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            Rgb c{};
+            int n = 0;
+            if (kind == 0) { // pavement: light slabs, darker joints, each slab a little different
+                const int sx = x / 64, sy = y / 64;
+                const bool joint = x % 64 < 2 || y % 64 < 2;
+                const int slab = noise(90, sx, sy, 8);
+                c = joint ? Rgb{118, 114, 108} : Rgb{170 + slab, 165 + slab, 156 + slab};
+                n = noise(91, x / 2, y / 2, 5);
+            } else if (kind == 1) { // asphalt
+                c = {74, 76, 80};
+                n = noise(92, x / 4, y / 4, 5) + noise(93, x, y, 4);
+            } else if (kind == 2) { // earth, gravel
+                c = {128, 110, 86};
+                n = noise(94, x / 8, y / 8, 10) + noise(95, x / 2, y / 2, 7);
+            } else { // grass
+                const int patch = noise(96, x / 16, y / 16, 10);
+                c = {78 + patch / 2, 112 + patch, 52};
+                n = noise(97, x / 2, y / 2, 9);
+            }
+            put(image, x, y, c, n);
+        }
+    }
+    return image;
+}
+
 // Sky: zenith (top row) deep blue to a pale horizon (bottom row).
 ImageRGBA8 sky()
 {
@@ -204,6 +238,9 @@ TextureSet makeProceduralTextures()
     }
     set.ground = ground();
     set.sky = sky();
+    for (int kind = 0; kind < 4; ++kind) {
+        set.groundMaterials.push_back(groundMaterial(kind));
+    }
     return set;
 }
 
@@ -217,6 +254,9 @@ TextureSet loadTextureSet(const std::filesystem::path& folder)
     set.shops = loadNumbered(folder, "shop");
     set.ground = readPng(folder / "ground.png");
     set.sky = readPng(folder / "sky.png");
+    for (int kind = 0; kind < 4; ++kind) {
+        set.groundMaterials.push_back(groundMaterial(kind));
+    }
     return set;
 }
 

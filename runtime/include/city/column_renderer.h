@@ -46,6 +46,16 @@ enum class SpanOutput {
     Quads,
 };
 
+// How the textured view looks (the class view is the same in both).
+enum class Look {
+    // Ground from the city (ground_layout.h: pavement, roadway, markings, earth, grass), one sun and
+    // distance haze for walls and terrain (by the surface's normal), sRGB textures shaded in linear light,
+    // texture gradients from the pixel's own surface in both screen axes, anisotropic filtering.
+    Natural,
+    // The look before issue 12: one street texture everywhere, a fixed wall shade, no haze.
+    Classic,
+};
+
 struct ColumnRendererOptions {
     // Spans one geometry-shader invocation may emit per pass; 0 = the most the GL output limit allows.
     // Smaller values force extra passes (tests use them to exercise the overflow path cheaply).
@@ -53,6 +63,10 @@ struct ColumnRendererOptions {
     // Textures for Shading::Textured; empty = makeProceduralTextures().
     std::optional<TextureSet> textures;
 
+    Look look = Look::Natural;
+    // Look::Natural: the most samples of anisotropic texture filtering (where the driver has it); 0 =
+    // automatic: 8, or 1 (off) on Mesa llvmpipe, whose shader compiler spends 15-20 s on the sampling code.
+    int anisotropy = 0;
     Projection projection = Projection::Exact;
     // Exact projection: the widest a wedge may be anywhere on screen, in pixels (0.05..4). Each wedge is
     // drawn with its middle ray, so pixels are up to about half this (plus 1/8 px) off their ray: a speed

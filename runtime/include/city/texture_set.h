@@ -15,6 +15,9 @@ struct TextureSet {
     std::vector<ImageRGBA8> shops;   // all the same size
     ImageRGBA8 ground;               // tiles the ground plane and (tinted) the roofs
     ImageRGBA8 sky;                  // x: azimuth (0..1 around), y: elevation, TOP row = zenith
+    // The natural look's ground (ground_layout.h): pavement, roadway, earth, grass, all the same size.
+    // Always procedural (a texture folder supplies the rest).
+    std::vector<ImageRGBA8> groundMaterials;
 };
 
 // CITY_FACADE_TEXTURES facades with windows, CITY_SHOP_TEXTURES shop fronts, a street texture and a sky
