@@ -337,8 +337,16 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
         float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
         float slice = float(layer) - layers * floor(float(layer) / layers);
-        vec3 albedo = cls == uint(CITY_CLASS_SHOP) ? textureGrad(uShops, vec3(uv, slice), gx, gy).rgb
-                                                   : textureGrad(uFacades, vec3(uv, slice), gx, gy).rgb;
+        // A box filter over the pixel, as the supersampled frame sees it: 2 x 2 taps a quarter pixel off the
+        // centre, each filtered over its quarter (trilinear alone is a wider, blurrier kernel than the box).
+        vec3 albedo = vec3(0.0);
+        for (int k = 0; k < 4; ++k) {
+            vec2 o = vec2(float(k & 1), float(k >> 1)) * 0.5 - 0.25;
+            vec3 at = vec3(uv + o.x * gx + o.y * gy, slice);
+            albedo += cls == uint(CITY_CLASS_SHOP) ? textureGrad(uShops, at, 0.5 * gx, 0.5 * gy).rgb
+                                                   : textureGrad(uFacades, at, 0.5 * gx, 0.5 * gy).rgb;
+        }
+        albedo *= 0.25;
         color = lightSurface(albedo, p, normal);
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         vec3 r = viewRay(fragCoord);

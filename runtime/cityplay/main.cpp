@@ -117,6 +117,8 @@ int main(int argc, char** argv)
             ("look", "textured view: natural (ground from the city: pavement, roadway, markings, grass; one sun and haze; "
                      "linear light) or classic (one street texture everywhere, fixed wall shade: the look before issue 12)",
              cxxopts::value<std::string>()->default_value("natural"), "natural|classic")
+            ("psnr", "offscreen: also render the last pose at N x N the size (4 is the issue-12 measure) and print the PSNR of the frame against it "
+                     "(box-filtered down in linear light; into --stats too)", cxxopts::value<int>(), "N")
             ("frames", "offscreen: frames to render (default 1, or one per --path pose); more give steadier timings", cxxopts::value<int>(), "N")
             ("path", "offscreen: camera path file, one 'x y z yaw pitch' a line (see Camera path below)", cxxopts::value<std::string>(), "FILE")
             ("record", "render offscreen and write every frame as DIR/frame_000000.png, frame_000001.png, ... "
@@ -184,6 +186,10 @@ int main(int argc, char** argv)
             settings.renderer.look = city::Look::Classic;
         } else if (look != "natural") {
             usage("--look '" + look + "': expected natural or classic");
+        }
+        if (args.count("psnr")) {
+            settings.psnrFactor = args["psnr"].as<int>();
+            if (settings.psnrFactor < 2 || settings.psnrFactor > 8) usage("--psnr must be between 2 and 8");
         }
         if (args.count("frames")) {
             settings.frames = args["frames"].as<int>();
@@ -257,8 +263,8 @@ int main(int argc, char** argv)
                 }
             }
         }
-        if (!settings.offscreen && (args.count("stats") || args.count("frames") || args.count("path"))) {
-            usage("--stats, --frames and --path need --offscreen");
+        if (!settings.offscreen && (args.count("stats") || args.count("frames") || args.count("path") || args.count("psnr"))) {
+            usage("--stats, --frames, --path and --psnr need --offscreen");
         }
 
         if (settings.offscreen) {
@@ -278,6 +284,9 @@ int main(int argc, char** argv)
             std::printf("cityplay: %d frame(s) %dx%d on %s: %.2f ms median (GPU %.2f ms), %.4f fragments/pixel, %u pass(es)\n",
                         report.frames, settings.size.width, settings.size.height, report.renderer.c_str(),
                         report.wallMsMedian, report.gpuMsMedian, report.fragmentsPerPixel, report.passesMax);
+            if (settings.psnrFactor > 0) {
+                std::printf("cityplay: PSNR %.2f dB against %dx%d supersampling\n", report.psnr, settings.psnrFactor, settings.psnrFactor);
+            }
         } else {
             city::runWindow(settings);
         }

@@ -4,6 +4,7 @@
 #include "city/error.h"
 #include "city/frame_recorder.h"
 #include "city/gl_context.h"
+#include "city/image_quality.h"
 #include "city/render_target.h"
 
 #include <epoxy/gl.h>
@@ -206,6 +207,10 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
     if (!settings.screenshot.empty()) {
         writePng(target.readColor(), settings.screenshot);
     }
+    if (settings.psnrFactor > 0) {
+        const CameraPose& last = poses[size_t(frames - 1) % poses.size()];
+        report.psnr = supersampledQuality(renderer, last, settings.size, settings.shading, settings.psnrFactor).psnr;
+    }
     if (!settings.stats.empty()) {
         nlohmann::json json = {
             {"renderer", report.renderer},
@@ -232,6 +237,9 @@ OffscreenReport runOffscreen(const PlayerSettings& settings)
               {"early_exit", settings.renderer.earlyExit},
               {"empty_space_skipping", settings.renderer.emptySpaceSkipping}}},
         };
+        if (settings.psnrFactor > 0) {
+            json["psnr_supersampled"] = {{"factor", settings.psnrFactor}, {"db", std::isfinite(report.psnr) ? report.psnr : 999.0}};
+        }
         if (report.counters.valid) {
             // Totals over all frames, and per frame; per ray is what the traversal costs a screen line.
             const GpuCounters& c = report.counters;

@@ -23,3 +23,7 @@ city_add_test(ray_walk_gl_test SOURCES ray_walk_gl_test.cpp scene_fixture.cpp
 city_add_test(far_field_residual_test SOURCES far_field_residual_test.cpp ../render/test_scenes.cpp
   LIBS city_bench city_runtime city_bake city_scenegen glm::glm LABELS gl)
 target_include_directories(far_field_residual_test PRIVATE ../render)
+
+# Issue 12, the picture: the ground layout from the walls (CPU), and the natural and classic looks (gl).
+city_add_test(ground_layout_test SOURCES ground_layout_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm)
+city_add_test(natural_look_test SOURCES natural_look_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm LABELS gl)

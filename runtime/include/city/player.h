@@ -31,6 +31,7 @@ struct PlayerSettings {
     std::function<void(int written, int frames, const std::filesystem::path& file)> onFrameRecorded;
     std::filesystem::path textures;    // folder of PNGs instead of the procedural set
     bool fly = false;                  // window: start in fly mode
+    int psnrFactor = 0;                // offscreen: > 0 measures the last pose's PSNR against factor x factor supersampling
     // Projection, traversal flags and GPU counters (textures come from `textures` above).
     ColumnRendererOptions renderer;
 };
@@ -57,6 +58,7 @@ struct OffscreenReport {
     uint64_t fragmentShaderInvocations = 0; // pipeline-statistics cross-check, all frames
     uint32_t passesMax = 0;
     uint32_t maxColumnSpans = 0;
+    double psnr = 0; // dB against the supersampled frame (settings.psnrFactor > 0)
     GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
 };
 
