@@ -656,10 +656,14 @@ void timeSection(std::ostream& md, const ReportInput& in) {
     {
         md << "\n### Shading\n\nThe walk's middle frame, column renderer only (median of 3): class view "
               "against textured "
-              "shading (procedural textures).\n\n| scene | class view ms | textured ms |\n|---|---|---|\n";
+              "shading (procedural textures, the natural look); texture filtering as the PSNR of the textured "
+              "frame against the same renderer's 4x4 supersampled frame (box-filtered down in linear light), on "
+              "that frame and on the first fly-over frame (issue 12: at least 38 dB).\n\n"
+              "| scene | class view ms | textured ms | PSNR walk dB | PSNR fly-over dB |\n|---|---|---|---|---|\n";
         for (const BenchSceneData& sc : data.scenes)
             md << "| " << sc.name << " | " << formatNumber(sc.classesMs, 1) << " | "
-               << formatNumber(sc.texturedMs, 1) << " |\n";
+               << formatNumber(sc.texturedMs, 1) << " | " << formatNumber(sc.psnrWalk, 1) << " | "
+               << formatNumber(sc.psnrFly, 1) << " |\n";
     }
     if (!data.calibration.empty()) {
         md << "\n### This GL, without the column renderer's traversal\n\nThe same " << size

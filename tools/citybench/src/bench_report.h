@@ -83,6 +83,9 @@ struct BenchSceneData {
     std::vector<std::string> notes;
     // The walk's middle pose, column renderer only, median of 3: class view against textured shading.
     double classesMs = 0, texturedMs = 0;
+    // Texture filtering (issue 12): PSNR in dB of the textured frame against its 4x4 supersampled frame
+    // (city/image_quality.h), the walk's middle pose and the first fly-over pose; 0 = not measured.
+    double psnrWalk = 0, psnrFly = 0;
 };
 
 struct BenchData {

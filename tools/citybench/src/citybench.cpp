@@ -1,3 +1,4 @@
+#include "city/image_quality.h"
 #include "city/citybench.h"
 #include "bench_report.h"
 #include "city/bake.h"
@@ -502,6 +503,11 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
             };
             sd.classesMs = time(Shading::Classes);
             sd.texturedMs = time(Shading::Textured);
+            // Texture filtering: the same renderer at 4x4 the size, box-filtered down in linear light.
+            sd.psnrWalk = supersampledQuality(*r.column, pose, options.viewport).psnr;
+            if (!fly.empty()) {
+                sd.psnrFly = supersampledQuality(*r.column, fly.front(), options.viewport).psnr;
+            }
         }
         for (size_t k = 0; k < walk.size(); ++k) {
             const bool keep = options.images && k == walk.size() / 2;
