@@ -218,10 +218,11 @@ vec3 onPlane(vec2 fc, vec3 p, vec3 n)
 
 // The layout at local xz (ground_layout.h sampleGroundLayout): x = open (1) or street (0), y = distance
 // to the nearest wall, z = street width, w = signed offset from the centre line; angle: the wall's direction.
-vec4 groundLayoutAt(vec2 xz, out float angle)
+vec4 groundLayoutAt(vec2 xz, out float angle, out bool corner)
 {
     vec2 g = (xz - uLayoutOrigin) / uLayoutTexel - 0.5;
     angle = 0.0;
+    corner = false;
     if (any(lessThan(g, vec2(-0.5))) || any(greaterThan(g, vec2(uLayoutSize) - 0.5))) {
         return vec4(1.0, 64.0, 0.0, 0.0);
     }
@@ -240,7 +241,9 @@ vec4 groundLayoutAt(vec2 xz, out float angle)
     vec4 side = open ? w * isOpen : w * (1.0 - isOpen);
     vec2 ra = (side.x * vec2(t00.ra) + side.y * vec2(t10.ra) + side.z * vec2(t01.ra) + side.w * vec2(t11.ra)) / max(side.x + side.y + side.z + side.w, 1e-6);
     float heaviest = max(max(side.x, side.y), max(side.z, side.w));
-    uint dir = side.x == heaviest ? t00.g : side.y == heaviest ? t10.g : side.z == heaviest ? t01.g : t11.g;
+    uvec4 h = side.x == heaviest ? t00 : side.y == heaviest ? t10 : side.z == heaviest ? t01 : t11;
+    uint dir = h.g;
+    corner = h.b != 0u;
     angle = float(dir) / 256.0 * 3.14159265;
     if (open) {
         return vec4(1.0, ra.x * kLayoutUnit, 0.0, 0.0);
@@ -266,7 +269,8 @@ float dashes(float a, float w, float period, float duty)
 vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
 {
     float angle;
-    vec4 l = groundLayoutAt(p.xz, angle);
+    bool corner;
+    vec4 l = groundLayoutAt(p.xz, angle, corner);
     vec2 along = vec2(cos(angle), sin(angle)), across = vec2(-along.y, along.x);
     vec2 dx = px.xz - p.xz, dy = py.xz - p.xz;
     float wAcross = max(abs(dot(dx, across)) + abs(dot(dy, across)), 0.02);
@@ -285,7 +289,7 @@ vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
         pave = 1.0 - beyond(kerbAt, d, wAcross);
         road = beyond(kerbAt + 0.15, d, wAcross);
         kerb = 1.0 - pave - road;
-        if (l.z >= 9.0) {
+        if (l.z >= 9.0 && !corner) {
             float line = beyond(-0.075, l.w, wAcross) - beyond(0.075, l.w, wAcross);
             mark = road * line * dashes(dot(p.xz, along), wAlong, 6.0, 0.5);
             road -= mark;

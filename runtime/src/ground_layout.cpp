@@ -164,21 +164,69 @@ GroundLayout makeGroundLayout(const BakedCity& city, size_t maxTexels)
                 angle -= kPi;
             }
             out[1] = uint8_t(std::min(255L, std::lround(angle / kPi * 256.0f) % 256));
-            // Sphere tracing away from the nearest wall to the one opposite.
-            float width = std::numeric_limits<float>::infinity();
-            if (d < 64.0f) {
+            // Sphere tracing from c along dir to the next wall: the distance, or infinity past the open width.
+            const auto across = [&](glm::vec2 dir, float start) {
                 float travelled = 0, here = d;
-                for (int step = 0; step < 64 && d + travelled <= kGroundOpenWidth; ++step) {
+                for (int step = 0; step < 64 && start + travelled <= kGroundOpenWidth; ++step) {
                     travelled += std::max(here, 0.5f * texel);
-                    if (!wallDistance(c + n * travelled, &here)) {
+                    if (!wallDistance(c + dir * travelled, &here)) {
                         break;
                     }
                     if (here < hitDistance) {
-                        width = d + travelled + here;
-                        break;
+                        return start + travelled + here;
                     }
                 }
+                return std::numeric_limits<float>::infinity();
+            };
+            float width = std::numeric_limits<float>::infinity();
+            const glm::vec2 ab = s.b - s.a;
+            const bool corner = d > 1e-3f && std::abs(glm::dot(c - q, ab)) > 1e-3f * glm::length(ab);
+            if (d < 64.0f) {
+                // Away from the nearest wall to the one opposite; past a wall's end (a street corner) also
+                // square to the wall, or a crossing would measure its diagonal and count as open ground.
+                width = across(n, d);
+                if (corner && glm::length(ab) > 0) {
+                    glm::vec2 square = glm::normalize(glm::vec2(-ab.y, ab.x));
+                    square = glm::dot(square, c - q) >= 0 ? square : -square;
+                    width = std::min(width, across(square, glm::dot(c - s.a, square)));
+                }
             }
+            bool crossing = false;
+            if (!(width <= kGroundOpenWidth) && d < 20.0f) {
+                // Nothing opposite: open land, or a crossing / T-junction whose far side is a street. Walls
+                // within 40 m in two or more other directions (of 8, not toward the nearest wall) make it a
+                // street; lone buildings in open land keep their grass.
+                int hits = 0;
+                float nearestHit = std::numeric_limits<float>::infinity();
+                for (int k = 0; k < 8; ++k) {
+                    const float a = float(k) * (kPi / 4.0f);
+                    const glm::vec2 dir(std::cos(a), std::sin(a));
+                    if (glm::dot(dir, -n) > 0.7f) {
+                        continue;
+                    }
+                    float travelled = 0, here = d;
+                    for (int step = 0; step < 48 && travelled <= 40.0f; ++step) {
+                        travelled += std::max(here, 0.5f * texel);
+                        if (!wallDistance(c + dir * travelled, &here)) {
+                            break;
+                        }
+                        if (here < hitDistance) {
+                            const glm::vec2 p = c + dir * travelled;
+                            const long hi = long(std::floor((p.x - layout.originX) / texel)), hj = long(std::floor((p.y - layout.originZ) / texel));
+                            if (nearest[size_t(hj) * w + size_t(hi)] != id) { // the nearest wall itself does not count
+                                ++hits;
+                                nearestHit = std::min(nearestHit, travelled + here);
+                            }
+                            break;
+                        }
+                    }
+                }
+                if (hits >= 2) {
+                    width = std::clamp(d + nearestHit, 2.0f * d, kGroundOpenWidth);
+                    crossing = true;
+                }
+            }
+            out[2] = corner || crossing ? 1 : 0;
             if (width <= kGroundOpenWidth) {
                 const float side = std::abs(n.x) >= std::abs(n.y) ? (n.x >= 0 ? 1.0f : -1.0f) : (n.y >= 0 ? 1.0f : -1.0f);
                 const float v = std::clamp((d - 0.5f * width) * side, -31.75f, 31.75f);
@@ -224,6 +272,7 @@ GroundSample sampleGroundLayout(const GroundLayout& layout, float x, float z)
             if (wt[k] > best) {
                 best = wt[k];
                 sample.angle = float(t[k][1]) / 256.0f * kPi;
+                sample.corner = t[k][2] != 0;
             }
         }
     }
@@ -255,7 +304,7 @@ GroundKind classifyGround(const GroundSample& s, float along)
         return GroundKind::Kerb;
     }
     const float dash = along / 6.0f - std::floor(along / 6.0f);
-    if (s.width >= 9.0f && std::abs(s.centre) < 0.075f && dash < 0.5f) {
+    if (s.width >= 9.0f && !s.corner && std::abs(s.centre) < 0.075f && dash < 0.5f) {
         return GroundKind::Marking;
     }
     return GroundKind::Roadway;

@@ -22,7 +22,8 @@ namespace city {
 //                nearest wall, so it is continuous, and linear, across the centre of a street);
 //       open:    round(d / 0.25 m), the distance to the nearest wall, 255 = 63.75 m or more.
 //   G = the nearest wall's direction, angle in [0, pi) in 256 steps (for patterns along the street).
-//   B = 0 (reserved).
+//   B = 1 where the nearest wall point is a wall's end (around street corners, crossings: no centre
+//       line there), else 0.
 struct GroundLayout {
     float originX = 0, originZ = 0;
     float texel = 1;             // metres per texel
@@ -46,6 +47,7 @@ struct GroundSample {
     float width = 0;     // street: wall to wall across, metres
     float centre = 0;    // street: signed offset from the centre line, metres
     float angle = 0;     // the nearest wall's direction, radians in [0, pi)
+    bool corner = false; // nearest to a wall's end: a corner or crossing (no centre line)
 };
 GroundSample sampleGroundLayout(const GroundLayout& layout, float x, float z);
 
@@ -53,7 +55,7 @@ enum class GroundKind { Pavement, Kerb, Roadway, Marking, Earth, Grass };
 
 // The rule both sides use. Streets: pavement up to clamp(0.15 width, 1.5, 4) m from the facade, a 0.15 m
 // kerb, roadway; a 0.15 m centre line on streets at least 9 m wide (`along`: metres along the street;
-// dashes of 3 m every 6 m); streets under 6 m are paved throughout. Open ground: pavement within 2.5 m of
+// dashes of 3 m every 6 m; none at corners); streets under 6 m are paved throughout. Open ground: pavement within 2.5 m of
 // a wall, earth to 5 m, grass beyond.
 GroundKind classifyGround(const GroundSample& sample, float along);
 
