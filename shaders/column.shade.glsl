@@ -58,6 +58,17 @@ vec3 planePoint(float planeY, vec3 ray)
 
 float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
 
+// The point on the hit's vertical line that projects to this pixel's row: clip = A + y * B, solved for y.
+vec3 wallPointOfRow(vec2 fragCoord, vec2 gHit)
+{
+    vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
+    vec4 B = uViewProj[1];
+    float ndcY = fragCoord.y / float(uViewport.y) * 2.0 - 1.0;
+    float den = B.y - ndcY * B.w;
+    float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
+    return vec3(gHit.x, y, gHit.y);
+}
+
 // The classic look (and the class view): the colour and depth of the pixel at fragCoord (window
 // coordinates) in a span of class and segment `info` (class << 24 | id) with attribute `hit`.
 void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
@@ -65,13 +76,8 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
     if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
-        // The height on the hit's vertical line that projects to this row: clip = A + y * B, solved for y.
-        vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
-        vec4 B = uViewProj[1];
-        float ndcY = fragCoord.y / float(uViewport.y) * 2.0 - 1.0;
-        float den = B.y - ndcY * B.w;
-        float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
-        vec3 p = vec3(gHit.x, y, gHit.y);
+        vec3 p = wallPointOfRow(fragCoord, gHit);
+        float y = p.y;
         depth = windowDepth(p);
         if (uClassShading != 0) {
             color = classColor(cls);
@@ -319,13 +325,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
     if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
-        // As shadeClassic: the height on the hit's vertical line that projects to this row.
-        vec4 A = uViewProj * vec4(gHit.x, 0.0, gHit.y, 1.0);
-        vec4 B = uViewProj[1];
-        float ndcY = fragCoord.y / float(uViewport.y) * 2.0 - 1.0;
-        float den = B.y - ndcY * B.w;
-        float y = abs(den) > 1e-12 ? (ndcY * A.w - A.y) / den : uEye.y;
-        vec3 p = vec3(gHit.x, y, gHit.y);
+        vec3 p = wallPointOfRow(fragCoord, gHit);
         depth = windowDepth(p);
         vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
         vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
@@ -333,7 +333,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec2 along = ends.zw - ends.xy;
         vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
         vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
-        vec2 uv = vec2(dot(gHit - ends.xy, along) * scale.x, (y - h.x) * scale.y);
+        vec2 uv = vec2(dot(gHit - ends.xy, along) * scale.x, (p.y - h.x) * scale.y);
         // Gradients on the wall's own plane, one pixel right and up.
         vec3 q = onPlane(fragCoord, p, normal);
         vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, normal), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, normal);
