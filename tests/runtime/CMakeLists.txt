@@ -26,3 +26,6 @@ target_include_directories(far_field_residual_test PRIVATE ../render)
 
 # Building identity (issue 13): a baked city of named buildings picked at pixels known from geometry.
 city_add_test(picking_test SOURCES picking_test.cpp LIBS city_runtime city_bake glm::glm LABELS gl)
+# Issue 12, the picture: the ground layout from the walls (CPU), and the natural and classic looks (gl).
+city_add_test(ground_layout_test SOURCES ground_layout_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm)
+city_add_test(natural_look_test SOURCES natural_look_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm LABELS gl)

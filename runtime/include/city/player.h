@@ -35,6 +35,7 @@ struct PlayerSettings {
     // Offscreen: the pixel (x from the left, y from the TOP, as in the screenshot) whose building the last
     // frame reports (OffscreenReport::pickJson; picking.h).
     std::optional<std::array<int, 2>> pick;
+    int psnrFactor = 0;                // offscreen: > 0 measures the last pose's PSNR against factor x factor supersampling
     // Projection, traversal flags and GPU counters (textures come from `textures` above).
     ColumnRendererOptions renderer;
 };
@@ -61,6 +62,7 @@ struct OffscreenReport {
     uint64_t fragmentShaderInvocations = 0; // pipeline-statistics cross-check, all frames
     uint32_t passesMax = 0;
     uint32_t maxColumnSpans = 0;
+    double psnr = 0; // dB against the supersampled frame (settings.psnrFactor > 0)
     GpuCounters counters; // summed over all frames (valid with settings.renderer.gpuCounters)
     std::string pickJson; // with settings.pick: what drew that pixel in the last frame (pickJson in picking.h)
 };
