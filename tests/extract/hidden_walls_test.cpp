@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -237,22 +236,27 @@ TEST(HiddenWalls, DisabledAndSameFacingCopiesStay) {
 }
 
 TEST(HiddenWalls, ManyWallsOnOneLineStayLinear) {
-    // 20000 overlapping walls on one line, alternating facing (junk): at most 64 open walls of a facing
-    // are paired with each new one, so the work grows linearly (twice the walls: twice the time).
-    std::vector<Wall> walls;
-    for (int k = 0; k < 20000; ++k) {
-        Wall w;
-        w.p0 = k % 2 ? dvec2(100 + k * 1e-3, 0) : dvec2(k * 1e-3, 0);
-        w.p1 = k % 2 ? dvec2(k * 1e-3, 0) : dvec2(100 + k * 1e-3, 0);
-        w.ymax = 10;
-        w.building = uint32_t(k);
-        walls.push_back(w);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    const city::HiddenWallStats s = city::removeHiddenWalls(walls);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0);
-    EXPECT_EQ(s.wallsBefore, 20000u);
+    // Overlapping walls on one line, alternating facing (junk): at most 64 open walls of a facing are paired
+    // with each new one, so the work grows linearly. Counted in pairs tested, not seconds: a clock fails on
+    // a loaded machine, the count only on quadratic behaviour (all pairs: n^2 / 4, 2.5 10^7 at 10000 walls).
+    const auto pairsFor = [](int n) {
+        std::vector<Wall> walls;
+        for (int k = 0; k < n; ++k) {
+            Wall w;
+            w.p0 = k % 2 ? dvec2(100 + k * 1e-3, 0) : dvec2(k * 1e-3, 0);
+            w.p1 = k % 2 ? dvec2(k * 1e-3, 0) : dvec2(100 + k * 1e-3, 0);
+            w.ymax = 10;
+            w.building = uint32_t(k);
+            walls.push_back(w);
+        }
+        const city::HiddenWallStats s = city::removeHiddenWalls(walls);
+        EXPECT_EQ(s.wallsBefore, uint64_t(n));
+        return s.pairsTested;
+    };
+    const uint64_t pairs = pairsFor(10000), doubled = pairsFor(20000);
+    EXPECT_GT(pairs, 0u);
+    EXPECT_LE(pairs, 64u * 10000u);
+    EXPECT_LE(doubled, 2 * pairs + 64u * 64u); // twice the walls: twice the work (plus the sweep's start)
 }
 
 TEST(HiddenWalls, GeneratedCityRemovesOnlyHiddenParts) {

@@ -115,6 +115,7 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
 
     std::vector<Hidden> hidden;
     auto tryPair = [&](uint32_t ia, uint32_t ib) { // ia runs along the canonical direction, ib against it
+        ++stats.pairsTested;
         const Wall& a = walls[ia];
         const Wall& b = walls[ib];
         if (std::abs(a.ymax - b.ymax) > tol || std::min(a.ymax, b.ymax) <= std::max(a.ymin, b.ymin)) return;

@@ -22,6 +22,8 @@ struct HiddenWallStats {
     uint64_t piecesKept = 0;   // exposed pieces those walls became
     double areaRemoved = 0;    // square metres of wall removed
     uint64_t segmentBytesSaved = 0; // segment texture bytes (formats' segmentTextureSize), before minus after
+    uint64_t pairsTested = 0;  // opposite-facing wall pairs the sweep compared: its work, linear in the walls
+                               // (at most 64 per wall), counted so that tests can check it without a clock
 };
 
 // Removes the parts of walls that nobody outside the buildings can see and whose absence the column
