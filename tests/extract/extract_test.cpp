@@ -1,6 +1,8 @@
 // Wall extraction on hand-built scenes. Every expected value is worked out from the geometry by hand.
 #include "city/wall_extractor.h"
 
+#include "scene_builder.h"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -17,39 +19,7 @@ using city::DiscardReason;
 using glm::dvec2;
 using glm::dvec3;
 
-struct SceneBuilder {
-    city::InputScene scene;
-
-    uint32_t vertex(dvec3 p) {
-        scene.vertices.push_back(p);
-        return uint32_t(scene.vertices.size() - 1);
-    }
-    // A face on existing vertex ids.
-    uint32_t face(std::initializer_list<uint32_t> ids, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
-        city::InputFace f;
-        f.firstCorner = uint32_t(scene.cornerVertex.size());
-        f.cornerCount = uint32_t(ids.size());
-        f.building = building;
-        for (uint32_t id : ids) scene.cornerVertex.push_back(id);
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
-        scene.faces.push_back(f);
-        scene.buildingCount = std::max(scene.buildingCount, building + 1);
-        return uint32_t(scene.faces.size() - 1);
-    }
-    // A face with its own vertices (OBJ exports often repeat shared positions).
-    uint32_t face(std::initializer_list<dvec3> ps, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
-        city::InputFace f;
-        f.firstCorner = uint32_t(scene.cornerVertex.size());
-        f.cornerCount = uint32_t(ps.size());
-        f.building = building;
-        for (dvec3 p : ps) scene.cornerVertex.push_back(vertex(p));
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
-        scene.faces.push_back(f);
-        scene.buildingCount = std::max(scene.buildingCount, building + 1);
-        return uint32_t(scene.faces.size() - 1);
-    }
-    city::ExtractResult extract(const city::ExtractOptions& o = {}) const { return city::extractWalls(scene, o); }
-};
+using city::test::SceneBuilder;
 
 uint64_t count(const city::ExtractResult& r, DiscardReason why) { return r.discarded[size_t(why)]; }
 

@@ -1,6 +1,7 @@
 #include "city/wall_extractor.h"
 
 #include "wall_cover.h"
+#include "wall_extractor_stages.h"
 
 #include <glm/geometric.hpp>
 
@@ -29,6 +30,12 @@ const char* discardReasonName(DiscardReason reason) {
 }
 
 uint64_t ExtractResult::discardedTotal() const { return std::accumulate(discarded.begin(), discarded.end(), uint64_t(0)); }
+
+using detail::Candidate;
+using detail::CoverEdge;
+using detail::CoverScratch;
+using detail::CoverStrip;
+using detail::PendingWall;
 
 namespace {
 
@@ -134,6 +141,14 @@ struct BottomCorners {
     }
 };
 
+void discard(ExtractResult& result, DiscardReason reason, uint64_t n = 1) { result.discarded[size_t(reason)] += n; }
+
+double addWallArea(WallCoverage& cov, const Wall& w) {
+    const double a = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
+    cov.segmentArea += a;
+    return a;
+}
+
 enum class FaceClass : uint8_t { Invalid, Collapsed, Sliver, NotVertical, NonPlanar, Rectangle, Candidate };
 
 // One input face, reduced to its distinct corners, with its Newell normal.
@@ -143,14 +158,8 @@ struct FaceGeometry {
     glm::dvec3 normal{0};         // Newell normal, length = 2 * area
 };
 
-struct Limits {
-    double sinLean;  // |n.y| / |n| at most this: near-vertical
-    double cosAngle; // horizontal normals of one wall face differ by at most angleTolerance
-    double plane;    // planeTolerance
-};
-
 // `flip`: the face belongs to an inside-out building; its corners are taken in reverse order.
-FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const ExtractOptions& opt, const Limits& lim,
+FaceClass analyzeFace(const InputScene& scene, const InputFace& face, const ExtractOptions& opt, const detail::ExtractLimits& lim,
                       bool flip, FaceGeometry& g) {
     g.vertex.clear();
     g.corner.clear();
@@ -242,16 +251,6 @@ Wall makeWall(const Frame& f, const ForEachCorner& forEachCorner, const InputSce
     return w;
 }
 
-// A near-vertical face (or a sliver) waiting to be grouped.
-struct Candidate {
-    uint32_t face;
-    uint32_t firstVertex; // into the flat vertex lists (welded ids, corner indices)
-    uint32_t vertexCount;
-    bool sliver;
-    bool duplicate;
-    glm::dvec3 normal; // Newell normal (zero for slivers)
-};
-
 struct EdgeEntry {
     uint64_t key;
     uint32_t candidate;
@@ -279,10 +278,49 @@ void radixSortEdges(std::vector<EdgeEntry>& v) {
     }
 }
 
-struct PendingWall {
-    Wall wall;
-    uint32_t firstFace;
-};
+// Rectangle test of a vertex loop with normal N (same as analyzeFace's last step).
+bool loopIsRectangle(const InputScene& scene, const uint32_t* loop, size_t n, const glm::dvec3& N, const ExtractOptions& opt) {
+    const glm::dvec3 o = scene.vertices[loop[0]];
+    const Frame f = Frame::make(o, N);
+    Box box;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec3& p = scene.vertices[loop[k]];
+        box.add(f.u(p), p.y, f.dist(p));
+    }
+    if (!box.planar(opt.planarTolerance)) return false;
+    for (size_t k = 0; k < n; ++k) {
+        const glm::dvec3& p = scene.vertices[loop[k]];
+        const glm::dvec3& q = scene.vertices[loop[(k + 1) % n]];
+        const double up = f.u(p), uq = f.u(q);
+        box.signedArea += 0.5 * (up * (q.y - o.y) - uq * (p.y - o.y));
+        if (!box.onBoundary(up, p.y, opt.rectangleTolerance)) return false;
+    }
+    return box.filled(opt.rectangleTolerance);
+}
+
+// Two triangles sharing an edge with consistent winding, as one quad loop (vertex ids and corner ids).
+bool pairAsQuad(const InputScene& scene, const FaceGeometry& t1, const FaceGeometry& t2, FaceGeometry& quad) {
+    if (t1.vertex.size() != 3 || t2.vertex.size() != 3) return false;
+    auto same = [&](uint32_t a, uint32_t b) { return a == b || scene.vertices[a] == scene.vertices[b]; };
+    for (int k = 0; k < 3; ++k) {
+        const uint32_t x = t1.vertex[size_t(k)], y = t1.vertex[size_t(k + 1) % 3], z = t1.vertex[size_t(k + 2) % 3];
+        for (int m = 0; m < 3; ++m) {
+            // t2 must hold the edge y -> x (opposite direction: consistent winding).
+            if (!same(t2.vertex[size_t(m)], y) || !same(t2.vertex[size_t(m + 1) % 3], x)) continue;
+            const size_t w = size_t(m + 2) % 3;
+            if (same(t2.vertex[w], z)) return false;
+            quad.vertex = {x, t2.vertex[w], y, z};
+            quad.corner = {t1.corner[size_t(k)], t2.corner[w], t1.corner[size_t(k + 1) % 3], t1.corner[size_t(k + 2) % 3]};
+            quad.normal = t1.normal + t2.normal;
+            return true;
+        }
+    }
+    return false;
+}
+
+} // namespace
+
+namespace detail {
 
 // Closed buildings (vector area ~ 0) with a negative signed volume are inside out.
 std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& opt, uint64_t& flipped) {
@@ -338,72 +376,19 @@ std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOp
     return flip;
 }
 
-// Rectangle test of a vertex loop with normal N (same as analyzeFace's last step).
-bool loopIsRectangle(const InputScene& scene, const uint32_t* loop, size_t n, const glm::dvec3& N, const ExtractOptions& opt) {
-    const glm::dvec3 o = scene.vertices[loop[0]];
-    const Frame f = Frame::make(o, N);
-    Box box;
-    for (size_t k = 0; k < n; ++k) {
-        const glm::dvec3& p = scene.vertices[loop[k]];
-        box.add(f.u(p), p.y, f.dist(p));
-    }
-    if (!box.planar(opt.planarTolerance)) return false;
-    for (size_t k = 0; k < n; ++k) {
-        const glm::dvec3& p = scene.vertices[loop[k]];
-        const glm::dvec3& q = scene.vertices[loop[(k + 1) % n]];
-        const double up = f.u(p), uq = f.u(q);
-        box.signedArea += 0.5 * (up * (q.y - o.y) - uq * (p.y - o.y));
-        if (!box.onBoundary(up, p.y, opt.rectangleTolerance)) return false;
-    }
-    return box.filled(opt.rectangleTolerance);
-}
-
-// Two triangles sharing an edge with consistent winding, as one quad loop (vertex ids and corner ids).
-bool pairAsQuad(const InputScene& scene, const FaceGeometry& t1, const FaceGeometry& t2, FaceGeometry& quad) {
-    if (t1.vertex.size() != 3 || t2.vertex.size() != 3) return false;
-    auto same = [&](uint32_t a, uint32_t b) { return a == b || scene.vertices[a] == scene.vertices[b]; };
-    for (int k = 0; k < 3; ++k) {
-        const uint32_t x = t1.vertex[size_t(k)], y = t1.vertex[size_t(k + 1) % 3], z = t1.vertex[size_t(k + 2) % 3];
-        for (int m = 0; m < 3; ++m) {
-            // t2 must hold the edge y -> x (opposite direction: consistent winding).
-            if (!same(t2.vertex[size_t(m)], y) || !same(t2.vertex[size_t(m + 1) % 3], x)) continue;
-            const size_t w = size_t(m + 2) % 3;
-            if (same(t2.vertex[w], z)) return false;
-            quad.vertex = {x, t2.vertex[w], y, z};
-            quad.corner = {t1.corner[size_t(k)], t2.corner[w], t1.corner[size_t(k + 1) % 3], t1.corner[size_t(k + 2) % 3]};
-            quad.normal = t1.normal + t2.normal;
-            return true;
-        }
-    }
-    return false;
-}
-
-} // namespace
-
-ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
-    ExtractResult result;
-    result.inputFaces = scene.faces.size();
-    auto discard = [&](DiscardReason r, uint64_t n = 1) { result.discarded[size_t(r)] += n; };
+ExtractLimits ExtractLimits::of(const ExtractOptions& opt) {
     const double planeTol = opt.planeTolerance >= 0 ? opt.planeTolerance : opt.wallTolerance;
     const double angle = std::clamp(opt.angleTolerance, 0.0, 89.0) * 3.14159265358979323846 / 180.0;
-    const Limits lim{std::max(opt.verticalTolerance, std::sin(angle)), std::cos(angle), planeTol};
+    return {std::max(opt.verticalTolerance, std::sin(angle)), std::cos(angle), planeTol};
+}
+
+ClassifiedFaces classifyFaces(const InputScene& scene, const ExtractOptions& opt, const std::vector<uint8_t>& flip,
+                              ExtractResult& result) {
+    const ExtractLimits lim = ExtractLimits::of(opt);
     WallCoverage& cov = result.coverage;
-
-    const std::vector<uint8_t> flip = insideOutBuildings(scene, opt, result.flippedBuildings);
-
-    auto addWallArea = [&](const Wall& w) {
-        const double a = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
-        cov.segmentArea += a;
-        return a;
-    };
-
-    // Pass 1: classify every face on its own. Rectangles (and consecutive triangle pairs forming one)
-    // become walls at once, other near-vertical faces and slivers may be grouped.
-    std::vector<PendingWall> single;
+    ClassifiedFaces out;
+    std::vector<PendingWall>& single = out.single;
     single.reserve(scene.faces.size());
-    std::vector<Candidate> candidates;
-    std::vector<uint32_t> candidateVertices; // input vertex ids, later replaced by welded ids
-    std::vector<uint32_t> candidateCorners;  // the corner index of each (for UVs)
     FaceGeometry g, g2, quad;
     auto faceArea = [&](const FaceGeometry& fg, FaceClass cls) {
         if (cls == FaceClass::Invalid || cls == FaceClass::Collapsed || cls == FaceClass::Sliver) return;
@@ -433,17 +418,17 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
     for (uint32_t i = 0; i < scene.faces.size(); ++i) {
         const InputFace& face = scene.faces[i];
         if (face.surface == SurfaceKind::Roof || face.surface == SurfaceKind::Ground) {
-            discard(face.surface == SurfaceKind::Roof ? DiscardReason::RoofSurface : DiscardReason::GroundSurface);
+            discard(result, face.surface == SurfaceKind::Roof ? DiscardReason::RoofSurface : DiscardReason::GroundSurface);
             continue;
         }
         const bool flipped = face.building < flip.size() && flip[face.building];
         const FaceClass cls = analyzeFace(scene, face, opt, lim, flipped, g);
         faceArea(g, cls);
         switch (cls) {
-        case FaceClass::Invalid: discard(DiscardReason::InvalidNumbers); break;
-        case FaceClass::Collapsed: discard(DiscardReason::Degenerate); break;
-        case FaceClass::NotVertical: discard(DiscardReason::NotVertical); break;
-        case FaceClass::NonPlanar: discard(DiscardReason::NonPlanar); break;
+        case FaceClass::Invalid: discard(result, DiscardReason::InvalidNumbers); break;
+        case FaceClass::Collapsed: discard(result, DiscardReason::Degenerate); break;
+        case FaceClass::NotVertical: discard(result, DiscardReason::NotVertical); break;
+        case FaceClass::NonPlanar: discard(result, DiscardReason::NonPlanar); break;
         case FaceClass::Rectangle: emitSingle(g, i, 1); break;
         case FaceClass::Sliver:
         case FaceClass::Candidate:
@@ -467,283 +452,311 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
                 }
             }
             if (!opt.mergeCoplanarFaces) {
-                discard(cls == FaceClass::Sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
+                discard(result, cls == FaceClass::Sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
                 break;
             }
-            candidates.push_back({i, uint32_t(candidateVertices.size()), uint32_t(g.vertex.size()), cls == FaceClass::Sliver,
-                                  false, cls == FaceClass::Sliver ? glm::dvec3(0) : g.normal});
-            candidateVertices.insert(candidateVertices.end(), g.vertex.begin(), g.vertex.end());
-            candidateCorners.insert(candidateCorners.end(), g.corner.begin(), g.corner.end());
+            out.candidates.push_back({i, uint32_t(out.vertices.size()), uint32_t(g.vertex.size()), cls == FaceClass::Sliver,
+                                      false, cls == FaceClass::Sliver ? glm::dvec3(0) : g.normal});
+            out.vertices.insert(out.vertices.end(), g.vertex.begin(), g.vertex.end());
+            out.corners.insert(out.corners.end(), g.corner.begin(), g.corner.end());
             break;
         }
     }
-    for (const PendingWall& p : single) cov.coveredArea += addWallArea(p.wall);
+    for (const PendingWall& p : single) cov.coveredArea += addWallArea(cov, p.wall);
+    return out;
+}
 
-    std::vector<PendingWall> grouped;
-    if (!candidates.empty()) {
-        // Weld candidate corners by position (rounded to weldTolerance), so that faces with separate
-        // vertex indices for the same point still share edges.
-        const double inv = 1.0 / opt.weldTolerance;
-        std::vector<uint32_t> weldOf(scene.vertices.size(), kNone);
-        std::vector<uint32_t> weldVertex; // welded id -> a representative input vertex
-        std::vector<std::array<int64_t, 3>> weldKey;
-        HashIndex weldIndex(candidateVertices.size());
-        for (uint32_t& v : candidateVertices) {
-            if (weldOf[v] == kNone) {
-                const glm::dvec3& p = scene.vertices[v];
-                const std::array<int64_t, 3> k{quantize(p.x, inv), quantize(p.y, inv), quantize(p.z, inv)};
-                uint64_t h = mix64(mix64(mix64(uint64_t(k[0])) ^ uint64_t(k[1])) ^ uint64_t(k[2]));
-                for (;;) { // resolve hash collisions by rehashing (rare)
-                    uint32_t* slot = weldIndex.find(h);
-                    if (*slot == kNone) {
-                        *slot = uint32_t(weldVertex.size());
-                        weldVertex.push_back(v);
-                        weldKey.push_back(k);
-                    }
-                    if (weldKey[*slot] == k) {
-                        weldOf[v] = *slot;
-                        break;
-                    }
-                    h = mix64(h + 1);
+std::vector<uint32_t> weldCorners(const InputScene& scene, double weldTolerance, std::vector<uint32_t>& vertices) {
+    const double inv = 1.0 / weldTolerance;
+    std::vector<uint32_t> weldOf(scene.vertices.size(), kNone);
+    std::vector<uint32_t> weldVertex; // welded id -> a representative input vertex
+    std::vector<std::array<int64_t, 3>> weldKey;
+    HashIndex weldIndex(vertices.size());
+    for (uint32_t& v : vertices) {
+        if (weldOf[v] == kNone) {
+            const glm::dvec3& p = scene.vertices[v];
+            const std::array<int64_t, 3> k{quantize(p.x, inv), quantize(p.y, inv), quantize(p.z, inv)};
+            uint64_t h = mix64(mix64(mix64(uint64_t(k[0])) ^ uint64_t(k[1])) ^ uint64_t(k[2]));
+            for (;;) { // resolve hash collisions by rehashing (rare)
+                uint32_t* slot = weldIndex.find(h);
+                if (*slot == kNone) {
+                    *slot = uint32_t(weldVertex.size());
+                    weldVertex.push_back(v);
+                    weldKey.push_back(k);
                 }
-            }
-            v = weldOf[v];
-        }
-        auto weldPos = [&](uint32_t w) -> const glm::dvec3& { return scene.vertices[weldVertex[w]]; };
-
-        // Copies of a face (same welded corners): same winding anywhere, or opposite winding in one building.
-        {
-            std::vector<std::pair<uint64_t, uint32_t>> sig;
-            std::vector<uint32_t> sa, sb;
-            auto sorted = [&](const Candidate& cd, std::vector<uint32_t>& out) {
-                out.assign(candidateVertices.begin() + cd.firstVertex, candidateVertices.begin() + cd.firstVertex + cd.vertexCount);
-                std::sort(out.begin(), out.end());
-            };
-            for (uint32_t c = 0; c < candidates.size(); ++c) {
-                if (candidates[c].sliver) continue;
-                sorted(candidates[c], sa);
-                uint64_t h = mix64(sa.size());
-                for (uint32_t id : sa) h = mix64(h ^ id);
-                sig.push_back({h, c});
-            }
-            std::sort(sig.begin(), sig.end());
-            for (size_t x = 0; x < sig.size();) {
-                size_t y = x + 1;
-                while (y < sig.size() && sig[y].first == sig[x].first) ++y;
-                for (size_t m = x + 1; m < y; ++m) {
-                    Candidate& later = candidates[sig[m].second];
-                    sorted(later, sb);
-                    for (size_t e = x; e < m; ++e) {
-                        const Candidate& earlier = candidates[sig[e].second];
-                        if (earlier.duplicate) continue;
-                        sorted(earlier, sa);
-                        if (sa != sb) continue;
-                        const bool sameWinding = glm::dot(earlier.normal, later.normal) > 0;
-                        const bool sameBuilding = scene.faces[earlier.face].building == scene.faces[later.face].building;
-                        if (sameWinding || (sameBuilding && opt.reversedCopyInBuildingIsDuplicate)) {
-                            later.duplicate = true;
-                            break;
-                        }
-                    }
+                if (weldKey[*slot] == k) {
+                    weldOf[v] = *slot;
+                    break;
                 }
-                x = y;
-            }
-            for (const Candidate& cd : candidates)
-                if (cd.duplicate) discard(DiscardReason::Duplicate);
-        }
-
-        // Edges between welded corners and the adjacency between faces sharing one.
-        std::vector<EdgeEntry> edges;
-        edges.reserve(candidateVertices.size());
-        for (uint32_t c = 0; c < candidates.size(); ++c) {
-            const Candidate& cd = candidates[c];
-            if (cd.duplicate) continue;
-            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                uint32_t a = candidateVertices[cd.firstVertex + k];
-                uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
-                if (a == b) continue;
-                if (a > b) std::swap(a, b);
-                edges.push_back({uint64_t(a) << 32 | b, c});
+                h = mix64(h + 1);
             }
         }
-        radixSortEdges(edges); // by key, candidates in order within a key
-        std::vector<uint32_t> adjStart(candidates.size() + 1, 0), adj;
-        for (int pass = 0; pass < 2; ++pass) {
-            std::vector<uint32_t> fill;
-            if (pass == 1) {
-                std::partial_sum(adjStart.begin(), adjStart.end(), adjStart.begin());
-                adj.resize(adjStart.back());
-                fill.assign(adjStart.begin(), adjStart.end() - 1);
-            }
-            for (size_t i = 0; i < edges.size();) {
-                size_t j = i + 1;
-                while (j < edges.size() && edges[j].key == edges[i].key) ++j;
-                // An edge shared by many faces (junk, or a fuzzed file) links them in a chain, not all pairs:
-                // the adjacency stays linear in the input.
-                const bool chain = j - i > 8;
-                for (size_t x = i; x < j; ++x)
-                    for (size_t y = x + 1; y < (chain ? std::min(j, x + 2) : j); ++y) {
-                        const uint32_t a = edges[x].candidate, b = edges[y].candidate;
-                        if (a == b) continue;
-                        if (pass == 0) {
-                            ++adjStart[a + 1], ++adjStart[b + 1];
-                        } else {
-                            adj[fill[a]++] = b;
-                            adj[fill[b]++] = a;
-                        }
-                    }
-                i = j;
-            }
-        }
-
-        // Region growing from each face in input order: the running vertical plane of the group.
-        std::vector<uint8_t> assigned(candidates.size(), 0);
-        std::vector<uint32_t> members, queue;
-        std::vector<detail::CoverEdge> coverEdges;
-        std::vector<detail::CoverStrip> strips;
-        detail::CoverScratch scratch;
-        const double halfPlane = 0.5 * planeTol;
-        struct Plane {
-            glm::dvec2 n{0};      // sum of horizontal Newell normals
-            glm::dvec2 centre{0}; // sum of area * centroid
-            double area = 0;
-            glm::dvec2 unit() const { return glm::normalize(n); }
-            glm::dvec2 c() const { return centre / area; }
-        };
-        auto addToPlane = [&](Plane& pl, const Candidate& cd) {
-            if (cd.sliver) return;
-            const double a = 0.5 * glm::length(cd.normal);
-            glm::dvec2 mean(0);
-            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
-                mean += glm::dvec2(p.x, p.z);
-            }
-            mean /= double(cd.vertexCount);
-            pl.n += glm::dvec2(cd.normal.x, cd.normal.z);
-            pl.centre += a * mean;
-            pl.area += a;
-        };
-        auto withinPlane = [&](const Plane& pl, const Candidate& cd) {
-            const glm::dvec2 n = pl.unit(), c = pl.c();
-            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
-                if (std::abs(glm::dot(glm::dvec2(p.x, p.z) - c, n)) > halfPlane) return false;
-            }
-            return true;
-        };
-        for (uint32_t seed = 0; seed < candidates.size(); ++seed) {
-            const Candidate& sc = candidates[seed];
-            if (sc.sliver || sc.duplicate || assigned[seed]) continue;
-            assigned[seed] = 1;
-            Plane plane;
-            addToPlane(plane, sc);
-            if (!withinPlane(plane, sc)) { // leans (or bends) more than the tolerance allows
-                discard(DiscardReason::NonPlanar);
-                continue;
-            }
-            const uint32_t building = scene.faces[sc.face].building;
-            const int32_t texture = scene.faces[sc.face].texture;
-            members.assign(1, seed);
-            queue.assign(1, seed);
-            for (size_t q = 0; q < queue.size(); ++q) {
-                const uint32_t m = queue[q];
-                for (uint32_t a = adjStart[m]; a < adjStart[m + 1]; ++a) {
-                    const uint32_t nb = adj[a];
-                    if (assigned[nb]) continue;
-                    const Candidate& cd = candidates[nb];
-                    // One building, one material: a texture change (shop storey / facade) is a wall boundary.
-                    if (scene.faces[cd.face].building != building || scene.faces[cd.face].texture != texture) continue;
-                    if (!cd.sliver) {
-                        const glm::dvec2 nh(cd.normal.x, cd.normal.z);
-                        const double l = glm::length(nh);
-                        if (!(l > 0) || glm::dot(nh / l, plane.unit()) < lim.cosAngle) continue;
-                    }
-                    if (!withinPlane(plane, cd)) continue;
-                    assigned[nb] = 1;
-                    members.push_back(nb);
-                    queue.push_back(nb);
-                    addToPlane(plane, cd);
-                }
-            }
-
-            // The group's frame: u along the wall, outline edges (used an odd number of times).
-            const glm::dvec2 nh = plane.unit(), centre = plane.c();
-            const glm::dvec2 d(nh.y, -nh.x);
-            coverEdges.clear();
-            double smin = std::numeric_limits<double>::infinity(), smax = -smin, tmin = smin, tmax = -smin;
-            double umin = smin, umax = -smin, ymin = smin, ymax = -smin;
-            uint32_t solid = 0, slivers = 0, triangles = 0;
-            for (uint32_t mi = 0; mi < members.size(); ++mi) {
-                const Candidate& cd = candidates[members[mi]];
-                solid += !cd.sliver;
-                slivers += cd.sliver;
-                triangles += (!cd.sliver && cd.vertexCount == 3);
-                for (uint32_t k = 0; k < cd.vertexCount; ++k) {
-                    const uint32_t a = candidateVertices[cd.firstVertex + k];
-                    const uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
-                    const glm::dvec3& p = weldPos(a);
-                    const double u = glm::dot(glm::dvec2(p.x, p.z) - centre, d);
-                    umin = std::min(umin, u), umax = std::max(umax, u), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
-                    if (scene.hasUVs()) {
-                        const glm::dvec2& t = scene.cornerUV[candidateCorners[cd.firstVertex + k]];
-                        smin = std::min(smin, t.x), smax = std::max(smax, t.x), tmin = std::min(tmin, t.y), tmax = std::max(tmax, t.y);
-                    }
-                    if (a == b) continue;
-                    const glm::dvec3& q = weldPos(b);
-                    coverEdges.push_back({u, p.y, glm::dot(glm::dvec2(q.x, q.z) - centre, d), q.y, glm::dvec2(p.x, p.z),
-                                          glm::dvec2(q.x, q.z), mi});
-                }
-            }
-            // Lay strips out from the same world end for both faces of a back-to-back wall.
-            const bool fromHighU = std::abs(d.x) >= std::abs(d.y) ? d.x < 0 : d.y < 0;
-            strips.clear();
-            if (detail::coverFace(coverEdges, opt.wallTolerance,
-                                  opt.uncoveredTolerance >= 0 ? opt.uncoveredTolerance : 4.0 * opt.wallTolerance, 1e-6,
-                                  opt.minCoverHeight, fromHighU, opt.maxCoverRectangles, scratch, strips))
-                ++cov.coarsenedFaces;
-            if (strips.empty()) {
-                for (uint32_t m : members) discard(candidates[m].sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
-                continue;
-            }
-            const InputFace& firstFace = scene.faces[sc.face];
-            const bool uv = scene.hasUVs() && (smax - smin > 1e-12 || tmax - tmin > 1e-12);
-            for (size_t k = 0; k < strips.size(); ++k) {
-                const detail::CoverStrip& st = strips[k];
-                Wall w;
-                w.p0 = st.p0;
-                w.p1 = st.p1;
-                w.ymin = st.ybot;
-                w.ymax = st.ytop;
-                const double width = glm::length(w.p1 - w.p0), height = w.ymax - w.ymin;
-                if (uv) {
-                    w.sRepeat = (smax - smin) * (umax > umin ? (st.u1 - st.u0) / (umax - umin) : 1.0);
-                    w.tRepeat = (tmax - tmin) * (ymax > ymin ? height / (ymax - ymin) : 1.0);
-                } else {
-                    w.sRepeat = width / opt.textureMetres;
-                    w.tRepeat = height / opt.textureMetres;
-                }
-                w.sourceTexture = firstFace.texture;
-                w.building = firstFace.building;
-                w.sourceFaceCount = k == 0 ? uint32_t(members.size()) : 0u;
-                addWallArea(w);
-                cov.coveredArea += st.coveredArea;
-                cov.outsideArea += std::max(0.0, (st.u1 - st.u0) * height - st.coveredArea);
-                cov.maxOutside = std::max(cov.maxOutside, st.maxOutside);
-                grouped.push_back({w, sc.face});
-            }
-            result.absorbedSlivers += slivers;
-            ++cov.coveredFaces;
-            cov.coverRectangles += strips.size();
-            if (solid > 1) ++result.mergedGroups;
-            if (solid == 2 && triangles == 2 && strips.size() == 1) ++result.mergedTrianglePairs;
-        }
-        for (uint32_t c = 0; c < candidates.size(); ++c)
-            if (!assigned[c] && !candidates[c].duplicate) discard(DiscardReason::Sliver); // slivers no wall took
+        v = weldOf[v];
     }
+    return weldVertex;
+}
 
-    // Merge both lists by first face, dropping duplicate walls on the way.
+void markCopies(const InputScene& scene, const ExtractOptions& opt, const std::vector<uint32_t>& vertices,
+                std::vector<Candidate>& candidates, ExtractResult& result) {
+    std::vector<std::pair<uint64_t, uint32_t>> sig;
+    std::vector<uint32_t> sa, sb;
+    auto sorted = [&](const Candidate& cd, std::vector<uint32_t>& out) {
+        out.assign(vertices.begin() + cd.firstVertex, vertices.begin() + cd.firstVertex + cd.vertexCount);
+        std::sort(out.begin(), out.end());
+    };
+    for (uint32_t c = 0; c < candidates.size(); ++c) {
+        if (candidates[c].sliver) continue;
+        sorted(candidates[c], sa);
+        uint64_t h = mix64(sa.size());
+        for (uint32_t id : sa) h = mix64(h ^ id);
+        sig.push_back({h, c});
+    }
+    std::sort(sig.begin(), sig.end());
+    for (size_t x = 0; x < sig.size();) {
+        size_t y = x + 1;
+        while (y < sig.size() && sig[y].first == sig[x].first) ++y;
+        for (size_t m = x + 1; m < y; ++m) {
+            Candidate& later = candidates[sig[m].second];
+            sorted(later, sb);
+            for (size_t e = x; e < m; ++e) {
+                const Candidate& earlier = candidates[sig[e].second];
+                if (earlier.duplicate) continue;
+                sorted(earlier, sa);
+                if (sa != sb) continue;
+                const bool sameWinding = glm::dot(earlier.normal, later.normal) > 0;
+                const bool sameBuilding = scene.faces[earlier.face].building == scene.faces[later.face].building;
+                if (sameWinding || (sameBuilding && opt.reversedCopyInBuildingIsDuplicate)) {
+                    later.duplicate = true;
+                    break;
+                }
+            }
+        }
+        x = y;
+    }
+    for (const Candidate& cd : candidates)
+        if (cd.duplicate) discard(result, DiscardReason::Duplicate);
+}
+
+FaceGroups groupFaces(const InputScene& scene, const ExtractOptions& opt, const ClassifiedFaces& faces,
+                      const std::vector<uint32_t>& weldVertex, ExtractResult& result) {
+    const ExtractLimits lim = ExtractLimits::of(opt);
+    const std::vector<Candidate>& candidates = faces.candidates;
+    const std::vector<uint32_t>& candidateVertices = faces.vertices;
+    auto weldPos = [&](uint32_t w) -> const glm::dvec3& { return scene.vertices[weldVertex[w]]; };
+
+    // Edges between welded corners and the adjacency between faces sharing one.
+    std::vector<EdgeEntry> edges;
+    edges.reserve(candidateVertices.size());
+    for (uint32_t c = 0; c < candidates.size(); ++c) {
+        const Candidate& cd = candidates[c];
+        if (cd.duplicate) continue;
+        for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+            uint32_t a = candidateVertices[cd.firstVertex + k];
+            uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
+            if (a == b) continue;
+            if (a > b) std::swap(a, b);
+            edges.push_back({uint64_t(a) << 32 | b, c});
+        }
+    }
+    radixSortEdges(edges); // by key, candidates in order within a key
+    std::vector<uint32_t> adjStart(candidates.size() + 1, 0), adj;
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<uint32_t> fill;
+        if (pass == 1) {
+            std::partial_sum(adjStart.begin(), adjStart.end(), adjStart.begin());
+            adj.resize(adjStart.back());
+            fill.assign(adjStart.begin(), adjStart.end() - 1);
+        }
+        for (size_t i = 0; i < edges.size();) {
+            size_t j = i + 1;
+            while (j < edges.size() && edges[j].key == edges[i].key) ++j;
+            // An edge shared by many faces (junk, or a fuzzed file) links them in a chain, not all pairs:
+            // the adjacency stays linear in the input.
+            const bool chain = j - i > 8;
+            for (size_t x = i; x < j; ++x)
+                for (size_t y = x + 1; y < (chain ? std::min(j, x + 2) : j); ++y) {
+                    const uint32_t a = edges[x].candidate, b = edges[y].candidate;
+                    if (a == b) continue;
+                    if (pass == 0) {
+                        ++adjStart[a + 1], ++adjStart[b + 1];
+                    } else {
+                        adj[fill[a]++] = b;
+                        adj[fill[b]++] = a;
+                    }
+                }
+            i = j;
+        }
+    }
+    edges = {};
+
+    // Region growing from each face in input order: the running vertical plane of the group.
+    FaceGroups out;
+    std::vector<uint8_t> assigned(candidates.size(), 0);
+    std::vector<uint32_t>& members = out.members;
+    members.reserve(candidates.size());
+    const double halfPlane = 0.5 * lim.plane;
+    struct Plane {
+        glm::dvec2 n{0};      // sum of horizontal Newell normals
+        glm::dvec2 centre{0}; // sum of area * centroid
+        double area = 0;
+        glm::dvec2 unit() const { return glm::normalize(n); }
+        glm::dvec2 c() const { return centre / area; }
+    };
+    auto addToPlane = [&](Plane& pl, const Candidate& cd) {
+        if (cd.sliver) return;
+        const double a = 0.5 * glm::length(cd.normal);
+        glm::dvec2 mean(0);
+        for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+            const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
+            mean += glm::dvec2(p.x, p.z);
+        }
+        mean /= double(cd.vertexCount);
+        pl.n += glm::dvec2(cd.normal.x, cd.normal.z);
+        pl.centre += a * mean;
+        pl.area += a;
+    };
+    auto withinPlane = [&](const Plane& pl, const Candidate& cd) {
+        const glm::dvec2 n = pl.unit(), c = pl.c();
+        for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+            const glm::dvec3& p = weldPos(candidateVertices[cd.firstVertex + k]);
+            if (std::abs(glm::dot(glm::dvec2(p.x, p.z) - c, n)) > halfPlane) return false;
+        }
+        return true;
+    };
+    for (uint32_t seed = 0; seed < candidates.size(); ++seed) {
+        const Candidate& sc = candidates[seed];
+        if (sc.sliver || sc.duplicate || assigned[seed]) continue;
+        assigned[seed] = 1;
+        Plane plane;
+        addToPlane(plane, sc);
+        if (!withinPlane(plane, sc)) { // leans (or bends) more than the tolerance allows
+            discard(result, DiscardReason::NonPlanar);
+            continue;
+        }
+        const uint32_t building = scene.faces[sc.face].building;
+        const int32_t texture = scene.faces[sc.face].texture;
+        const size_t first = members.size();
+        members.push_back(seed);
+        for (size_t q = first; q < members.size(); ++q) { // the members are the breadth-first queue
+            const uint32_t m = members[q];
+            for (uint32_t a = adjStart[m]; a < adjStart[m + 1]; ++a) {
+                const uint32_t nb = adj[a];
+                if (assigned[nb]) continue;
+                const Candidate& cd = candidates[nb];
+                // One building, one material: a texture change (shop storey / facade) is a wall boundary.
+                if (scene.faces[cd.face].building != building || scene.faces[cd.face].texture != texture) continue;
+                if (!cd.sliver) {
+                    const glm::dvec2 nh(cd.normal.x, cd.normal.z);
+                    const double l = glm::length(nh);
+                    if (!(l > 0) || glm::dot(nh / l, plane.unit()) < lim.cosAngle) continue;
+                }
+                if (!withinPlane(plane, cd)) continue;
+                assigned[nb] = 1;
+                members.push_back(nb);
+                addToPlane(plane, cd);
+            }
+        }
+        out.groups.push_back({seed, uint32_t(first), uint32_t(members.size() - first), plane.unit(), plane.c()});
+    }
+    for (uint32_t c = 0; c < candidates.size(); ++c)
+        if (!assigned[c] && !candidates[c].duplicate) discard(result, DiscardReason::Sliver); // slivers no group took
+    return out;
+}
+
+std::vector<PendingWall> coverGroups(const InputScene& scene, const ExtractOptions& opt, const ClassifiedFaces& faces,
+                                     const std::vector<uint32_t>& weldVertex, const FaceGroups& groups,
+                                     ExtractResult& result) {
+    const std::vector<Candidate>& candidates = faces.candidates;
+    const std::vector<uint32_t>& candidateVertices = faces.vertices;
+    auto weldPos = [&](uint32_t w) -> const glm::dvec3& { return scene.vertices[weldVertex[w]]; };
+    WallCoverage& cov = result.coverage;
+    std::vector<PendingWall> grouped;
+    std::vector<CoverEdge> coverEdges;
+    std::vector<CoverStrip> strips;
+    CoverScratch scratch;
+    for (const FaceGroup& group : groups.groups) {
+        const Candidate& sc = candidates[group.seed];
+        const uint32_t* members = groups.members.data() + group.firstMember;
+        // The group's frame: u along the wall, outline edges (used an odd number of times).
+        const glm::dvec2 nh = group.normal, centre = group.centre;
+        const glm::dvec2 d(nh.y, -nh.x);
+        coverEdges.clear();
+        double smin = std::numeric_limits<double>::infinity(), smax = -smin, tmin = smin, tmax = -smin;
+        double umin = smin, umax = -smin, ymin = smin, ymax = -smin;
+        uint32_t solid = 0, slivers = 0, triangles = 0;
+        for (uint32_t mi = 0; mi < group.memberCount; ++mi) {
+            const Candidate& cd = candidates[members[mi]];
+            solid += !cd.sliver;
+            slivers += cd.sliver;
+            triangles += (!cd.sliver && cd.vertexCount == 3);
+            for (uint32_t k = 0; k < cd.vertexCount; ++k) {
+                const uint32_t a = candidateVertices[cd.firstVertex + k];
+                const uint32_t b = candidateVertices[cd.firstVertex + (k + 1) % cd.vertexCount];
+                const glm::dvec3& p = weldPos(a);
+                const double u = glm::dot(glm::dvec2(p.x, p.z) - centre, d);
+                umin = std::min(umin, u), umax = std::max(umax, u), ymin = std::min(ymin, p.y), ymax = std::max(ymax, p.y);
+                if (scene.hasUVs()) {
+                    const glm::dvec2& t = scene.cornerUV[faces.corners[cd.firstVertex + k]];
+                    smin = std::min(smin, t.x), smax = std::max(smax, t.x), tmin = std::min(tmin, t.y), tmax = std::max(tmax, t.y);
+                }
+                if (a == b) continue;
+                const glm::dvec3& q = weldPos(b);
+                coverEdges.push_back({u, p.y, glm::dot(glm::dvec2(q.x, q.z) - centre, d), q.y, glm::dvec2(p.x, p.z),
+                                      glm::dvec2(q.x, q.z), mi});
+            }
+        }
+        // Lay strips out from the same world end for both faces of a back-to-back wall.
+        const bool fromHighU = std::abs(d.x) >= std::abs(d.y) ? d.x < 0 : d.y < 0;
+        strips.clear();
+        if (coverFace(coverEdges, opt.wallTolerance,
+                      opt.uncoveredTolerance >= 0 ? opt.uncoveredTolerance : 4.0 * opt.wallTolerance, 1e-6,
+                      opt.minCoverHeight, fromHighU, opt.maxCoverRectangles, scratch, strips))
+            ++cov.coarsenedFaces;
+        if (strips.empty()) {
+            for (uint32_t mi = 0; mi < group.memberCount; ++mi)
+                discard(result, candidates[members[mi]].sliver ? DiscardReason::Sliver : DiscardReason::NotRectangle);
+            continue;
+        }
+        const InputFace& firstFace = scene.faces[sc.face];
+        const bool uv = scene.hasUVs() && (smax - smin > 1e-12 || tmax - tmin > 1e-12);
+        for (size_t k = 0; k < strips.size(); ++k) {
+            const CoverStrip& st = strips[k];
+            Wall w;
+            w.p0 = st.p0;
+            w.p1 = st.p1;
+            w.ymin = st.ybot;
+            w.ymax = st.ytop;
+            const double width = glm::length(w.p1 - w.p0), height = w.ymax - w.ymin;
+            if (uv) {
+                w.sRepeat = (smax - smin) * (umax > umin ? (st.u1 - st.u0) / (umax - umin) : 1.0);
+                w.tRepeat = (tmax - tmin) * (ymax > ymin ? height / (ymax - ymin) : 1.0);
+            } else {
+                w.sRepeat = width / opt.textureMetres;
+                w.tRepeat = height / opt.textureMetres;
+            }
+            w.sourceTexture = firstFace.texture;
+            w.building = firstFace.building;
+            w.sourceFaceCount = k == 0 ? group.memberCount : 0u;
+            addWallArea(cov, w);
+            cov.coveredArea += st.coveredArea;
+            cov.outsideArea += std::max(0.0, (st.u1 - st.u0) * height - st.coveredArea);
+            cov.maxOutside = std::max(cov.maxOutside, st.maxOutside);
+            grouped.push_back({w, sc.face});
+        }
+        result.absorbedSlivers += slivers;
+        ++cov.coveredFaces;
+        cov.coverRectangles += strips.size();
+        if (solid > 1) ++result.mergedGroups;
+        if (solid == 2 && triangles == 2 && strips.size() == 1) ++result.mergedTrianglePairs;
+    }
+    return grouped;
+}
+
+void mergeWalls(const std::vector<PendingWall>& single, const std::vector<PendingWall>& grouped,
+                const ExtractOptions& opt, ExtractResult& result) {
+    WallCoverage& cov = result.coverage;
     const size_t total = single.size() + grouped.size();
-    result.walls.reserve(total);
+    result.walls.reserve(result.walls.size() + total);
     const double invTol = 1.0 / opt.rectangleTolerance;
     struct WallKey {
         std::array<int64_t, 6> q;
@@ -754,6 +767,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
     std::vector<uint32_t> nextSame; // chain of kept walls with the same key
     nextSame.reserve(total);
     HashIndex wallIndex(total);
+    const size_t base = result.walls.size(); // keys[k] belongs to result.walls[base + k]
     auto accept = [&](const Wall& w) {
         std::array<int64_t, 2> a{quantize(w.p0.x, invTol), quantize(w.p0.y, invTol)};
         std::array<int64_t, 2> b{quantize(w.p1.x, invTol), quantize(w.p1.y, invTol)};
@@ -766,8 +780,8 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         for (uint32_t other = *slot; other != kNone; other = nextSame[other]) {
             if (keys[other].q != key.q) continue;
             const bool sameFacing = keys[other].reversed == key.reversed;
-            if (sameFacing || (opt.reversedCopyInBuildingIsDuplicate && result.walls[other].building == w.building)) {
-                discard(DiscardReason::Duplicate, w.sourceFaceCount);
+            if (sameFacing || (opt.reversedCopyInBuildingIsDuplicate && result.walls[base + other].building == w.building)) {
+                discard(result, DiscardReason::Duplicate, w.sourceFaceCount);
                 const double area = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
                 cov.segmentArea -= area;
                 cov.coveredArea -= area; // a duplicate wall represents nothing new
@@ -776,7 +790,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         }
         keys.push_back(key);
         nextSame.push_back(*slot); // a hash collision only lengthens the chain; keys are compared exactly
-        *slot = uint32_t(result.walls.size());
+        *slot = uint32_t(keys.size() - 1);
         result.walls.push_back(w);
         result.keptFaces += w.sourceFaceCount;
     };
@@ -787,6 +801,24 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
         else
             accept(grouped[gi++].wall);
     }
+}
+
+} // namespace detail
+
+ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
+    using namespace detail;
+    ExtractResult result;
+    result.inputFaces = scene.faces.size();
+    const std::vector<uint8_t> flip = insideOutBuildings(scene, opt, result.flippedBuildings);
+    ClassifiedFaces faces = classifyFaces(scene, opt, flip, result);
+    std::vector<PendingWall> grouped;
+    if (!faces.candidates.empty()) {
+        const std::vector<uint32_t> weldVertex = weldCorners(scene, opt.weldTolerance, faces.vertices);
+        markCopies(scene, opt, faces.vertices, faces.candidates, result);
+        const FaceGroups groups = groupFaces(scene, opt, faces, weldVertex, result);
+        grouped = coverGroups(scene, opt, faces, weldVertex, groups, result);
+    }
+    mergeWalls(faces.single, grouped, opt, result);
     return result;
 }
 
