@@ -7,7 +7,7 @@
 #include "exr_texture_file.h"
 #include "file_io.h"
 #include "manifest_json.h"
-#include "parallel.h"
+#include "city/parallel.h"
 #include "staging_folder.h"
 
 #include <sys/stat.h>

@@ -1,12 +1,12 @@
 #include "city/batch_bake.h"
 #include "city/error.h"
 #include "city/input_readers.h"
+#include "city/parallel.h"
 
 #include <nlohmann/json.hpp>
 #include <zlib.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -18,7 +18,6 @@
 #include <ostream>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #ifndef CITY_VERSION
 #define CITY_VERSION "unknown"
@@ -445,18 +444,9 @@ int runBatch(const BatchOptions& options, std::ostream& out, std::ostream& err) 
 
     std::vector<Outcome> outcomes(options.inputs.size());
     std::mutex errMutex;
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-        for (size_t k = next++; k < options.inputs.size(); k = next++)
-            outcomes[k] = bakeOne(options.inputs[k], destinations[k], options, err, errMutex);
-    };
-    const unsigned threads = std::clamp<unsigned>(options.jobs, 1, unsigned(options.inputs.size()));
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t)
-        pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool)
-        t.join();
+    // bakeOne catches every failure into its outcome: nothing for runTasks to rethrow.
+    detail::runTasks(options.inputs.size(), std::clamp<unsigned>(options.jobs, 1, unsigned(options.inputs.size())),
+                     [&](size_t k) { outcomes[k] = bakeOne(options.inputs[k], destinations[k], options, err, errMutex); });
 
     int exitCode = 0;
     for (const Outcome& o : outcomes) {

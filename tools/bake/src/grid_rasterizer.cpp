@@ -1,11 +1,10 @@
 #include "city/grid_rasterizer.h"
 #include "city/error.h"
+#include "city/parallel.h"
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <thread>
 
 namespace city {
 
@@ -117,32 +116,14 @@ CellLists rasterizeSegments(const std::vector<Segment>& segments, const GridSpec
     CellLists out;
     out.first.assign(cells + 1, 0);
     if (threads == 0)
-        threads = std::max(1u, std::thread::hardware_concurrency());
+        threads = detail::defaultThreads();
     // Bands of rows, each visiting every segment but touching only its own cells: no sharing, and each
     // cell's ids come out in id order whatever the number of bands.
     const uint32_t bands = std::max(1u, std::min<uint32_t>(threads, grid.cellsZ));
     auto inBands = [&](auto&& work) {
-        std::vector<std::thread> pool;
-        std::vector<std::exception_ptr> failures(bands);
-        for (uint32_t b = 0; b < bands; ++b) {
-            const int64_t lo = int64_t(uint64_t(grid.cellsZ) * b / bands), hi = int64_t(uint64_t(grid.cellsZ) * (b + 1) / bands);
-            auto run = [&, b, lo, hi] {
-                try {
-                    work(lo, hi);
-                } catch (...) {
-                    failures[b] = std::current_exception();
-                }
-            };
-            if (b + 1 < bands)
-                pool.emplace_back(run);
-            else
-                run();
-        }
-        for (std::thread& t : pool)
-            t.join();
-        for (const std::exception_ptr& f : failures)
-            if (f)
-                std::rethrow_exception(f);
+        detail::runTasks(bands, bands, [&](size_t b) {
+            work(int64_t(uint64_t(grid.cellsZ) * b / bands), int64_t(uint64_t(grid.cellsZ) * (b + 1) / bands));
+        });
     };
     // Pass 1: count per cell (stored shifted by one so the prefix sum lands in place).
     inBands([&](int64_t lo, int64_t hi) {

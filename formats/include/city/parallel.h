@@ -1,5 +1,8 @@
-// A tiny task runner for the writer: runs tasks 0..count-1 on up to `threads` threads (the calling one
-// included), and rethrows the first failure (in task order) after all have finished. Private to city_formats.
+// The one task runner of the baker and the writer: runs tasks 0..count-1 on up to `threads` threads (the
+// calling one included; threads for this call only, no pool kept), and rethrows the first failure (in task
+// order) after all have finished. Used for the writer's textures, the rasterizer's bands of rows and the
+// batch's inputs: a few coarse tasks each, for which starting threads costs microseconds against stages of
+// tenths of seconds (README, dependencies: why not oneTBB).
 #pragma once
 
 #include <algorithm>
