@@ -115,15 +115,25 @@ template <class Visit> void forEachFootPoint(const TerrainSample& s, double spac
 // may end up above the field, none of the nodes below the lowest foot in its cells), which shrinks the
 // burial of lower feet next to higher ones. Nodes with no foot in their cells are filled by pull-push.
 // Clamped to [lo, hi].
+struct Foot {
+    uint32_t i, j;
+    double fx, fz, y;
+};
+
+// The feet sorted by cell, kept from one fit to the next: the first fit (the finest, the largest) touches
+// the memory once, the coarser ones reuse it (fresh pages cost more than the fit's arithmetic here).
+struct FitScratch {
+    std::vector<uint32_t> cellStart, fill;
+    std::vector<Foot> byCell;
+};
+
 std::vector<double> fitOverFeet(const NodeGrid& g, const std::vector<TerrainSample>& feet,
-                                const std::vector<uint8_t>& standing, double lo, double hi, int passes) {
+                                const std::vector<uint8_t>& standing, double lo, double hi, int passes,
+                                FitScratch& scratch) {
     const uint32_t cx = std::max(g.nx, 2u) - 1, cz = std::max(g.nz, 2u) - 1;
-    struct Foot {
-        uint32_t i, j;
-        double fx, fz, y;
-    };
     const double spacing = 0.5 * g.cell;
-    std::vector<uint32_t> cellStart(size_t(cx) * cz + 1, 0);
+    std::vector<uint32_t>& cellStart = scratch.cellStart;
+    cellStart.assign(size_t(cx) * cz + 1, 0);
     const auto locateFoot = [&](double x, double z, double y) {
         Foot f;
         locate(x, g.originX, g.cell, g.nx, f.i, f.fx);
@@ -139,9 +149,12 @@ std::vector<double> fitOverFeet(const NodeGrid& g, const std::vector<TerrainSamp
             });
     for (size_t c = 1; c < cellStart.size(); ++c)
         cellStart[c] += cellStart[c - 1];
-    std::vector<Foot> byCell(cellStart.back());
+    std::vector<Foot>& byCell = scratch.byCell;
+    if (byCell.size() < cellStart.back())
+        byCell.resize(cellStart.back()); // every entry up to cellStart.back() is written below
     {
-        std::vector<uint32_t> fill(cellStart.begin(), cellStart.end() - 1);
+        std::vector<uint32_t>& fill = scratch.fill;
+        fill.assign(cellStart.begin(), cellStart.end() - 1);
         for (size_t s = 0; s < feet.size(); ++s)
             if (standing[s])
                 forEachFootPoint(feet[s], spacing, [&](double x, double z) {
@@ -258,6 +271,12 @@ std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::ve
     // Only walls standing on their building's base say where the building meets the ground; walls higher
     // up (upper storeys, the rectangles covering a gable) would only repeat the same base elsewhere.
     constexpr double kOnBase = 0.25;
+    size_t count = 0; // reserved: growing by doubling copies, and touches twice the memory, of ~100 MB in a city
+    for (const Wall& w : walls)
+        count += !(w.ymin > base[slot(w.building)] + kOnBase);
+    for (size_t f : groundFaces)
+        count += scene.faces[f].cornerCount;
+    samples.reserve(count);
     for (const Wall& w : walls) {
         if (w.ymin > base[slot(w.building)] + kOnBase)
             continue;
@@ -457,15 +476,16 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
     std::vector<double> spacings{cell}; // coarsest first
     for (cell *= 2; cell < 2 * std::max(width, depth); cell *= 2)
         spacings.insert(spacings.begin(), cell);
+    FitScratch scratch;
     const auto fit = [&](const NodeGrid& g) {
-        return fitOverFeet(g, feet, standing, lo, hi, options.descentPasses);
+        return fitOverFeet(g, feet, standing, lo, hi, options.descentPasses, scratch);
     };
     // The ground estimate: the finest field allowed. Then the coarsest field within the tolerance of it.
     const NodeGrid fine = nodeGrid(spacings.back());
-    const std::vector<double> estimate = fit(fine);
+    std::vector<double> estimate = fit(fine);
     uint32_t tried = 1;
     NodeGrid chosen = fine;
-    std::vector<double> values = estimate;
+    std::vector<double> values; // the chosen field; empty while that is the estimate (no copy of it)
     // Binary search over the steps, coarsest first (a field follows the estimate more closely as its step
     // shrinks): every fit costs about the same (each node visits the feet of its cells), so try few.
     size_t coarse = 0, fineIndex = spacings.size() - 1; // the answer lies in [coarse, fineIndex]
@@ -489,6 +509,10 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
             coarse = mid + 1;
         }
     }
+    scratch = {};
+    if (values.empty())
+        values = std::move(estimate);
+    estimate = {};
     result.step = chosen.cell;
     result.finestStep = fine.cell;
 

@@ -53,9 +53,9 @@ int64_t quantize(double v, double inverseStep) { return static_cast<int64_t>(std
 // Open-addressing table from a hash to a chain of item ids; the caller compares the items itself.
 class HashIndex {
 public:
-    explicit HashIndex(size_t expected) {
+    explicit HashIndex(size_t expected) { // at most `expected` items: filled to 2/3 at most
         size_t cap = 16;
-        while (cap < expected * 2) cap *= 2;
+        while (cap < expected + expected / 2) cap *= 2;
         slots_.assign(cap, Slot{});
         mask_ = cap - 1;
     }
@@ -471,7 +471,18 @@ std::vector<uint32_t> weldCorners(const InputScene& scene, double weldTolerance,
     std::vector<uint32_t> weldOf(scene.vertices.size(), kNone);
     std::vector<uint32_t> weldVertex; // welded id -> a representative input vertex
     std::vector<std::array<int64_t, 3>> weldKey;
-    HashIndex weldIndex(vertices.size());
+    size_t distinct = 0; // input vertices among the corners: the most welded ids there can be (a corner is
+                         // shared by several faces, so far fewer than the corners: a smaller table)
+    {
+        std::vector<uint8_t> seen(scene.vertices.size(), 0);
+        for (uint32_t v : vertices) {
+            distinct += !seen[v];
+            seen[v] = 1;
+        }
+    }
+    weldVertex.reserve(distinct);
+    weldKey.reserve(distinct);
+    HashIndex weldIndex(distinct);
     for (uint32_t& v : vertices) {
         if (weldOf[v] == kNone) {
             const glm::dvec3& p = scene.vertices[v];
