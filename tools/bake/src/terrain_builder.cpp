@@ -165,18 +165,23 @@ std::vector<double> fitOverFeet(const NodeGrid& g, const std::vector<TerrainSamp
     const size_t nodes = size_t(g.nx) * g.nz;
     std::vector<double> v(nodes, -std::numeric_limits<double>::infinity());
     std::vector<uint8_t> known(nodes, 0);
-    // The feet in the (up to four) cells around node (i, j), with the node's bilinear weight for each.
+    // The feet in the (up to four) cells around node (i, j), with the node's bilinear weight for each. A
+    // foot of cell (a, b) has f.i = a and f.j = b, so which weight the node takes is known per cell: the
+    // inner loop does not branch on it.
     const auto forFeetAround = [&](uint32_t i, uint32_t j, auto&& visit) {
-        for (uint32_t b = j > 0 ? j - 1 : 0; b <= std::min(j, cz - 1); ++b)
+        for (uint32_t b = j > 0 ? j - 1 : 0; b <= std::min(j, cz - 1); ++b) {
+            const bool lowZ = j == b; // the cell's node at its low z (weight 1 - fz), else at its high z (fz)
             for (uint32_t a = i > 0 ? i - 1 : 0; a <= std::min(i, cx - 1); ++a) {
+                const bool lowX = i == a;
                 const size_t c = size_t(b) * cx + a;
                 for (uint32_t k = cellStart[c]; k < cellStart[c + 1]; ++k) {
                     const Foot& f = byCell[k];
-                    const double wx = g.nx > 1 ? (i == f.i ? 1 - f.fx : i == f.i + 1 ? f.fx : 0.0) : 1.0;
-                    const double wz = g.nz > 1 ? (j == f.j ? 1 - f.fz : j == f.j + 1 ? f.fz : 0.0) : 1.0;
+                    const double wx = g.nx > 1 ? (lowX ? 1 - f.fx : f.fx) : 1.0;
+                    const double wz = g.nz > 1 ? (lowZ ? 1 - f.fz : f.fz) : 1.0;
                     visit(f, wx * wz);
                 }
             }
+        }
     };
     for (uint32_t j = 0; j < g.nz; ++j)
         for (uint32_t i = 0; i < g.nx; ++i)
