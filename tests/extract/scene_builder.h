@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <initializer_list>
+#include <vector>
 
 namespace city::test {
 
@@ -23,24 +24,21 @@ struct SceneBuilder {
     }
     // A face on existing vertex ids.
     uint32_t face(std::initializer_list<uint32_t> ids, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
+        return addFace(std::vector<uint32_t>(ids), building, uvs);
+    }
+    // A face with its own vertices (OBJ exports often repeat shared positions).
+    uint32_t face(std::initializer_list<dvec3> ps, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
+        std::vector<uint32_t> ids;
+        for (dvec3 p : ps) ids.push_back(vertex(p));
+        return addFace(ids, building, uvs);
+    }
+    uint32_t addFace(const std::vector<uint32_t>& ids, uint32_t building, std::initializer_list<dvec2> uvs) {
         city::InputFace f;
         f.firstCorner = uint32_t(scene.cornerVertex.size());
         f.cornerCount = uint32_t(ids.size());
         f.building = building;
-        for (uint32_t id : ids) scene.cornerVertex.push_back(id);
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
-        scene.faces.push_back(f);
-        scene.buildingCount = std::max(scene.buildingCount, building + 1);
-        return uint32_t(scene.faces.size() - 1);
-    }
-    // A face with its own vertices (OBJ exports often repeat shared positions).
-    uint32_t face(std::initializer_list<dvec3> ps, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
-        city::InputFace f;
-        f.firstCorner = uint32_t(scene.cornerVertex.size());
-        f.cornerCount = uint32_t(ps.size());
-        f.building = building;
-        for (dvec3 p : ps) scene.cornerVertex.push_back(vertex(p));
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
+        scene.cornerVertex.insert(scene.cornerVertex.end(), ids.begin(), ids.end());
+        scene.cornerUV.insert(scene.cornerUV.end(), uvs.begin(), uvs.end());
         scene.faces.push_back(f);
         scene.buildingCount = std::max(scene.buildingCount, building + 1);
         return uint32_t(scene.faces.size() - 1);

@@ -101,7 +101,8 @@ struct ExtractResult {
 
 // Keeps vertical rectangles (quads, and edge-adjacent coplanar vertical triangle pairs forming a
 // rectangle), drops and counts everything else. Deterministic: the same scene gives the same walls in
-// the same order.
+// the same order. Runs in stages (classify, weld, copies, group, cover, merge), each a function of
+// tools/bake/src/wall_extractor_stages.h.
 //
 // Details:
 // - A face that is itself a vertical rectangle becomes one wall on its own (stacked quads stay apart).
