@@ -468,9 +468,11 @@ ClassifiedFaces classifyFaces(const InputScene& scene, const ExtractOptions& opt
 
 std::vector<uint32_t> weldCorners(const InputScene& scene, double weldTolerance, std::vector<uint32_t>& vertices) {
     const double inv = 1.0 / weldTolerance;
+    const auto key = [inv](const glm::dvec3& p) {
+        return std::array<int64_t, 3>{quantize(p.x, inv), quantize(p.y, inv), quantize(p.z, inv)};
+    };
     std::vector<uint32_t> weldOf(scene.vertices.size(), kNone);
     std::vector<uint32_t> weldVertex; // welded id -> a representative input vertex
-    std::vector<std::array<int64_t, 3>> weldKey;
     size_t distinct = 0; // input vertices among the corners: the most welded ids there can be (a corner is
                          // shared by several faces, so far fewer than the corners: a smaller table)
     {
@@ -481,21 +483,19 @@ std::vector<uint32_t> weldCorners(const InputScene& scene, double weldTolerance,
         }
     }
     weldVertex.reserve(distinct);
-    weldKey.reserve(distinct);
     HashIndex weldIndex(distinct);
     for (uint32_t& v : vertices) {
         if (weldOf[v] == kNone) {
             const glm::dvec3& p = scene.vertices[v];
-            const std::array<int64_t, 3> k{quantize(p.x, inv), quantize(p.y, inv), quantize(p.z, inv)};
+            const std::array<int64_t, 3> k = key(p);
             uint64_t h = mix64(mix64(mix64(uint64_t(k[0])) ^ uint64_t(k[1])) ^ uint64_t(k[2]));
             for (;;) { // resolve hash collisions by rehashing (rare)
                 uint32_t* slot = weldIndex.find(h);
                 if (*slot == kNone) {
                     *slot = uint32_t(weldVertex.size());
                     weldVertex.push_back(v);
-                    weldKey.push_back(k);
                 }
-                if (weldKey[*slot] == k) {
+                if (key(scene.vertices[weldVertex[*slot]]) == k) { // the welded id's key: its first vertex's
                     weldOf[v] = *slot;
                     break;
                 }
@@ -773,25 +773,30 @@ void mergeWalls(const std::vector<PendingWall>& single, const std::vector<Pendin
         std::array<int64_t, 6> q;
         bool reversed;
     };
-    std::vector<WallKey> keys;
-    keys.reserve(total);
-    std::vector<uint32_t> nextSame; // chain of kept walls with the same key
-    nextSame.reserve(total);
-    HashIndex wallIndex(total);
-    const size_t base = result.walls.size(); // keys[k] belongs to result.walls[base + k]
-    auto accept = [&](const Wall& w) {
+    // Bottom edge (ends in order) and heights, rounded; computed again for a kept wall when a new one meets
+    // it in the table (rarely: a copy or a hash collision) rather than stored for every wall.
+    const auto keyOf = [invTol](const Wall& w) {
         std::array<int64_t, 2> a{quantize(w.p0.x, invTol), quantize(w.p0.y, invTol)};
         std::array<int64_t, 2> b{quantize(w.p1.x, invTol), quantize(w.p1.y, invTol)};
         const bool reversed = b < a;
         if (reversed) std::swap(a, b);
-        const WallKey key{{a[0], a[1], b[0], b[1], quantize(w.ymin, invTol), quantize(w.ymax, invTol)}, reversed};
+        return WallKey{{a[0], a[1], b[0], b[1], quantize(w.ymin, invTol), quantize(w.ymax, invTol)}, reversed};
+    };
+    std::vector<uint32_t> nextSame; // chain of kept walls with the same hash
+    nextSame.reserve(total);
+    HashIndex wallIndex(total);
+    const size_t base = result.walls.size(); // nextSame[k] belongs to result.walls[base + k]
+    auto accept = [&](const Wall& w) {
+        const WallKey key = keyOf(w);
         uint64_t h = 0;
         for (int64_t v : key.q) h = mix64(h ^ uint64_t(v));
         uint32_t* slot = wallIndex.find(h);
         for (uint32_t other = *slot; other != kNone; other = nextSame[other]) {
-            if (keys[other].q != key.q) continue;
-            const bool sameFacing = keys[other].reversed == key.reversed;
-            if (sameFacing || (opt.reversedCopyInBuildingIsDuplicate && result.walls[base + other].building == w.building)) {
+            const Wall& kept = result.walls[base + other];
+            const WallKey keptKey = keyOf(kept);
+            if (keptKey.q != key.q) continue;
+            const bool sameFacing = keptKey.reversed == key.reversed;
+            if (sameFacing || (opt.reversedCopyInBuildingIsDuplicate && kept.building == w.building)) {
                 discard(result, DiscardReason::Duplicate, w.sourceFaceCount);
                 const double area = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
                 cov.segmentArea -= area;
@@ -799,9 +804,8 @@ void mergeWalls(const std::vector<PendingWall>& single, const std::vector<Pendin
                 return;
             }
         }
-        keys.push_back(key);
         nextSame.push_back(*slot); // a hash collision only lengthens the chain; keys are compared exactly
-        *slot = uint32_t(keys.size() - 1);
+        *slot = uint32_t(nextSame.size() - 1);
         result.walls.push_back(w);
         result.keptFaces += w.sourceFaceCount;
     };
