@@ -140,6 +140,25 @@ TEST(ExtractStages, GroupJoinsEdgeConnectedFacesOfOneBuildingAndPlane) {
     EXPECT_EQ(r.discardedTotal(), 1u);
 }
 
+TEST(ExtractStages, AnEdgeSharedByManyFacesLinksThemInAChain) {
+    // n triangles on one edge (a fuzzed or broken file) would be n^2 / 2 adjacent pairs (2 10^8 at 20000);
+    // linked in a chain they are n - 1, and all still form one group.
+    const auto pairsFor = [](int n) {
+        SceneBuilder s;
+        const uint32_t a = s.vertex(dvec3(0, 0, 0)), b = s.vertex(dvec3(10, 0, 0));
+        for (int k = 0; k < n; ++k) s.face({a, b, s.vertex(dvec3(5, 1 + k * 2e-3, 0))}); // apart by more than the weld
+        city::ExtractResult r;
+        detail::ClassifiedFaces f = detail::classifyFaces(s.scene, {}, {}, r);
+        const std::vector<uint32_t> weldVertex = detail::weldCorners(s.scene, 1e-3, f.vertices);
+        detail::markCopies(s.scene, {}, f.vertices, f.candidates, r);
+        const detail::FaceGroups g = detail::groupFaces(s.scene, {}, f, weldVertex, r);
+        EXPECT_EQ(g.groups.size(), 1u);
+        return g.adjacentPairs;
+    };
+    EXPECT_EQ(pairsFor(8), 8u * 7u / 2u); // up to 8 on an edge: every pair
+    EXPECT_EQ(pairsFor(20000), 19999u);
+}
+
 TEST(ExtractStages, CoverMakesRectanglesWithinTheToleranceOfTheOutline) {
     const SceneBuilder s = gableScene();
     const city::ExtractOptions opt;

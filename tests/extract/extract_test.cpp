@@ -370,14 +370,11 @@ TEST(ExtractCover, AbsurdlyTallFaceIsBounded) {
 
 TEST(ExtractCover, ManyFacesOnOneEdgeStayLinear) {
     // 20000 coplanar triangles on the edge A-B (a fuzzed or broken file): one face, their union, without
-    // 20000^2 / 2 adjacency pairs.
+    // 20000^2 / 2 adjacency pairs (counted, not timed: ExtractStages.AnEdgeSharedByManyFacesLinksThemInAChain).
     SceneBuilder s;
     const uint32_t a = s.vertex(A), b = s.vertex(B);
     for (int k = 0; k < 20000; ++k) s.face({a, b, s.vertex(dvec3(5, 1 + k * 2e-3, 0))}); // apart by more than the weld
-    const auto t0 = std::chrono::steady_clock::now();
     const city::ExtractResult r = s.extract();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0);
     ASSERT_FALSE(r.walls.empty());
     EXPECT_EQ(r.walls[0].sourceFaceCount, 20000u); // all in one face
     double top = 0;

@@ -570,6 +570,7 @@ FaceGroups groupFaces(const InputScene& scene, const ExtractOptions& opt, const 
         }
     }
     radixSortEdges(edges); // by key, candidates in order within a key
+    FaceGroups out;
     std::vector<uint32_t> adjStart(candidates.size() + 1, 0), adj;
     for (int pass = 0; pass < 2; ++pass) {
         std::vector<uint32_t> fill;
@@ -590,6 +591,7 @@ FaceGroups groupFaces(const InputScene& scene, const ExtractOptions& opt, const 
                     if (a == b) continue;
                     if (pass == 0) {
                         ++adjStart[a + 1], ++adjStart[b + 1];
+                        ++out.adjacentPairs;
                     } else {
                         adj[fill[a]++] = b;
                         adj[fill[b]++] = a;
@@ -601,7 +603,6 @@ FaceGroups groupFaces(const InputScene& scene, const ExtractOptions& opt, const 
     edges = {};
 
     // Region growing from each face in input order: the running vertical plane of the group.
-    FaceGroups out;
     std::vector<uint8_t> assigned(candidates.size(), 0);
     std::vector<uint32_t>& members = out.members;
     members.reserve(candidates.size());

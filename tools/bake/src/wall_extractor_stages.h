@@ -86,6 +86,8 @@ struct FaceGroup {
 struct FaceGroups {
     std::vector<FaceGroup> groups; // in order of their seeds
     std::vector<uint32_t> members; // candidate ids
+    uint64_t adjacentPairs = 0;    // face pairs the shared edges link: linear in the faces (an edge shared by
+                                   // more than 8 links them in a chain), counted for the tests
 };
 
 // Stage 4. Grows groups from each candidate in input order through shared welded edges (see
