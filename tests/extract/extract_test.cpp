@@ -1,6 +1,8 @@
 // Wall extraction on hand-built scenes. Every expected value is worked out from the geometry by hand.
 #include "city/wall_extractor.h"
 
+#include "scene_builder.h"
+
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
@@ -17,39 +19,7 @@ using city::DiscardReason;
 using glm::dvec2;
 using glm::dvec3;
 
-struct SceneBuilder {
-    city::InputScene scene;
-
-    uint32_t vertex(dvec3 p) {
-        scene.vertices.push_back(p);
-        return uint32_t(scene.vertices.size() - 1);
-    }
-    // A face on existing vertex ids.
-    uint32_t face(std::initializer_list<uint32_t> ids, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
-        city::InputFace f;
-        f.firstCorner = uint32_t(scene.cornerVertex.size());
-        f.cornerCount = uint32_t(ids.size());
-        f.building = building;
-        for (uint32_t id : ids) scene.cornerVertex.push_back(id);
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
-        scene.faces.push_back(f);
-        scene.buildingCount = std::max(scene.buildingCount, building + 1);
-        return uint32_t(scene.faces.size() - 1);
-    }
-    // A face with its own vertices (OBJ exports often repeat shared positions).
-    uint32_t face(std::initializer_list<dvec3> ps, uint32_t building = 0, std::initializer_list<dvec2> uvs = {}) {
-        city::InputFace f;
-        f.firstCorner = uint32_t(scene.cornerVertex.size());
-        f.cornerCount = uint32_t(ps.size());
-        f.building = building;
-        for (dvec3 p : ps) scene.cornerVertex.push_back(vertex(p));
-        for (dvec2 uv : uvs) scene.cornerUV.push_back(uv);
-        scene.faces.push_back(f);
-        scene.buildingCount = std::max(scene.buildingCount, building + 1);
-        return uint32_t(scene.faces.size() - 1);
-    }
-    city::ExtractResult extract(const city::ExtractOptions& o = {}) const { return city::extractWalls(scene, o); }
-};
+using city::test::SceneBuilder;
 
 uint64_t count(const city::ExtractResult& r, DiscardReason why) { return r.discarded[size_t(why)]; }
 
@@ -400,14 +370,11 @@ TEST(ExtractCover, AbsurdlyTallFaceIsBounded) {
 
 TEST(ExtractCover, ManyFacesOnOneEdgeStayLinear) {
     // 20000 coplanar triangles on the edge A-B (a fuzzed or broken file): one face, their union, without
-    // 20000^2 / 2 adjacency pairs.
+    // 20000^2 / 2 adjacency pairs (counted, not timed: ExtractStages.AnEdgeSharedByManyFacesLinksThemInAChain).
     SceneBuilder s;
     const uint32_t a = s.vertex(A), b = s.vertex(B);
     for (int k = 0; k < 20000; ++k) s.face({a, b, s.vertex(dvec3(5, 1 + k * 2e-3, 0))}); // apart by more than the weld
-    const auto t0 = std::chrono::steady_clock::now();
     const city::ExtractResult r = s.extract();
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0);
     ASSERT_FALSE(r.walls.empty());
     EXPECT_EQ(r.walls[0].sourceFaceCount, 20000u); // all in one face
     double top = 0;
