@@ -829,7 +829,7 @@ ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
     using namespace detail;
     ExtractResult result;
     result.inputFaces = scene.faces.size();
-    const std::vector<uint8_t> flip = insideOutBuildings(scene, opt, result.flippedBuildings);
+    const std::vector<uint8_t> flip = detail::insideOutBuildings(scene, opt, result.flippedBuildings);
     ClassifiedFaces faces = classifyFaces(scene, opt, flip, result);
     std::vector<PendingWall> grouped;
     if (!faces.candidates.empty()) {
