@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace city {
 namespace {
@@ -62,10 +63,10 @@ std::string boxesObj() {
 
 // The pixel (top-left origin) where world point (x, y, z) appears, from the camera conventions alone
 // (README: vertical field of view 60 degrees, aspect from the image).
-std::array<int, 2> pixelOf(double x, double y, double z) {
+std::array<int, 2> pixelOf(double x, double y, double z, double eye = kEye) {
     const double tanY = std::tan(30.0 * M_PI / 180.0), tanX = tanY * double(kWidth) / double(kHeight);
     const double sx = kWidth / 2.0 + (z / x) / tanX * (kWidth / 2.0);
-    const double sy = kHeight / 2.0 - ((y - kEye) / x) / tanY * (kHeight / 2.0);
+    const double sy = kHeight / 2.0 - ((y - eye) / x) / tanY * (kHeight / 2.0);
     return {int(std::floor(sx)), int(std::floor(sy))};
 }
 
@@ -99,12 +100,12 @@ class Picking : public ::testing::Test {
 
 // Through the player as cityplay --pick runs it: top-left pixel coordinates, JSON out.
 nlohmann::json pickThroughPlayer(const fs::path& baked, std::array<int, 2> pixel,
-                                 Pipeline pipeline = Pipeline::Geometry) {
+                                 Pipeline pipeline = Pipeline::Geometry, double eye = kEye) {
     PlayerSettings settings;
     settings.baked = baked;
     settings.offscreen = true;
     settings.size = {kWidth, kHeight};
-    settings.camera = street().position;
+    settings.camera = glm::dvec3(street().position.x, eye, street().position.z);
     settings.yawDegrees = 0;
     settings.pitchDegrees = 0;
     settings.pick = pixel;
@@ -239,6 +240,21 @@ TEST(PickingErrors, PixelOutsideTheImageOrQuadsRefused) {
     quads.spanOutput = SpanOutput::Quads;
     ColumnRenderer thesis(city, quads);
     EXPECT_THROW(thesis.render(street(), {32, 16}, Shading::Classes, false, std::array<int, 2>{1, 1}), Error);
+}
+
+// From 20 m up (pitch 0, along +X) the two front houses show their roofs (format v3 roof triangles):
+// a roof pixel names the building its triangle came from.
+TEST_F(Picking, RoofPixelsNameTheirBuilding) {
+    const double eye = 20;
+    for (const auto& [x, z, height, name] : {std::tuple{25.0, 7.0, 14.0, "Rechtes Haus"},
+                                             std::tuple{25.0, -7.0, 10.0, "Linkes Haus"}}) {
+        const std::array<int, 2> pixel = pixelOf(x, height, z, eye);
+        SCOPED_TRACE(std::string(name) + " at " + std::to_string(pixel[0]) + "," + std::to_string(pixel[1]));
+        const nlohmann::json j = pickThroughPlayer(baked_, pixel, Pipeline::Geometry, eye);
+        EXPECT_EQ(j["class"], "roof") << j.dump();
+        ASSERT_TRUE(j["building"].is_object()) << j.dump();
+        EXPECT_EQ(j["building"]["id"], name) << j.dump();
+    }
 }
 
 } // namespace
