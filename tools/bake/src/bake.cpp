@@ -146,23 +146,19 @@ Texture packLists(const CellLists& lists) {
     return t;
 }
 
-Texture packSegments(const std::vector<Segment>& segments) {
-    const auto [w, h] = segmentTextureSize(segments.size());
+// Records of CITY_SEGMENT_TEXELS (= CITY_ROOF_TEXELS) RGBA texels each, in the segments' layout.
+template <class Record>
+Texture packRecords(const std::vector<Record>& records, void (*write)(Texture&, uint32_t, const Record&)) {
+    const auto [w, h] = segmentTextureSize(records.size());
     Texture t{w, h, 4, {}};
     t.texels.assign(size_t(w) * h * 4, 0);
-    for (uint32_t id = 0; id < segments.size(); ++id)
-        writeSegment(t, id, segments[id]);
+    for (uint32_t id = 0; id < records.size(); ++id)
+        write(t, id, records[id]);
     return t;
 }
 
-Texture packRoofs(const std::vector<RoofTriangle>& roofs) {
-    const auto [w, h] = roofTextureSize(roofs.size());
-    Texture t{w, h, 4, {}};
-    t.texels.assign(size_t(w) * h * 4, 0);
-    for (uint32_t id = 0; id < roofs.size(); ++id)
-        writeRoof(t, id, roofs[id]);
-    return t;
-}
+Texture packSegments(const std::vector<Segment>& segments) { return packRecords(segments, &writeSegment); }
+Texture packRoofs(const std::vector<RoofTriangle>& roofs) { return packRecords(roofs, &writeRoof); }
 
 } // namespace
 
