@@ -736,13 +736,14 @@ fs::path writeBenchReport(const BenchData& data, const BenchOptions& options, st
     for (const BenchSceneData& s : data.scenes)
         if (s.images.column.width > 0) {
             writeComparisonPng(s.images.column, s.images.modelled, out / (s.name + "_vs_modelled.png"));
-            writeComparisonPng(s.images.column, s.images.mesh, out / (s.name + "_vs_original.png"));
+            writeComparisonPng(shopsAsWalls(s.images.column), shopsAsWalls(s.images.mesh), out / (s.name + "_vs_original.png"));
         }
     for (const BenchSceneData& s : data.scenes)
         if (s.flyImages.column.width > 0) {
             writeComparisonPng(s.flyImages.column, s.flyImages.modelled,
                                out / (s.name + "_fly_vs_modelled.png"));
-            writeComparisonPng(s.flyImages.column, s.flyImages.mesh, out / (s.name + "_fly_vs_original.png"));
+            writeComparisonPng(shopsAsWalls(s.flyImages.column), shopsAsWalls(s.flyImages.mesh),
+                               out / (s.name + "_fly_vs_original.png"));
         }
     if (options.plots)
         for (const std::string& script : plots) {
