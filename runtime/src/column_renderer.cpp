@@ -28,7 +28,6 @@ constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;
 // The natural look's two extra texture units, after gpu_layout.h's (column.shade.glsl).
-constexpr int kTexGroundLayout = CITY_TEX_UNITS, kTexGroundMaterials = CITY_TEX_UNITS + 1;
 constexpr float kHazeMetres = 2500.0f;
 
 // Anisotropic filtering where the driver has it (GL 4.6 core or GL_EXT/ARB_texture_filter_anisotropic),
@@ -363,9 +362,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.facadeLayers = int(textures.facades.size());
     s.shopLayers = int(textures.shops.size());
 
-    std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n" +
-                          "#define CITY_TEX_GROUND_LAYOUT " + std::to_string(kTexGroundLayout) + "\n" +
-                          "#define CITY_TEX_GROUND_MATERIALS " + std::to_string(kTexGroundMaterials) + "\n";
+    std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
     const std::pair<bool, const char*> flags[] = {
         {options.gpuCounters, "CITY_COUNTERS"},      {options.skipLowCells, "CITY_SKIP_CELLS"},
         {options.skipLowSegments, "CITY_SKIP_SEGMENTS"}, {options.earlyExit, "CITY_EARLY_EXIT"},
@@ -616,9 +613,9 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_TERRAIN] = s.terrain;
     units[CITY_TEX_WEDGE_FIXED] = s.fixedTexture;
     units[CITY_TEX_HEIGHT_PYRAMID] = s.heightPyramid;
+    units[CITY_TEX_GROUND_LAYOUT] = s.groundLayout;
+    units[CITY_TEX_GROUND_MATERIALS] = s.groundMaterials;
     glBindTextures(0, CITY_TEX_UNITS, units);
-    glBindTextureUnit(kTexGroundLayout, s.groundLayout);
-    glBindTextureUnit(kTexGroundMaterials, s.groundMaterials);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PASSES, s.passBuffer);
     if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {
         s.rayStateBytes = size_t(rays) * kRayStateBytes;

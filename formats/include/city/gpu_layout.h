@@ -91,7 +91,9 @@
 #define CITY_TEX_SPANS 10         /* the recorded spans, read by the resolve pass */
 #define CITY_TEX_WEDGE_FIXED 11   /* R32F: wedge boundaries' fixed vertices */
 #define CITY_TEX_ROOFS 12
-#define CITY_TEX_UNITS 13
+#define CITY_TEX_GROUND_LAYOUT 13    /* RGBA8UI: the ground layout from the walls (runtime ground_layout.h) */
+#define CITY_TEX_GROUND_MATERIALS 14 /* the natural look's ground materials (texture array) */
+#define CITY_TEX_UNITS 15
 /* Image units: */
 #define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
 /* Linear texel arrays (spans, fixed vertices) wrap at this many texels a row. */
