@@ -276,13 +276,10 @@ void clipToEdge(vec2 p, vec2 q, inout vec3 range)
     }
 }
 
-// The ray's distances over roof triangle `id` inside [tEnter, tExit] (range.xy, with the slack; range.z
-// the exact entry), and the roof's heights at range.x and range.y.
-bool roofPiece(uint id, float tEnter, float tExit, out vec3 range, out float yLo, out float yHi)
+// The ray's distances over the roof triangle a, b, c (plan) with corner heights h inside [tEnter, tExit]
+// (range.xy, with the slack; range.z the exact entry), and the roof's heights at range.x and range.y.
+bool roofPiece(vec2 a, vec2 b, vec2 c, vec3 h, float tEnter, float tExit, out vec3 range, out float yLo, out float yHi)
 {
-    vec2 a, b, c;
-    vec3 h;
-    roofCorners(id, a, b, c, h);
     range = vec3(tEnter, tExit, tEnter);
     clipToEdge(a, b, range);
     clipToEdge(b, c, range);
@@ -299,10 +296,10 @@ bool roofPiece(uint id, float tEnter, float tExit, out vec3 range, out float yLo
 // walls at the same distance (the wall under an eave comes first, then the roof above it).
 bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key)
 {
-#ifdef CITY_SKIP_SEGMENTS
     vec2 a, b, c;
     vec3 h;
     roofCorners(id, a, b, c, h);
+#ifdef CITY_SKIP_SEGMENTS
     if (!canRise(max(h.x, max(h.y, h.z)), tEnter, tExit)) {
         return false; // its highest corner stays below what the column already shows
     }
@@ -310,7 +307,7 @@ bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key
     CITY_COUNT(gCountTests);
     vec3 range;
     float yLo, yHi;
-    if (!roofPiece(id, tEnter, tExit, range, yLo, yHi)) {
+    if (!roofPiece(a, b, c, h, tEnter, tExit, range, yLo, yHi)) {
         return false;
     }
     t = min(range.z, range.y);
@@ -352,9 +349,12 @@ bool before(float ta, uint ka, float tb, uint kb)
 // from the eye shows its whole slope; one falling away shows nothing above its near edge).
 void generateRoof(uint id, float tEnter, float tExit)
 {
+    vec2 a, b, c;
+    vec3 h;
+    roofCorners(id, a, b, c, h);
     vec3 range;
     float yLo, yHi;
-    if (roofPiece(id, tEnter, tExit, range, yLo, yHi)) {
+    if (roofPiece(a, b, c, h, tEnter, tExit, range, yLo, yHi)) {
         int near = rowAt(range.x, yLo);
         roofSpan(min(near, uViewport.y), min(max(near, rowAt(range.y, yHi)), uViewport.y), id, gEye + gDir * range.x);
     }
