@@ -209,10 +209,7 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             for (uint32_t i = 0; i < count; ++i) {
                 const uint32_t id = listEntry(lists, uint64_t(offset) + i);
                 if (id & CITY_LIST_ROOF_BIT) {
-                    const float x0 = m.grid.originX + float(x) * m.grid.cellSize;
-                    const float z0 = m.grid.originZ + float(z) * m.grid.cellSize;
-                    const float roofTop = roofTopInRectangle(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), x0, z0,
-                                                             x0 + m.grid.cellSize, z0 + m.grid.cellSize);
+                    const float roofTop = roofTopInCell(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), m.grid, x, z);
                     if (roofTop > top)
                         check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its roof's top " +
                                    std::to_string(roofTop));

@@ -168,6 +168,11 @@ float roofTopInRectangle(const RoofTriangle& r, float x0, float z0, float x1, fl
     return double(f) < top ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
 }
 
+float roofTopInCell(const RoofTriangle& r, const GridSpec& grid, uint32_t i, uint32_t j) {
+    const float x0 = grid.originX + float(i) * grid.cellSize, z0 = grid.originZ + float(j) * grid.cellSize;
+    return roofTopInRectangle(r, x0, z0, x0 + grid.cellSize, z0 + grid.cellSize);
+}
+
 double roofWinding(const RoofTriangle& r) {
     return (double(r.bx) - r.ax) * (double(r.cz) - r.az) - (double(r.bz) - r.az) * (double(r.cx) - r.ax);
 }

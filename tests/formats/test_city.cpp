@@ -62,12 +62,9 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
             city.lists.texels[offset + i] = id;
             if (id < segments.size())
                 top = std::max(top, segments[id].ymax);
-            else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size()) {
-                const float x0 = m.grid.originX + float(cell % cellsX) * m.grid.cellSize;
-                const float z0 = m.grid.originZ + float(cell / cellsX) * m.grid.cellSize;
-                top = std::max(top, roofTopInRectangle(roofs[id & ~CITY_LIST_ROOF_BIT], x0, z0, x0 + m.grid.cellSize,
-                                                       z0 + m.grid.cellSize));
-            }
+            else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size())
+                top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], m.grid, uint32_t(cell % cellsX),
+                                                  uint32_t(cell / cellsX)));
         }
         // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
         city.grid.texels[cell * 2] = packCell(uint32_t(list.size()), list.empty() ? 0 : offset);

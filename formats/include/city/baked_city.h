@@ -132,5 +132,7 @@ double roofWinding(const RoofTriangle& roof);
 // it, in double, rounded up to float), or -infinity where they do not meet. The bake stores it as the
 // cell height; the validator checks it.
 float roofTopInRectangle(const RoofTriangle& roof, float x0, float z0, float x1, float z1);
+// The same over grid cell (i, j): what the cell's height (grid G) must cover.
+float roofTopInCell(const RoofTriangle& roof, const GridSpec& grid, uint32_t i, uint32_t j);
 
 } // namespace city

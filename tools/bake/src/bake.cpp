@@ -124,10 +124,8 @@ Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector
         for (uint32_t k = first; k < first + count; ++k) {
             const uint32_t id = lists.ids[k];
             if (id & CITY_LIST_ROOF_BIT) {
-                const float x0 = grid.originX + float(c % grid.cellsX) * grid.cellSize;
-                const float z0 = grid.originZ + float(c / grid.cellsX) * grid.cellSize;
-                top = std::max(top, roofTopInRectangle(roofs[id & ~CITY_LIST_ROOF_BIT], x0, z0, x0 + grid.cellSize,
-                                                       z0 + grid.cellSize));
+                top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], grid, uint32_t(c % grid.cellsX),
+                                                  uint32_t(c / grid.cellsX)));
             } else {
                 top = std::max(top, segments[id].ymax);
             }
@@ -189,7 +187,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     start = std::chrono::steady_clock::now();
     std::vector<RoofTriangle> roofs;
     if (options.roofs) {
-        const RoofResult extractedRoofs = extractRoofs(scene, options.extract);
+        const RoofResult extractedRoofs = extractRoofs(scene, options.extract, extracted.insideOut);
         report.roofFaces = extractedRoofs.faces;
         report.roofPlanArea = extractedRoofs.planArea;
         report.roofSurfaceArea = extractedRoofs.surfaceArea;

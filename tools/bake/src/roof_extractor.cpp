@@ -1,5 +1,7 @@
 #include "city/roof_extractor.h"
 
+#include "wall_extractor_stages.h"
+
 #include <GL/glu.h>
 #include <glm/geometric.hpp>
 
@@ -84,12 +86,9 @@ double planCross(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) 
 
 } // namespace
 
-RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options) {
+RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& flip) {
     RoofResult result;
-    uint64_t flipped = 0;
-    const std::vector<uint8_t> flip = insideOutBuildings(scene, options, flipped);
-    const double angle = std::clamp(options.angleTolerance, 0.0, 89.0) * 3.14159265358979323846 / 180.0;
-    const double sinLean = std::max(options.verticalTolerance, std::sin(angle)); // the wall extractor's limit
+    const double sinLean = detail::ExtractLimits::of(options).sinLean; // the wall extractor's limit
     PlanTessellator tessellator;
     std::vector<glm::dvec3> corners, triangles;
     for (const InputFace& face : scene.faces) {

@@ -821,15 +821,12 @@ void mergeWalls(const std::vector<PendingWall>& single, const std::vector<Pendin
 
 } // namespace detail
 
-std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& opt, uint64_t& flipped) {
-    return detail::insideOutBuildings(scene, opt, flipped);
-}
-
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& opt) {
     using namespace detail;
     ExtractResult result;
     result.inputFaces = scene.faces.size();
-    const std::vector<uint8_t> flip = detail::insideOutBuildings(scene, opt, result.flippedBuildings);
+    result.insideOut = insideOutBuildings(scene, opt, result.flippedBuildings);
+    const std::vector<uint8_t>& flip = result.insideOut;
     ClassifiedFaces faces = classifyFaces(scene, opt, flip, result);
     std::vector<PendingWall> grouped;
     if (!faces.candidates.empty()) {

@@ -35,9 +35,9 @@ struct RoofResult {
 };
 
 // The roof faces: those the input calls RoofSurface, and faces of unknown kind whose normal points up
-// more than the wall extractor's lean limit (sin of angleTolerance; inside-out buildings are judged
-// turned right side out, as the wall extractor does). Ground and wall surfaces are never roofs.
-// Polygons are triangulated in plan (XZ) by the GLU tessellator (odd winding rule).
-RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options);
+// more than the wall extractor's lean limit (sin of angleTolerance; the buildings marked in `insideOut`,
+// ExtractResult::insideOut, are judged turned right side out, as the wall extractor did). Ground and wall
+// surfaces are never roofs. Polygons are triangulated in plan (XZ) by the GLU tessellator (odd winding rule).
+RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& insideOut);
 
 } // namespace city

@@ -95,6 +95,7 @@ struct ExtractResult {
     uint64_t absorbedSlivers = 0;     // sliver faces kept as part of a merged wall
     uint64_t keptFaces = 0;           // sum of Wall::sourceFaceCount; keptFaces + discardedTotal() == inputFaces
     uint64_t flippedBuildings = 0;    // closed buildings with a negative signed volume, turned right side out
+    std::vector<uint8_t> insideOut;   // per building: 1 if it was one of them (its faces taken reversed)
     WallCoverage coverage;
     uint64_t discardedTotal() const;
 };
@@ -122,10 +123,6 @@ struct ExtractResult {
 //   (counted as roof_surface and ground_surface); a Wall face leaning at most angleTolerance is judged as
 //   if it were vertical (a rectangle on its own, a triangle pair's half); Unknown faces follow the normal.
 ExtractResult extractWalls(const InputScene& scene, const ExtractOptions& options = {});
-
-// Per building: 1 if it is closed and inside out (its faces are taken reversed), with fixInsideOut.
-// `flipped` counts them. extractWalls and extractRoofs use it.
-std::vector<uint8_t> insideOutBuildings(const InputScene& scene, const ExtractOptions& options, uint64_t& flipped);
 //
 // With wall covering (the defaults since issue 5), everything above holds except the rectangle test for
 // groups: faces that lean at most angleTolerance are grouped (edge-connected, same building and texture
