@@ -430,6 +430,10 @@ void processCell(uvec2 g, float tEnter, float tExit)
     }
 #endif
     uint offset = g.r & CITY_CELL_OFFSET_MASK;
+    if (count == CITY_CELL_COUNT_IN_LIST) { // a long list: its count comes first (gpu_layout.h "grid")
+        count = listEntry(offset);
+        ++offset;
+    }
 
     float hitT[kMaxHits];
     uint hitKey[kMaxHits];

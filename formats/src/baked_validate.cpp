@@ -69,8 +69,8 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         check.fail("too many segments (" + n(m.segmentCount) + ", at most " + n(CITY_MAX_SEGMENTS) + ")");
     if (m.listEntryCount > CITY_MAX_LIST_ENTRIES)
         check.fail("too many list entries (" + n(m.listEntryCount) + ", at most " + n(CITY_MAX_LIST_ENTRIES) + ")");
-    if (m.maxSegmentsPerCell > CITY_MAX_SEGMENTS_PER_CELL)
-        check.fail("maxSegmentsPerCell " + n(m.maxSegmentsPerCell) + " exceeds " + n(CITY_MAX_SEGMENTS_PER_CELL));
+    if (m.maxSegmentsPerCell > CITY_MAX_LIST_ENTRIES)
+        check.fail("maxSegmentsPerCell " + n(m.maxSegmentsPerCell) + " exceeds " + n(CITY_MAX_LIST_ENTRIES));
 
     for (TextureKind kind : detail::kAllTextures) {
         const Texture& t = detail::textureOf(city, kind);
@@ -174,12 +174,32 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
     }
 
     const Texture& lists = city.lists;
+    // Long lists' count entries (gpu_layout.h "grid"): not ids, and inside no cell's list of ids.
+    std::vector<bool> countEntry(m.listEntryCount, false);
+    for (uint32_t z = 0; z < m.grid.cellsZ; ++z)
+        for (uint32_t x = 0; x < m.grid.cellsX; ++x) {
+            const uint32_t packed = city.grid.at(x, z, 0);
+            if (cellCount(packed) != CITY_CELL_COUNT_IN_LIST)
+                continue;
+            const uint32_t offset = cellOffset(packed);
+            if (offset >= m.listEntryCount)
+                check.fail(cellName(x, z) + ": its count entry " + n(offset) + " is outside the " + n(m.listEntryCount) +
+                           " list entries");
+            const uint32_t count = listEntry(lists, offset);
+            if (count < CITY_CELL_COUNT_IN_LIST)
+                check.fail(cellName(x, z) + ": count entry " + n(offset) + " holds " + n(count) + ", below " +
+                           n(CITY_CELL_COUNT_IN_LIST) + " (a shorter list keeps its count in the grid)");
+            countEntry[offset] = true;
+        }
+
     for (uint64_t k = 0; k < lists.texels.size(); ++k) {
         const uint32_t entry = lists.texels[size_t(k)];
         if (k >= m.listEntryCount) {
             if (entry != 0)
                 check.fail("list entry " + n(k) + " is padding past the entry count (" + n(m.listEntryCount) +
                            ") but is not zero (" + n(entry) + ")");
+        } else if (countEntry[size_t(k)]) {
+            continue;
         } else if (entry & CITY_LIST_ROOF_BIT) {
             const uint32_t roof = entry & ~CITY_LIST_ROOF_BIT;
             if (roof >= m.roofCount)
@@ -195,19 +215,21 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
     for (uint32_t z = 0; z < m.grid.cellsZ; ++z) {
         for (uint32_t x = 0; x < m.grid.cellsX; ++x) {
             const uint32_t packed = city.grid.at(x, z, 0);
-            const uint32_t count = cellCount(packed);
-            const uint32_t offset = cellOffset(packed);
-            maxCount = std::max(maxCount, count);
-            if (uint64_t(offset) + count > m.listEntryCount)
-                check.fail(cellName(x, z) + ": list range " + n(offset) + "+" + n(count) + " outside the " +
+            const CellList list = cellList(packed, lists);
+            maxCount = std::max(maxCount, list.count);
+            if (list.first + list.count > m.listEntryCount)
+                check.fail(cellName(x, z) + ": list range " + n(list.first) + "+" + n(list.count) + " outside the " +
                            n(m.listEntryCount) + " list entries");
             const float top = bitsFloat(city.grid.at(x, z, 1));
             if (!std::isfinite(top))
                 check.finite(top, cellName(x, z) + " height");
             // The renderer may skip a cell whose recorded height is below the ray: it must cover
             // every wall listed there.
-            for (uint32_t i = 0; i < count; ++i) {
-                const uint32_t id = listEntry(lists, uint64_t(offset) + i);
+            for (uint32_t i = 0; i < list.count; ++i) {
+                const uint64_t k = list.first + i;
+                const uint32_t id = listEntry(lists, k);
+                if (countEntry[size_t(k)])
+                    check.fail(cellName(x, z) + ": its list includes entry " + n(k) + ", another cell's count");
                 if (id & CITY_LIST_ROOF_BIT) {
                     const float roofTop = roofTopInCell(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), m.grid, x, z);
                     if (roofTop > top)

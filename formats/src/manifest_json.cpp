@@ -227,7 +227,7 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     m.roofCount = r.u64(r.at(counts, "counts", "roofs"), "counts.roofs", CITY_MAX_ROOFS);
     m.listEntryCount = r.u64(r.at(counts, "counts", "listEntries"), "counts.listEntries", CITY_MAX_LIST_ENTRIES);
     m.maxSegmentsPerCell = r.u32(r.at(counts, "counts", "maxSegmentsPerCell"), "counts.maxSegmentsPerCell",
-                                 CITY_MAX_SEGMENTS_PER_CELL);
+                                 CITY_MAX_LIST_ENTRIES);
 
     const json& textures = r.at(j, "", "textures");
     for (TextureKind kind : kAllTextures) {

@@ -10,12 +10,26 @@
 namespace city {
 
 uint32_t packCell(uint32_t count, uint32_t offset) {
-    if (count > CITY_MAX_SEGMENTS_PER_CELL)
-        throw Error(ExitCode::Input, "cell holds " + std::to_string(count) + " segments, more than " +
-                                         std::to_string(CITY_MAX_SEGMENTS_PER_CELL));
     if (offset > CITY_CELL_OFFSET_MASK)
         throw Error(ExitCode::Input, "list offset " + std::to_string(offset) + " does not fit in 24 bits");
-    return count << CITY_CELL_OFFSET_BITS | offset;
+    return std::min(count, CITY_CELL_COUNT_IN_LIST) << CITY_CELL_OFFSET_BITS | offset;
+}
+
+uint32_t appendCellList(std::vector<uint32_t>& entries, const uint32_t* ids, uint32_t count) {
+    if (count == 0)
+        return packCell(0, 0);
+    const uint32_t word = packCell(count, uint32_t(std::min<size_t>(entries.size(), CITY_CELL_OFFSET_MASK + 1u)));
+    if (count >= CITY_CELL_COUNT_IN_LIST)
+        entries.push_back(count);
+    entries.insert(entries.end(), ids, ids + count);
+    return word;
+}
+
+CellList cellList(uint32_t packed, const Texture& lists) {
+    const uint32_t count = cellCount(packed), offset = cellOffset(packed);
+    if (count < CITY_CELL_COUNT_IN_LIST)
+        return {offset, count};
+    return {uint64_t(offset) + 1, listEntry(lists, offset)};
 }
 
 uint32_t floatBits(float value) {

@@ -172,11 +172,12 @@ template <typename Real> struct Walk {
     }
 
     void processCell(uint32_t packed, Real tEnter, Real tExit) {
-        const uint32_t count = cellCount(packed);
-        if (count == 0u) {
+        if (cellCount(packed) == 0u) {
             return;
         }
-        const uint32_t offset = cellOffset(packed);
+        const CellList list = cellList(packed, city.lists);
+        const uint32_t count = list.count;
+        const uint64_t offset = list.first;
         Real hitT[kMaxHits];
         uint32_t hitKey[kMaxHits], hitId[kMaxHits];
         int n = 0;

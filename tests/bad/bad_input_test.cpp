@@ -240,12 +240,12 @@ void applyChange(const std::vector<std::string>& c, const fs::path& baked) {
     }
 }
 
-// Writes 256 parallel 1 m walls, 2 cm apart, inside one 10 m cell; `far`: and one more wall 5 km away.
+// Writes 1100 parallel 1 m walls, 2 mm apart; `far`: and one more wall 5 km away.
 void writeStack(const fs::path& file, bool far) {
     std::ostringstream s;
-    s << (far ? 2 : 1) << "\n256\n";
-    for (int i = 0; i < 256; ++i) {
-        const double x = 0.5 + 0.02 * i;
+    s << (far ? 2 : 1) << "\n1100\n";
+    for (int i = 0; i < 1100; ++i) { // more walls in 2.2 m than an automatic cell may list (1024)
+        const double x = 0.5 + 0.002 * i;
         s << "4 1 4\n" << x << " 0 1 0 0\n" << x << " 0 2 1 0\n" << x << " 3 2 1 1\n" << x << " 3 1 0 1\n";
     }
     if (far) s << "1\n4 1 4\n5000 0 5000 0 0\n5001 0 5000 1 0\n5001 3 5000 1 1\n5000 3 5000 0 1\n";
@@ -282,9 +282,9 @@ TEST_P(Catalogue, ExitCodeMessageAndNothingLeftBehind) {
     if (row.input == "@baked") {
         fs::copy(referenceBake("cube"), baked);
         input = baked;
-    } else if (row.input == "@stack256" || row.input == "@stack256-far") {
+    } else if (row.input == "@stack1100" || row.input == "@stack1100-far") {
         input = work / (row.input.substr(1) + ".bcn");
-        writeStack(input, row.input == "@stack256-far");
+        writeStack(input, row.input == "@stack1100-far");
     } else if (row.input.rfind("data/", 0) == 0) {
         input = kSource / row.input;
     } else if (row.input != "-" && !row.input.empty()) {

@@ -435,35 +435,46 @@ TEST(Bake, SameInputAndSeedGiveIdenticalTextures) {
     EXPECT_NE(s1.segments.texels, s2.segments.texels); // 40 buildings: a different seed changes some layer
 }
 
-TEST(Bake, CellOverflowIsAnErrorNamingTheCellForAGivenCellSize) {
+// A cell listing 255 entries or more stores its count in the list (gpu_layout.h "grid"): neither a given
+// nor an automatic cell size changes for it.
+TEST(Bake, ALongCellListKeepsTheCellSize) {
     InputScene s;
     s.sourceName = "crowded";
-    for (int k = 0; k < 300; ++k) // 300 thin boxes in a 1 m square: each adds walls to the same cell
+    for (int k = 0; k < 100; ++k) // 100 thin boxes in a 1 m square: ~400 walls in the same cell
         addBox(s, 0.001 * k, 0, 0.001 * k + 0.0005, 0.5, 0, 10 + k);
-    BakeOptions options;
-    options.cellSize = 4;
-    BakeReport report;
-    try {
-        bakeScene(s, options, report);
-        FAIL() << "expected an overflow error";
-    } catch (const Error& e) {
-        EXPECT_EQ(e.code(), ExitCode::Input);
-        EXPECT_NE(std::string(e.what()).find("cell (0, 0)"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("more than 255"), std::string::npos) << e.what();
+    addBox(s, 0, 400, 400, 410, 0, 10); // makes the density-based size large
+    for (const double cellSize : {4.0, 0.0}) {
+        BakeOptions options;
+        options.roofs = false;
+        options.cellSize = cellSize;
+        BakeReport report;
+        const BakedCity city = bakeScene(s, options, report);
+        EXPECT_TRUE(report.notes.empty()) << report.notes[0];
+        if (cellSize > 0) {
+            EXPECT_EQ(city.manifest.grid.cellSize, 4.0f);
+        }
+        EXPECT_GE(city.manifest.maxSegmentsPerCell, 300u); // 392: where boxes touch, walls merge
+        const uint32_t packed = city.grid.at(0, 0, 0);
+        ASSERT_EQ(cellCount(packed), CITY_CELL_COUNT_IN_LIST);
+        const CellList list = cellList(packed, city.lists);
+        EXPECT_EQ(list.count, city.manifest.maxSegmentsPerCell);
+        EXPECT_EQ(list.first, cellOffset(packed) + 1u);
+        EXPECT_NO_THROW(validateBakedCity(city, "crowded"));
     }
 }
 
-TEST(Bake, CellOverflowRefinesAnAutomaticGridAndSaysSo) {
+TEST(Bake, AVeryLongCellListRefinesAnAutomaticGridAndSaysSo) {
     InputScene s;
     s.sourceName = "crowded";
-    for (int k = 0; k < 100; ++k) // 400 walls spread over 10 m: too many for one cell, fine for 1 m cells
-        addBox(s, 0.1 * k, 0, 0.1 * k + 0.05, 0.3, 0, 10);
-    addBox(s, 0, 400, 400, 410, 0, 10); // makes the density-based size large
+    for (int k = 0; k < 300; ++k) // 1200 walls within 3 m: too many for one automatic cell, fine for 1.5 m
+        addBox(s, 0.01 * k, 0, 0.01 * k + 0.005, 0.3, 0, 10);
+    addBox(s, 0, 400, 400, 410, 0, 10);
     BakeReport report;
     const BakedCity city = bakeScene(s, BakeOptions{}, report);
-    EXPECT_LE(city.manifest.maxSegmentsPerCell, 255u);
+    EXPECT_LE(city.manifest.maxSegmentsPerCell, 1024u);
     ASSERT_FALSE(report.notes.empty());
     EXPECT_NE(report.notes[0].find("halved"), std::string::npos);
+    EXPECT_NE(report.notes[0].find("more than 1024"), std::string::npos) << report.notes[0];
 }
 
 // The 2^24 limits of the segment and list textures, checked at lowered limits: three separate boxes

@@ -230,34 +230,30 @@ TEST(FormatsSwap, EditedManifestRejected) {
     expectReadFails(folder, TextureFileFormat::Binary, "bake id");
 }
 
+namespace {
+// A baked small city whose manifest says `version` (and, for a newer one, a key this reader does not know).
+fs::path folderOfManifestVersion(const std::string& version) {
+    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
+    std::string text = readBytes(folder / "manifest.json");
+    const std::string from = "\"formatVersion\": " + std::to_string(CITY_FORMAT_VERSION) + ",";
+    EXPECT_NE(text.find(from), std::string::npos) << text;
+    text.replace(text.find(from), from.size(), "\"formatVersion\": " + version + ",");
+    writeBytes(folder / "manifest.json", text);
+    return folder;
+}
+} // namespace
+
 TEST(FormatsVersion, NewerManifestAsksForReBake) {
-    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
-    std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 3,";
-    ASSERT_NE(text.find(from), std::string::npos) << text;
-    text.replace(text.find(from), from.size(), "\"formatVersion\": 4, \"somethingNew\": {},");
-    writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v4, this program supports v3: re-bake");
+    expectReadFails(folderOfManifestVersion("5, \"somethingNew\": {}"), TextureFileFormat::Binary,
+                    "file v5, this program supports v4: re-bake");
 }
 
-TEST(FormatsVersion, Version1FolderWithoutTerrainAsksForReBake) {
-    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
-    std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 3,";
-    ASSERT_NE(text.find(from), std::string::npos) << text;
-    text.replace(text.find(from), from.size(), "\"formatVersion\": 1,");
-    writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v1, this program supports v3: re-bake");
-}
-
-TEST(FormatsVersion, Version2FolderWithoutRoofsAsksForReBake) {
-    const fs::path folder = bakedSmallCity(TextureFileFormat::Binary);
-    std::string text = readBytes(folder / "manifest.json");
-    const std::string from = "\"formatVersion\": 3,";
-    ASSERT_NE(text.find(from), std::string::npos) << text;
-    text.replace(text.find(from), from.size(), "\"formatVersion\": 2,");
-    writeBytes(folder / "manifest.json", text);
-    expectReadFails(folder, TextureFileFormat::Binary, "file v2, this program supports v3: re-bake");
+TEST(FormatsVersion, OlderFoldersAskForReBake) {
+    // v1 had no terrain, v2 no roofs, v3 kept a count of 255 in the grid (v4 reads 255 as "the count is
+    // in the list"): each is refused before any missing key or texture is reported.
+    for (const char* version : {"1", "2", "3"})
+        expectReadFails(folderOfManifestVersion(version), TextureFileFormat::Binary,
+                        std::string("file v") + version + ", this program supports v4: re-bake");
 }
 
 TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
@@ -265,7 +261,7 @@ TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     std::string bytes = readBytes(folder / "lists.bin");
     bytes[8] = char(CITY_FORMAT_VERSION + 1);
     writeBytes(folder / "lists.bin", bytes);
-    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v4, this program supports v3: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v5, this program supports v4: re-bake");
 }
 
 TEST(FormatsVersion, NewerExrAsksForReBake) {
@@ -274,7 +270,7 @@ TEST(FormatsVersion, NewerExrAsksForReBake) {
     ExrSpec spec;
     spec.version = CITY_FORMAT_VERSION + 1;
     writeHandMadeGridExr(folder / "grid.exr", computeBakeId(city), spec);
-    expectReadFails(folder, TextureFileFormat::Exr, "file v4, this program supports v3: re-bake");
+    expectReadFails(folder, TextureFileFormat::Exr, "file v5, this program supports v4: re-bake");
 }
 
 TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {

@@ -148,35 +148,47 @@ TEST(FormatsBoundaries, TexelValuesSurviveBothFileFormats) {
     EXPECT_EQ(detail::readExrTexture(folder / "u.exr", info).texels, values);
 }
 
-TEST(FormatsBoundaries, FullCellAndLargestOffset) {
-    // One cell holding 255 segments, and a cell whose list starts at entry 2^24 - 1 (the last one).
-    std::vector<Segment> segments(255);
-    for (uint32_t s = 0; s < 255; ++s)
+TEST(FormatsBoundaries, LongCellAndLargestOffset) {
+    // A cell holding 300 entries (a long list: 255 in the grid, the count as its first entry), the
+    // longest short lists (254), and a cell whose list starts at entry 2^24 - 1 (the last one).
+    std::vector<Segment> segments(300);
+    for (uint32_t s = 0; s < 300; ++s)
         segments[s] = {float(s), 0, float(s) + 1, 0, 0, 4, 1, 1, s % 20, 0};
-    std::vector<uint32_t> full(255);
-    for (uint32_t s = 0; s < 255; ++s)
-        full[s] = s;
-    // 255 + 65792 * 255 = 2^24 - 1 entries before the last non-empty cell.
-    std::vector<std::vector<uint32_t>> cells(257 * 257);
-    cells[0] = full;
-    for (size_t c = 1; c <= 65792; ++c)
-        cells[c] = full;
-    cells[65793] = {254};
-    BakedCity city = buildCity(257, 257, segments, cells);
+    const auto ids = [](uint32_t n) {
+        std::vector<uint32_t> list(n);
+        for (uint32_t s = 0; s < n; ++s)
+            list[s] = s;
+        return list;
+    };
+    // 301 + 66050 * 254 + 214 = 2^24 - 1 entries before the last non-empty cell.
+    std::vector<std::vector<uint32_t>> cells(258 * 258);
+    cells[0] = ids(300);
+    for (size_t c = 1; c <= 66050; ++c)
+        cells[c] = ids(254);
+    cells[66051] = ids(214);
+    cells[66052] = {299};
+    BakedCity city = buildCity(258, 258, segments, cells);
     ASSERT_EQ(city.manifest.listEntryCount, uint64_t(CITY_MAX_LIST_ENTRIES));
-    ASSERT_EQ(cellOffset(city.grid.at(65793 % 257, 65793 / 257, 0)), 0xFFFFFFu);
+    ASSERT_EQ(cellOffset(city.grid.at(66052 % 258, 66052 / 258, 0)), 0xFFFFFFu);
     const fs::path folder = freshFolder() / "baked";
     writeBakedCity(city, folder, TextureFileFormat::Both);
     for (auto prefer : {TextureFileFormat::Exr, TextureFileFormat::Binary}) {
         const BakedCity back = readBakedCity(folder, prefer);
-        EXPECT_EQ(cellCount(back.grid.at(0, 0, 0)), 255u);
+        EXPECT_EQ(cellCount(back.grid.at(0, 0, 0)), CITY_CELL_COUNT_IN_LIST);
         EXPECT_EQ(cellOffset(back.grid.at(0, 0, 0)), 0u);
-        EXPECT_EQ(cellCount(back.grid.at(65793 % 257, 65793 / 257, 0)), 1u);
-        EXPECT_EQ(cellOffset(back.grid.at(65793 % 257, 65793 / 257, 0)), 0xFFFFFFu);
-        EXPECT_EQ(cellCount(back.grid.at(65792 % 257, 65792 / 257, 0)), 255u);
-        EXPECT_EQ(cellOffset(back.grid.at(65792 % 257, 65792 / 257, 0)), 0xFFFFFFu - 255);
-        EXPECT_EQ(listEntry(back.lists, 0xFFFFFF), 254u);
-        EXPECT_EQ(back.manifest.maxSegmentsPerCell, 255u);
+        EXPECT_EQ(listEntry(back.lists, 0), 300u);
+        const CellList longList = cellList(back.grid.at(0, 0, 0), back.lists);
+        EXPECT_EQ(longList.first, 1u);
+        EXPECT_EQ(longList.count, 300u);
+        EXPECT_EQ(listEntry(back.lists, 300), 299u);
+        EXPECT_EQ(cellCount(back.grid.at(1, 0, 0)), 254u);
+        EXPECT_EQ(cellOffset(back.grid.at(1, 0, 0)), 301u);
+        EXPECT_EQ(cellCount(back.grid.at(66052 % 258, 66052 / 258, 0)), 1u);
+        EXPECT_EQ(cellOffset(back.grid.at(66052 % 258, 66052 / 258, 0)), 0xFFFFFFu);
+        EXPECT_EQ(cellCount(back.grid.at(66051 % 258, 66051 / 258, 0)), 214u);
+        EXPECT_EQ(cellOffset(back.grid.at(66051 % 258, 66051 / 258, 0)), 0xFFFFFFu - 214);
+        EXPECT_EQ(listEntry(back.lists, 0xFFFFFF), 299u);
+        EXPECT_EQ(back.manifest.maxSegmentsPerCell, 300u);
         EXPECT_EQ(back.lists.width, 4096u);
         EXPECT_EQ(back.lists.height, 4096u);
     }
@@ -196,7 +208,7 @@ TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
         return v;
     };
     EXPECT_EQ(bytes.substr(0, 8), std::string("CITYTEX\0", 8));
-    EXPECT_EQ(u32(8), 3u); // major 3, minor 0
+    EXPECT_EQ(u32(8), 4u); // major 4, minor 0
     EXPECT_EQ(u32(12), 56u);
     EXPECT_EQ(u32(16), 3u);
     EXPECT_EQ(u32(20), 2u);

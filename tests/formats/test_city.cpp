@@ -24,7 +24,7 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     city.grid = {cellsX, cellsZ, 2, std::vector<uint32_t>(size_t(cellsX) * cellsZ * 2, 0)};
     uint64_t entries = 0;
     for (const auto& list : cellLists)
-        entries += list.size();
+        entries += list.size() + (list.size() >= 255 ? 1 : 0);
     m.listEntryCount = entries;
     const uint32_t listWidth = uint32_t(std::min<uint64_t>(std::max<uint64_t>(entries, 1), 4096));
     const uint32_t listHeight = uint32_t((std::max<uint64_t>(entries, 1) + listWidth - 1) / listWidth);
@@ -53,25 +53,28 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
     m.sceneMax[1] = tallest;
     m.sceneMax[2] = 10;
 
-    uint32_t offset = 0;
+    std::vector<uint32_t> stored;
     for (size_t cell = 0; cell < cellLists.size(); ++cell) {
         const auto& list = cellLists[cell];
         float top = 0;
-        for (size_t i = 0; i < list.size(); ++i) {
-            const uint32_t id = list[i];
-            city.lists.texels[offset + i] = id;
+        for (const uint32_t id : list) {
             if (id < segments.size())
                 top = std::max(top, segments[id].ymax);
             else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size())
                 top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], m.grid, uint32_t(cell % cellsX),
                                                   uint32_t(cell / cellsX)));
         }
+        // gpu_layout.h "grid": count << 24 | first entry; 255 and up: 255, and the count as the first entry.
         // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
-        city.grid.texels[cell * 2] = packCell(uint32_t(list.size()), list.empty() ? 0 : offset);
+        const auto count = uint32_t(list.size());
+        city.grid.texels[cell * 2] = count == 0 ? 0u : std::min(count, 255u) << 24 | uint32_t(stored.size());
+        if (count >= 255)
+            stored.push_back(count);
+        stored.insert(stored.end(), list.begin(), list.end());
         city.grid.texels[cell * 2 + 1] = floatBits(top);
         m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, uint32_t(list.size()));
-        offset += uint32_t(list.size());
     }
+    std::copy(stored.begin(), stored.end(), city.lists.texels.begin());
     return city;
 }
 

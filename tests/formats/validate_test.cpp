@@ -46,8 +46,34 @@ TEST(FormatsValidate, CellRangeOutsideLists) {
     expectInvalid(city, "cell (1,1): list range 9+1 outside the 9 list entries");
     city.grid.texels[4 * 2] = packCell(0, 10);
     expectInvalid(city, "cell (1,1): list range 10+0");
-    city.grid.texels[4 * 2] = packCell(255, 0xFFFFFF);
-    expectInvalid(city, "cell (1,1): list range 16777215+255");
+    city.grid.texels[4 * 2] = packCell(255, 0xFFFFFF); // a long list whose count entry is past the end
+    expectInvalid(city, "cell (1,1): its count entry 16777215 is outside the 9 list entries");
+}
+
+// A long list (gpu_layout.h "grid"): 255 in the grid, the count as the list's first entry.
+TEST(FormatsValidate, LongListRules) {
+    std::vector<Segment> segments(300);
+    for (uint32_t s = 0; s < 300; ++s)
+        segments[s] = {float(s) * 0.01f, 0, float(s) * 0.01f + 0.005f, 1, 0, 4, 1, 1, 0, 0};
+    std::vector<uint32_t> all(300);
+    for (uint32_t s = 0; s < 300; ++s)
+        all[s] = s;
+    const BakedCity valid = buildCity(2, 1, segments, {all, {7}}); // entries: 300, 0..299, 7
+    ASSERT_EQ(valid.manifest.listEntryCount, 302u);
+    EXPECT_NO_THROW(validateBakedCity(valid, "long"));
+
+    BakedCity city = valid;
+    city.lists.texels[0] = 254; // a count a short list could have held
+    expectInvalid(city, "cell (0,0): count entry 0 holds 254, below 255");
+    city = valid;
+    city.lists.texels[0] = 302; // past the last entry
+    expectInvalid(city, "cell (0,0): list range 1+302 outside the 302 list entries");
+    city = valid;
+    city.grid.texels[1 * 2] = packCell(2, 0); // the second cell's list starts at the first one's count
+    expectInvalid(city, "cell (1,0): its list includes entry 0, another cell's count");
+    city = valid;
+    city.manifest.maxSegmentsPerCell = 255; // the fullest cell's true count, not the grid's 255
+    expectInvalid(city, "maxSegmentsPerCell is 255 but the fullest cell holds 300");
 }
 
 TEST(FormatsValidate, ListEntryNamesMissingSegment) {
@@ -117,8 +143,8 @@ TEST(FormatsValidate, MaxSegmentsPerCellMustMatch) {
     BakedCity city = smallCity();
     city.manifest.maxSegmentsPerCell = 3;
     expectInvalid(city, "maxSegmentsPerCell is 3 but the fullest cell holds 2");
-    city.manifest.maxSegmentsPerCell = 256;
-    expectInvalid(city, "maxSegmentsPerCell 256 exceeds 255");
+    city.manifest.maxSegmentsPerCell = CITY_MAX_LIST_ENTRIES + 1;
+    expectInvalid(city, "maxSegmentsPerCell 16777217 exceeds 16777216");
 }
 
 TEST(FormatsValidate, TextureSizesFollowTheManifest) {
@@ -135,8 +161,10 @@ TEST(FormatsValidate, TextureSizesFollowTheManifest) {
 
 TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
-    city.manifest.formatVersion = 4;
-    expectInvalid(city, "file v4, this program supports v3: re-bake");
+    city.manifest.formatVersion = 5;
+    expectInvalid(city, "file v5, this program supports v4: re-bake");
+    city.manifest.formatVersion = 3; // v3 stored counts of 255 in the grid
+    expectInvalid(city, "file v3, this program supports v4: re-bake");
     city = smallCity();
     city.manifest.origin[2] = std::numeric_limits<double>::infinity();
     expectInvalid(city, "origin[2] is not finite");

@@ -123,18 +123,17 @@ BakedCity makeCity(const std::vector<Segment>& segments, float cellSize, std::op
         for (uint32_t i = 0; i < g.cellsX; ++i) {
             const double lox = g.originX + double(i) * g.cellSize - dilation, hix = lox + g.cellSize + 2 * dilation;
             const double loz = g.originZ + double(j) * g.cellSize - dilation, hiz = loz + g.cellSize + 2 * dilation;
-            const auto offset = uint32_t(ids.size());
+            std::vector<uint32_t> cell;
             float cellTop = 0;
             for (const uint32_t s : candidates[size_t(j) * g.cellsX + i]) {
                 if (touches(segments[s], lox, loz, hix, hiz)) {
-                    ids.push_back(s);
+                    cell.push_back(s);
                     cellTop = std::max(cellTop, segments[s].ymax);
                 }
             }
-            const auto count = uint32_t(ids.size()) - offset;
-            m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, count);
+            m.maxSegmentsPerCell = std::max(m.maxSegmentsPerCell, uint32_t(cell.size()));
             const size_t texel = (size_t(j) * g.cellsX + i) * 2;
-            city.grid.texels[texel] = packCell(count, count == 0 ? 0 : offset);
+            city.grid.texels[texel] = appendCellList(ids, cell.data(), uint32_t(cell.size()));
             city.grid.texels[texel + 1] = floatBits(cellTop);
         }
     }

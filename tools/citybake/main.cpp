@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
         ("lod", "city models: the level of detail to read (e.g. 1.2, 2.2; CityGML 0-4); default: per building the "
             "highest it has up to 2.2 (the report lists the LODs used)", cxxopts::value<std::string>())
         ("cell-size", "grid cell size in metres; 0 picks one from wall density and refines it when a cell would "
-            "hold more than 255 segments", cxxopts::value<double>()->default_value("0"))
+            "list more than 1024 walls and roof triangles (a cell may list any number)", cxxopts::value<double>()->default_value("0"))
         ("shop-height", "walls starting less than this many metres above the ground get a shop texture",
             cxxopts::value<double>()->default_value("4"))
         ("format", "texture files to write: exr, bin or both", cxxopts::value<std::string>()->default_value("both"))

@@ -108,9 +108,24 @@ float terrainHeightAt(const TerrainSpec& spec, const Texture& terrain, double x,
 
 // --- Exact packing (DESIGN hard case 10): integers stay integers, floats keep their bits. ---
 
-uint32_t packCell(uint32_t count, uint32_t offset); // throws if count > 255 or offset >= 2^24
+// A cell's grid word (gpu_layout.h "grid"). `offset` is the cell's first stored list entry: for a list of
+// CITY_CELL_COUNT_IN_LIST entries or more, the entry that holds its count. Throws if offset >= 2^24.
+uint32_t packCell(uint32_t count, uint32_t offset);
+// The grid word's count field: 0 for an empty cell, CITY_CELL_COUNT_IN_LIST when the count is in the list.
 inline uint32_t cellCount(uint32_t packed) { return packed >> CITY_CELL_OFFSET_BITS; }
 inline uint32_t cellOffset(uint32_t packed) { return packed & CITY_CELL_OFFSET_MASK; }
+// List entries a cell of `count` entries takes: a long list stores its count first.
+inline uint32_t storedListLength(uint32_t count) { return count + (count >= CITY_CELL_COUNT_IN_LIST ? 1u : 0u); }
+// Appends one cell's list to `entries` as stored and returns its grid word (empty cells point at 0).
+uint32_t appendCellList(std::vector<uint32_t>& entries, const uint32_t* ids, uint32_t count);
+
+// Where a cell's entries are: `first` is the first id's index in the list texture.
+struct CellList {
+    uint64_t first = 0;
+    uint32_t count = 0;
+};
+// Reads the count of a long list from `lists`; the caller has checked that cellOffset(packed) is an entry.
+CellList cellList(uint32_t packed, const Texture& lists);
 
 uint32_t floatBits(float value);
 float bitsFloat(uint32_t bits);

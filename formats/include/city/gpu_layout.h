@@ -7,7 +7,10 @@
  * Layouts (all data textures are unsigned-integer textures, read with texelFetch only):
  *
  *  grid     RG32UI, cellsX x cellsZ texels, texel (i, j) is cell (i, j).
- *           R = count << CITY_CELL_OFFSET_BITS | offset   (count of segments, first index in lists)
+ *           R = count << CITY_CELL_OFFSET_BITS | offset   (count of list entries, first index in lists)
+ *           (v4) a count of CITY_CELL_COUNT_IN_LIST or more is stored as CITY_CELL_COUNT_IN_LIST: the list
+ *           entry at offset then holds the count (>= CITY_CELL_COUNT_IN_LIST) and the cell's entries follow
+ *           it, so one dense cell does not force small cells on the whole grid.
  *           G = bits of a float32: the highest ymax of any segment listed in the cell (0 when empty)
  *           (v3: the highest point of any wall or roof triangle listed in the cell, within the cell)
  *  lists    R32UI, CITY_ROW_TEXELS wide (or less for a small scene), entry k at (k % width, k / width).
@@ -45,12 +48,14 @@
 #define CITY_GPU_LAYOUT_H
 
 /* v1: grid, lists, segments. v2: adds the terrain texture and the manifest's "terrain" object.
- * v3: adds the roofs texture, roof entries in the lists and counts.roofs. */
-#define CITY_FORMAT_VERSION 3
+ * v3: adds the roofs texture, roof entries in the lists and counts.roofs.
+ * v4: a cell may list more than 254 entries (CITY_CELL_COUNT_IN_LIST). */
+#define CITY_FORMAT_VERSION 4
 
 #define CITY_CELL_OFFSET_BITS 24
 #define CITY_CELL_OFFSET_MASK 0xFFFFFFu
-#define CITY_MAX_SEGMENTS_PER_CELL 255u
+/* A grid count of this value: the count is the cell's first list entry (gpu_layout.h "grid"). */
+#define CITY_CELL_COUNT_IN_LIST 255u
 /* Both the list texture and the segment texture are addressed with 24-bit indices. */
 #define CITY_MAX_LIST_ENTRIES 16777216u
 #define CITY_MAX_SEGMENTS 16777216u

@@ -91,8 +91,13 @@ struct CellOverflow {
     uint32_t i = 0, j = 0, count = 0;
 };
 
-bool findOverflow(const CellLists& lists, const GridSpec& grid, CellOverflow& worst) {
-    worst = {};
+// The automatic cell size halves while a cell lists more entries than this: every ray crossing the cell
+// tests them all, so past a thousand one cell costs what a thousand empty cells do. The format has no
+// such limit (long lists store their count, gpu_layout.h "grid"); an explicit --cell-size is kept.
+constexpr uint32_t kAutomaticCellEntries = 1024;
+
+CellOverflow fullestCell(const CellLists& lists, const GridSpec& grid) {
+    CellOverflow worst;
     for (uint32_t j = 0; j < grid.cellsZ; ++j)
         for (uint32_t i = 0; i < grid.cellsX; ++i) {
             const size_t c = size_t(j) * grid.cellsX + i;
@@ -100,28 +105,43 @@ bool findOverflow(const CellLists& lists, const GridSpec& grid, CellOverflow& wo
             if (n > worst.count)
                 worst = {i, j, n};
         }
-    return worst.count > CITY_MAX_SEGMENTS_PER_CELL;
+    return worst;
 }
 
 std::string describeCell(const CellOverflow& cell, const GridSpec& grid, const std::array<double, 3>& origin) {
     const double x = origin[0] + grid.originX + double(cell.i) * grid.cellSize;
     const double z = origin[2] + grid.originZ + double(cell.j) * grid.cellSize;
     return "cell (" + std::to_string(cell.i) + ", " + std::to_string(cell.j) + ") at world x=" + std::to_string(x) +
-           " z=" + std::to_string(z) + " holds " + std::to_string(cell.count) + " segments, more than " +
-           std::to_string(CITY_MAX_SEGMENTS_PER_CELL);
+           " z=" + std::to_string(z) + " holds " + std::to_string(cell.count) + " entries, more than " +
+           std::to_string(kAutomaticCellEntries);
 }
 
-Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector<Segment>& segments,
-                 const std::vector<RoofTriangle>& roofs) {
-    Texture t;
-    t.width = grid.cellsX;
-    t.height = grid.cellsZ;
-    t.channels = 2;
-    t.texels.resize(size_t(t.width) * t.height * 2);
+// List entries as stored: a long list's count comes first (gpu_layout.h "grid").
+uint64_t storedListEntries(const CellLists& lists) {
+    uint64_t n = 0;
+    for (size_t c = 0; c + 1 < lists.first.size(); ++c)
+        n += storedListLength(lists.first[c + 1] - lists.first[c]);
+    return n;
+}
+
+// The list texture, and each cell's grid word (its count and first stored entry) into R of `grid`.
+Texture packLists(const CellLists& lists, Texture& grid) {
+    std::vector<uint32_t> entries;
+    entries.reserve(storedListEntries(lists));
+    for (size_t c = 0; c + 1 < lists.first.size(); ++c)
+        grid.texels[2 * c] = appendCellList(entries, lists.ids.data() + lists.first[c], lists.first[c + 1] - lists.first[c]);
+    const auto [w, h] = listTextureSize(entries.size());
+    Texture t{w, h, 1, std::move(entries)};
+    t.texels.resize(size_t(w) * h, 0);
+    return t;
+}
+
+// The cells' heights into G of `grid`: the highest point of what each cell lists, within the cell.
+void packCellHeights(const CellLists& lists, const GridSpec& grid, const std::vector<Segment>& segments,
+                     const std::vector<RoofTriangle>& roofs, Texture& texture) {
     for (size_t c = 0; c + 1 < lists.first.size(); ++c) {
-        const uint32_t first = lists.first[c], count = lists.first[c + 1] - first;
         float top = 0;
-        for (uint32_t k = first; k < first + count; ++k) {
+        for (uint32_t k = lists.first[c]; k < lists.first[c + 1]; ++k) {
             const uint32_t id = lists.ids[k];
             if (id & CITY_LIST_ROOF_BIT) {
                 top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], grid, uint32_t(c % grid.cellsX),
@@ -130,18 +150,8 @@ Texture packGrid(const CellLists& lists, const GridSpec& grid, const std::vector
                 top = std::max(top, segments[id].ymax);
             }
         }
-        t.texels[2 * c] = packCell(count, count ? first : 0);
-        t.texels[2 * c + 1] = floatBits(top);
+        texture.texels[2 * c + 1] = floatBits(top);
     }
-    return t;
-}
-
-Texture packLists(const CellLists& lists) {
-    const auto [w, h] = listTextureSize(lists.ids.size());
-    Texture t{w, h, 1, {}};
-    t.texels.assign(size_t(w) * h, 0);
-    std::copy(lists.ids.begin(), lists.ids.end(), t.texels.begin());
-    return t;
 }
 
 // Records of CITY_SEGMENT_TEXELS (= CITY_ROOF_TEXELS) RGBA texels each, in the segments' layout.
@@ -223,19 +233,17 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
             report.roofListEntries = roofLists.ids.size();
             lists = mergeCellLists(lists, roofLists);
         }
-        CellOverflow worst;
-        if (!findOverflow(lists, grid, worst))
+        const CellOverflow worst = fullestCell(lists, grid);
+        if (!automatic || worst.count <= kAutomaticCellEntries || grid.cellSize <= 0.05f)
             break;
-        if (!automatic || grid.cellSize <= 0.05f)
-            throw Error(ExitCode::Input, scene.sourceName + ": " + describeCell(worst, grid, m.origin) +
-                                             ": use a smaller --cell-size");
         overflowed = describeCell(worst, grid, m.origin);
         report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + overflowed + "; halved the cell size");
         grid = fitGrid(segments, double(grid.cellSize) * 0.5);
     }
+    const uint64_t storedEntries = storedListEntries(lists);
     const uint64_t maxListEntries = std::min<uint64_t>(options.maxListEntries, CITY_MAX_LIST_ENTRIES);
-    if (lists.ids.size() > maxListEntries)
-        throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(lists.ids.size()) +
+    if (storedEntries > maxListEntries)
+        throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(storedEntries) +
                                          " list entries, more than the format's " + std::to_string(maxListEntries) +
                                          ": use a larger --cell-size");
     // Every texture must fit the player's GL_MAX_TEXTURE_SIZE, not only the grid.
@@ -250,7 +258,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
                  std::to_string(segments.size()) + " segments need a limit of at least " +
                      std::to_string(segmentTextureSize(segments.size())[0]) + " (rows of " +
                      std::to_string(CITY_ROW_SEGMENTS) + " segments), or split the city");
-    checkTexture("list", listTextureSize(lists.ids.size()), "use a larger --cell-size, or split the city");
+    checkTexture("list", listTextureSize(storedEntries), "use a larger --cell-size, or split the city");
     checkTexture("roof", roofTextureSize(roofs.size()),
                  std::to_string(roofs.size()) + " roof triangles need a larger limit, or --no-roofs, or split the city");
     report.secondsRasterize = secondsSince(start);
@@ -288,7 +296,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     start = std::chrono::steady_clock::now();
     m.grid = grid;
     m.segmentCount = segments.size();
-    m.listEntryCount = lists.ids.size();
+    m.listEntryCount = storedEntries;
     float lo[3] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
     float hi[3] = {-lo[0], -lo[0], -lo[0]};
     for (const Segment& s : segments) {
@@ -308,22 +316,27 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     m.inputName = scene.sourceName;
     fillBuildingTable(scene, extracted.walls, city);
     {
-        // The three textures are independent: pack them side by side (the largest, the grid, here).
+        // The textures are independent but for the grid, whose R the lists and whose G the heights fill
+        // (distinct texels): pack side by side (the slowest, the heights, here).
+        city.grid = Texture{grid.cellsX, grid.cellsZ, 2, std::vector<uint32_t>(size_t(grid.cellsX) * grid.cellsZ * 2, 0u)};
+        const auto packOthers = [&] {
+            city.segments = packSegments(segments);
+            city.lists = packLists(lists, city.grid);
+            city.roofs = packRoofs(roofs);
+        };
         const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
         std::exception_ptr failure;
         std::thread other;
         if (threads >= 2)
             other = std::thread([&] {
                 try {
-                    city.segments = packSegments(segments);
-                    city.lists = packLists(lists);
-                    city.roofs = packRoofs(roofs);
+                    packOthers();
                 } catch (...) {
                     failure = std::current_exception();
                 }
             });
         try {
-            city.grid = packGrid(lists, grid, segments, roofs);
+            packCellHeights(lists, grid, segments, roofs, city.grid);
         } catch (...) {
             if (other.joinable())
                 other.join();
@@ -331,11 +344,8 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         }
         if (other.joinable())
             other.join();
-        else {
-            city.segments = packSegments(segments);
-            city.lists = packLists(lists);
-            city.roofs = packRoofs(roofs);
-        }
+        else
+            packOthers();
         if (failure)
             std::rethrow_exception(failure);
     }
@@ -351,7 +361,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.cellSize = grid.cellSize;
     report.maxSegmentsPerCell = m.maxSegmentsPerCell;
     report.nonEmptyCells = nonEmpty;
-    report.listEntries = lists.ids.size();
+    report.listEntries = storedEntries;
     report.meanSegmentsPerNonEmptyCell = nonEmpty ? double(lists.ids.size()) / double(nonEmpty) : 0.0;
     report.gridBytes = city.grid.bytes();
     report.listBytes = city.lists.bytes();
