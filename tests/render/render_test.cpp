@@ -296,6 +296,19 @@ TEST_F(GlTest, FarWallListedInNearCellsIsDrawnInDistanceOrder) {
         expectMatches(renderBoth(s, {{0, kEyeHeight, 0}, yaw, 0}));
 }
 
+// A cell listing more than 254 entries keeps its count in the list (format v4, "Long cell lists"): 100
+// boxes (400 walls, 100 roofs) in one 64 m cell are drawn whole, from the street and from above. With
+// the count read from the grid (255) or the list's count entry read as a segment, boxes go missing.
+TEST_F(GlTest, ALongCellListIsDrawnWhole) {
+    BakeOptions options = flatGround();
+    options.cellSize = 64;
+    const Scenario s = makeScenario(boxScene(boxGrid(10, 10, 2, 2, 3, 2.5, 4, 20, 7)), options);
+    ASSERT_EQ(cellCount(s.baked.grid.at(0, 0, 0)), CITY_CELL_COUNT_IN_LIST);
+    ASSERT_GE(s.baked.manifest.maxSegmentsPerCell, 400u);
+    expectMatches(renderBoth(s, {{-10, kEyeHeight, -10}, 45, 0}));
+    expectMatches(renderBoth(s, {{-20, 60, -20}, 45, -35}));
+}
+
 // A building standing higher than the ground plane (a hillside: the ground is the lowest wall bottom
 // of the scene, here a low box in front). The column renderer continues a raised facade downwards;
 // it must stop at the ground plane, with the ground in front of the building below it, as if the
