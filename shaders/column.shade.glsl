@@ -13,7 +13,15 @@ uniform vec3 uUp;
 uniform vec2 uTanHalf; // tan of half the horizontal and vertical field of view
 uniform float uGroundTile; // metres per repeat of the ground texture
 uniform float uFarDistance;
-uniform int uClassShading; // 1: flat class colours (the class view), 0: textured
+// The shading and the look are fixed when the program is built (ColumnRenderer builds one program per
+// shading): llvmpipe runs both sides of a branch even when its condition is a uniform, so with the
+// textured code behind a uniform a class view paid for all of it (whole Linz, street view, CPU per
+// frame: 0.50 s with the uniform, 0.17 s with the constant).
+#ifdef CITY_SHADE_CLASSES
+const bool kClassShading = true; // flat class colours (the class view)
+#else
+const bool kClassShading = false; // textured
+#endif
 uniform int uFacadeLayers;
 uniform int uShopLayers;
 
@@ -96,7 +104,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec3 p = wallPointOfRow(fragCoord, gHit);
         float y = p.y;
         depth = windowDepth(p);
-        if (uClassShading != 0) {
+        if (kClassShading) {
             color = classColor(cls);
         } else {
             vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
@@ -117,7 +125,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec3 normal;
         vec3 p = roofPoint(fragCoord, id, normal);
         depth = windowDepth(p);
-        if (uClassShading != 0) {
+        if (kClassShading) {
             color = classColor(cls);
         } else {
             vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
@@ -143,7 +151,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         }
         vec3 p = planePoint(planeY, viewRay(fragCoord));
         depth = windowDepth(p);
-        if (uClassShading != 0) {
+        if (kClassShading) {
             color = classColor(cls);
         } else {
             vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
@@ -152,7 +160,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         }
     } else {
         depth = 1.0;
-        if (uClassShading != 0) {
+        if (kClassShading) {
             color = classColor(uint(CITY_CLASS_SKY));
         } else {
             vec3 ray = viewRay(fragCoord);
@@ -168,7 +176,11 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 // here), texture gradients computed on the pixel's own surface. ----
 layout(binding = CITY_TEX_GROUND_LAYOUT) uniform usampler2D uGroundLayout; // ground_layout.h, RGBA8UI
 layout(binding = CITY_TEX_GROUND_MATERIALS) uniform sampler2DArray uGroundMaterials; // pavement, asphalt, earth, grass
-uniform int uLook; // 0: classic, 1: natural
+#ifdef CITY_LOOK_NATURAL
+const int kLook = 1; // natural
+#else
+const int kLook = 0; // classic
+#endif
 uniform vec2 uLayoutOrigin;
 uniform float uLayoutTexel;
 uniform ivec2 uLayoutSize;
@@ -427,7 +439,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 // The colour (display-encoded) and depth of the pixel at fragCoord in a span `info` with attribute `hit`.
 void shadeFragment(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
 {
-    if (uLook == 0 || uClassShading != 0) {
+    if (kLook == 0 || kClassShading) {
         shadeClassic(fragCoord, info, gHit, color, depth);
     } else {
         shadeNatural(fragCoord, info, gHit, color, depth);

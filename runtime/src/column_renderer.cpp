@@ -238,11 +238,38 @@ struct ColumnRenderer::Impl {
     bool hasStatistics = false;
     GLuint wedgeBuffer = 0;
     GLuint resolveProgram = 0; // 0 with SpanOutput::Quads
+    // The programs that shade, one per Shading, built on first use (selectShading): the resolve pass, or
+    // with SpanOutput::Quads the whole quad-emitting program. `program` (quads) or `resolveProgram` is the
+    // frame's. The shading is a compile-time constant in the shaders (column.shade.glsl says why).
+    bool quads = false;
+    std::string shadeDefines;
+    GLuint shadingPrograms[2] = {0, 0};
     GLuint pickBuffer = 0;     // CITY_SSBO_PICK: what the resolve pass shaded at uPickPixel
     size_t wedgeBufferBytes = 0;
     int subpixelBits = 8;
 
     GLint location(const char* name) const { return glGetUniformLocation(program, name); }
+
+    void selectShading(Shading shading)
+    {
+        GLuint& built = shadingPrograms[shading == Shading::Classes ? 1 : 0];
+        if (built == 0) {
+            const std::string defines = shadeDefines + (shading == Shading::Classes ? "#define CITY_SHADE_CLASSES\n" : "");
+            if (quads) {
+                built = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
+                                      {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"}},
+                                      {GL_FRAGMENT_SHADER, "column.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
+                                     defines);
+            } else {
+                built = buildProgram({{GL_VERTEX_SHADER, "column.fullscreen.vert.glsl"},
+                                      {GL_FRAGMENT_SHADER, "column.resolve.frag.glsl",
+                                       {"column.common.glsl", "column.wedge.glsl", "column.spans.glsl", "column.shade.glsl"}}},
+                                     defines);
+                glProgramUniform2i(built, glGetUniformLocation(built, "uPickPixel"), -1, -1);
+            }
+        }
+        (quads ? program : resolveProgram) = built;
+    }
 };
 
 ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions options) : impl_(std::make_unique<Impl>())
@@ -379,35 +406,25 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     if (options.spanOutput == SpanOutput::Quads && options.pipeline != Pipeline::Geometry) {
         throw Error(ExitCode::Usage, "quads span output needs the geometry-shader pipeline");
     }
-    const std::vector<std::string> trace = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"};
-    std::vector<std::string> record = trace;
-    record.insert(record.end(), {"column.spans.glsl", "column.record.glsl"});
-    if (options.spanOutput == SpanOutput::Quads) {
-        s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
-                                  {GL_GEOMETRY_SHADER, "column.geom.glsl", trace},
-                                  {GL_FRAGMENT_SHADER, "column.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
-                                 defines);
-    } else {
+    s.quads = options.spanOutput == SpanOutput::Quads;
+    s.shadeDefines = defines + (s.groundLayout != 0 ? "#define CITY_LOOK_NATURAL\n" : "");
+    if (!s.quads) {
+        std::vector<std::string> record = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl",
+                                           "column.spans.glsl", "column.record.glsl"};
         if (options.pipeline == Pipeline::Compute) {
             s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl", record}}, defines);
         } else {
             s.program = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"}, {GL_GEOMETRY_SHADER, "column.record.geom.glsl", record}},
                                      defines);
         }
-        s.resolveProgram = buildProgram(
-            {{GL_VERTEX_SHADER, "column.fullscreen.vert.glsl"},
-             {GL_FRAGMENT_SHADER, "column.resolve.frag.glsl", {"column.common.glsl", "column.wedge.glsl", "column.spans.glsl", "column.shade.glsl"}}},
-            defines);
     }
+    s.selectShading(Shading::Textured);
     glCreateVertexArrays(1, &s.vao);
     glCreateBuffers(1, &s.passBuffer); // column.trace.glsl Passes: pending rays, most output of a ray
     glNamedBufferStorage(s.passBuffer, CITY_PASS_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateBuffers(1, &s.rayStateBuffer);
     glCreateBuffers(1, &s.pickBuffer);
     glNamedBufferStorage(s.pickBuffer, CITY_PICK_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
-    if (s.resolveProgram != 0) {
-        glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), -1, -1);
-    }
     s.maxTextureSize = maxTexture;
     if (options.iterationBudget > 0) {
         s.iterationBudget = options.iterationBudget;
@@ -447,9 +464,13 @@ ColumnRenderer::~ColumnRenderer()
     }
     glDeleteBuffers(1, &s.wedgeBuffer);
     glDeleteVertexArrays(1, &s.vao);
-    glDeleteProgram(s.program);
-    if (s.resolveProgram != 0) {
-        glDeleteProgram(s.resolveProgram);
+    if (!s.quads) {
+        glDeleteProgram(s.program);
+    }
+    for (const GLuint q : s.shadingPrograms) {
+        if (q != 0) {
+            glDeleteProgram(q);
+        }
     }
     glDeleteQueries(1, &s.timerQuery);
     if (s.statsQuery != 0) {
@@ -472,6 +493,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     if (viewport.width <= 0 || viewport.height <= 0) {
         throw Error(ExitCode::Usage, "viewport must be at least 1x1");
     }
+    s.selectShading(shading);
     if (pickPixel) {
         const auto [px, py] = *pickPixel;
         if (s.resolveProgram == 0) {
@@ -528,11 +550,9 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         }
         glProgramUniform1f(q, glGetUniformLocation(q, "uGroundTile"), kGroundTileMetres);
         glProgramUniform1f(q, glGetUniformLocation(q, "uFarDistance"), kFarPlane * 0.99f);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uClassShading"), shading == Shading::Classes ? 1 : 0);
         glProgramUniform1i(q, glGetUniformLocation(q, "uFacadeLayers"), s.facadeLayers);
         glProgramUniform1i(q, glGetUniformLocation(q, "uShopLayers"), s.shopLayers);
         glProgramUniform1i(q, glGetUniformLocation(q, "uSpansPerPass"), s.spansPerPass);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uLook"), s.groundLayout != 0 ? 1 : 0);
         glProgramUniform2f(q, glGetUniformLocation(q, "uLayoutOrigin"), s.layout.originX, s.layout.originZ);
         glProgramUniform1f(q, glGetUniformLocation(q, "uLayoutTexel"), s.layout.texel);
         glProgramUniform2i(q, glGetUniformLocation(q, "uLayoutSize"), GLint(s.layout.width), GLint(s.layout.height));
