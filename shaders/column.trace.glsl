@@ -417,6 +417,32 @@ void generateLines(uint id, float t, uint key, float tEnter, float tExit)
     }
 }
 
+// The hits met in the cell being processed, near to far (processCell).
+float gHitT[kMaxHits];
+uint gHitKey[kMaxHits];
+uint gHitId[kMaxHits];
+
+// Inserts hit n into the sorted hits (insertion sort, near to far); false when they are full.
+bool keepHit(int n, uint id, float t, uint key)
+{
+    if (n == kMaxHits) {
+        return false;
+    }
+    int j = n;
+    CITY_ITERATE;
+    while (j > 0 && before(t, key, gHitT[j - 1], gHitKey[j - 1])) {
+        CITY_ITERATE;
+        gHitT[j] = gHitT[j - 1];
+        gHitKey[j] = gHitKey[j - 1];
+        gHitId[j] = gHitId[j - 1];
+        --j;
+    }
+    gHitT[j] = t;
+    gHitKey[j] = key;
+    gHitId[j] = id;
+    return true;
+}
+
 void processCell(uvec2 g, float tEnter, float tExit)
 {
     uint count = g.r >> CITY_CELL_OFFSET_BITS;
@@ -435,42 +461,51 @@ void processCell(uvec2 g, float tEnter, float tExit)
         ++offset;
     }
 
-    float hitT[kMaxHits];
-    uint hitKey[kMaxHits];
-    uint hitId[kMaxHits];
     int n = 0;
     bool overflow = false;
+    // The segments, then the roof triangles (the list's order), in two loops: llvmpipe runs both sides of
+    // a branch, so one loop over both kinds paid for a roof test on every segment and the reverse.
+    uint i = 0u;
     CITY_ITERATE;
-    for (uint i = 0u; i < count; ++i) {
+    for (; i < count; ++i) {
         CITY_ITERATE;
         uint id = listEntry(offset + i);
         float t;
         uint key;
-        if (!intersectEntry(id, tEnter, tExit, t, key)) {
+        if ((id & CITY_LIST_ROOF_BIT) != 0u) {
+            break;
+        }
+        if (!intersectSegment(id, tEnter, tExit, t, key)) {
             continue;
         }
-        if (n == kMaxHits) {
+        if (!keepHit(n, id, t, key)) {
             overflow = true;
             break;
         }
-        int j = n++;
-        CITY_ITERATE;
-        while (j > 0 && before(t, key, hitT[j - 1], hitKey[j - 1])) { // insertion sort, near to far
-            CITY_ITERATE;
-            hitT[j] = hitT[j - 1];
-            hitKey[j] = hitKey[j - 1];
-            hitId[j] = hitId[j - 1];
-            --j;
-        }
-        hitT[j] = t;
-        hitKey[j] = key;
-        hitId[j] = id;
+        ++n;
     }
+#ifdef CITY_ROOFS
+    CITY_ITERATE;
+    for (; i < count && !overflow; ++i) {
+        CITY_ITERATE;
+        uint id = listEntry(offset + i);
+        float t;
+        uint key;
+        if (!intersectRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key)) {
+            continue;
+        }
+        if (!keepHit(n, id, t, key)) {
+            overflow = true;
+            break;
+        }
+        ++n;
+    }
+#endif
     if (!overflow) {
         CITY_ITERATE;
         for (int j = 0; j < n && !columnDone(); ++j) {
             CITY_ITERATE;
-            generateLines(hitId[j], hitT[j], hitKey[j], tEnter, tExit);
+            generateLines(gHitId[j], gHitT[j], gHitKey[j], tEnter, tExit);
         }
         return;
     }

@@ -225,12 +225,16 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
                 check.finite(top, cellName(x, z) + " height");
             // The renderer may skip a cell whose recorded height is below the ray: it must cover
             // every wall listed there.
+            bool roofs = false; // the renderer reads a cell's segments up to its first roof triangle
             for (uint32_t i = 0; i < list.count; ++i) {
                 const uint64_t k = list.first + i;
                 const uint32_t id = listEntry(lists, k);
                 if (countEntry[size_t(k)])
                     check.fail(cellName(x, z) + ": its list includes entry " + n(k) + ", another cell's count");
+                if (roofs && !(id & CITY_LIST_ROOF_BIT))
+                    check.fail(cellName(x, z) + ": list entry " + n(k) + " names a segment after a roof triangle");
                 if (id & CITY_LIST_ROOF_BIT) {
+                    roofs = true;
                     const float roofTop = roofTopInCell(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), m.grid, x, z);
                     if (roofTop > top)
                         check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its roof's top " +

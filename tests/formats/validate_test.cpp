@@ -255,6 +255,9 @@ TEST(FormatsValidate, RoofRules) {
     city.lists.texels[2] = CITY_LIST_ROOF_BIT | 2u;
     expectInvalid(city, "list entry 2 names roof triangle 2, but there are 2");
     city = roofedCity();
+    std::swap(city.lists.texels[1], city.lists.texels[2]); // cell (0,0): segment 0, roof 0, segment 3
+    expectInvalid(city, "cell (0,0): list entry 2 names a segment after a roof triangle");
+    city = roofedCity();
     city.manifest.roofCount = 1;
     expectInvalid(city, "roofs texture is 6x1x4, the manifest's counts need 3x1x4");
 }
