@@ -167,7 +167,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 // for every surface, linear light (textures are sRGB, decoded by the sampler; the output is encoded
 // here), texture gradients computed on the pixel's own surface. ----
 layout(binding = CITY_TEX_GROUND_LAYOUT) uniform usampler2D uGroundLayout; // ground_layout.h, RGBA8UI
-layout(binding = CITY_TEX_GROUND_MATERIALS) uniform sampler2DArray uGroundMaterials; // pavement, asphalt, earth, grass
+layout(binding = CITY_TEX_GROUND_MATERIALS) uniform sampler2DArray uGroundMaterials; // CITY_MATERIAL_*: ground, then roofs
 uniform int uLook; // 0: classic, 1: natural
 uniform vec2 uLayoutOrigin;
 uniform float uLayoutTexel;
@@ -299,6 +299,49 @@ float dashes(float a, float w, float period, float duty)
     return clamp((fh - fl) / max(hi / period - lo / period, 1e-6), 0.0, 1.0);
 }
 
+// A box filter over the pixel, as the supersampled frame sees it: 2 x 2 taps a quarter pixel off the
+// centre, each filtered over its quarter (trilinear alone is a wider, blurrier kernel than the box); uv
+// and its gradients gx, gy (one pixel right and up) in repeats of the texture.
+vec3 boxFiltered(sampler2DArray tex, vec2 uv, float layer, vec2 gx, vec2 gy)
+{
+    vec3 sum = vec3(0.0);
+    for (int k = 0; k < 4; ++k) {
+        vec2 o = vec2(float(k & 1), float(k >> 1)) * 0.5 - 0.25;
+        sum += textureGrad(tex, vec3(uv + o.x * gx + o.y * gy, layer), 0.5 * gx, 0.5 * gy).rgb;
+    }
+    return 0.25 * sum;
+}
+
+// Metres of one repeat of the roof materials: 8 tiles of 0.25 m along the contour lines by 8 rows of
+// 0.35 m up the slope; gravel as the ground's materials.
+const vec2 kRoofTileRepeat = vec2(2.0, 2.8);
+const float kGravelRepeat = 4.0;
+
+// A roof's linear albedo at p on its plane of upward unit normal n, its neighbours on that plane px (one
+// pixel right) and py (up), for building `building`: clay tiles in rows along the contour lines (u along
+// the plane's horizontal direction, v up its slope, both from n, so every pitch and orientation tiles the
+// right way) where the roof slopes, gravel where it is flat (within 8 degrees: flat roofs and the lids);
+// each building its own shade of either.
+vec3 roofAlbedo(vec3 p, vec3 px, vec3 py, vec3 n, uint building)
+{
+    bool level = n.y > 0.99;
+    vec3 along = level ? vec3(1.0, 0.0, 0.0) : normalize(vec3(n.z, 0.0, -n.x)); // along x up-slope = n: not mirrored
+    vec3 upSlope = level ? vec3(0.0, 0.0, 1.0) : normalize(vec3(0.0, 1.0, 0.0) - n * n.y);
+    vec2 repeat = level ? vec2(kGravelRepeat) : kRoofTileRepeat;
+    vec2 uv = vec2(dot(p, along), dot(p, upSlope)) / repeat;
+    vec2 gx = vec2(dot(px - p, along), dot(px - p, upSlope)) / repeat;
+    vec2 gy = vec2(dot(py - p, along), dot(py - p, upSlope)) / repeat;
+    vec3 albedo = boxFiltered(uGroundMaterials, uv, float(level ? CITY_MATERIAL_GRAVEL : CITY_MATERIAL_ROOF_TILES), gx, gy);
+    // The building's shade: brightness 0.85-1.1, and a quarter of the tiled roofs grey-brown (concrete tiles).
+    uint h = building * 0x9E3779B1u;
+    h = (h ^ (h >> 15)) * 0x2C1B3C6Du;
+    h ^= h >> 12;
+    float bright = 0.85 + 0.25 * float(h & 255u) / 255.0;
+    float grey = level ? 0.0 : ((h >> 8) & 3u) == 0u ? 0.7 : 0.2 * float((h >> 10) & 255u) / 255.0;
+    float luma = dot(albedo, vec3(0.2126, 0.7152, 0.0722));
+    return mix(albedo, luma * vec3(1.05, 1.0, 0.95), grey) * bright;
+}
+
 // The ground's linear albedo at p, its neighbours on the ground plane px (one pixel right) and py (up):
 // the classes of classifyGround (ground_layout.cpp), each edge box-filtered over the pixel's footprint.
 vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
@@ -335,16 +378,16 @@ vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
         // Slabs follow the nearest facade.
         vec2 uv = vec2(dot(p.xz, along), dot(p.xz, across)) / 2.4;
         vec2 gx = vec2(dot(dx, along), dot(dx, across)) / 2.4, gy = vec2(dot(dy, along), dot(dy, across)) / 2.4;
-        albedo += pave * textureGrad(uGroundMaterials, vec3(uv, 0.0), gx, gy).rgb;
+        albedo += pave * textureGrad(uGroundMaterials, vec3(uv, float(CITY_MATERIAL_PAVEMENT)), gx, gy).rgb;
     }
     if (road > 0.0) {
-        albedo += road * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 1.0), dx / 4.0, dy / 4.0).rgb;
+        albedo += road * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_ASPHALT)), dx / 4.0, dy / 4.0).rgb;
     }
     if (earth > 0.0) {
-        albedo += earth * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 2.0), dx / 4.0, dy / 4.0).rgb;
+        albedo += earth * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_EARTH)), dx / 4.0, dy / 4.0).rgb;
     }
     if (grass > 0.0) {
-        albedo += grass * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, 3.0), dx / 4.0, dy / 4.0).rgb;
+        albedo += grass * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_GRASS)), dx / 4.0, dy / 4.0).rgb;
     }
     return albedo + kerb * vec3(0.42, 0.41, 0.39) + mark * vec3(0.75, 0.75, 0.70);
 }
@@ -370,27 +413,16 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
         float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
         float slice = float(layer) - layers * floor(float(layer) / layers);
-        // A box filter over the pixel, as the supersampled frame sees it: 2 x 2 taps a quarter pixel off the
-        // centre, each filtered over its quarter (trilinear alone is a wider, blurrier kernel than the box).
-        vec3 albedo = vec3(0.0);
-        for (int k = 0; k < 4; ++k) {
-            vec2 o = vec2(float(k & 1), float(k >> 1)) * 0.5 - 0.25;
-            vec3 at = vec3(uv + o.x * gx + o.y * gy, slice);
-            albedo += cls == uint(CITY_CLASS_SHOP) ? textureGrad(uShops, at, 0.5 * gx, 0.5 * gy).rgb
-                                                   : textureGrad(uFacades, at, 0.5 * gx, 0.5 * gy).rgb;
-        }
-        albedo *= 0.25;
+        vec3 albedo = cls == uint(CITY_CLASS_SHOP) ? boxFiltered(uShops, uv, slice, gx, gy) : boxFiltered(uFacades, uv, slice, gx, gy);
         color = lightSurface(albedo, p, normal);
     } else if (cls == uint(CITY_CLASS_ROOF)) {
-        // The input's roof (format v3) on its own plane: grey gravel-like when flat, red-brown tiles when
-        // sloped (no roof texture yet: the lid's tinted street texture), lit by its own normal.
+        // The input's roof (format v3) on its own plane: tiles when sloped, gravel when flat, lit by its
+        // own normal.
         vec3 n;
         vec3 p = roofPoint(fragCoord, id, n);
         depth = windowDepth(p);
         vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        vec3 lid = textureGrad(uGroundTexture, p.xz / uGroundTile, (px.xz - p.xz) / uGroundTile, (py.xz - p.xz) / uGroundTile).rgb;
-        vec3 albedo = n.y > 0.99 ? mix(vec3(0.18, 0.16, 0.14), lid, 0.35) : mix(vec3(0.30, 0.09, 0.055), lid, 0.2);
-        color = lightSurface(albedo, p, n);
+        color = lightSurface(roofAlbedo(p, px, py, n, texelFetch(uRoofs, roofTexel(id, 2), 0).g), p, n);
     } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
         vec3 r = viewRay(fragCoord);
         float planeY = uGroundHeight;
@@ -409,9 +441,8 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec3 albedo;
         if (cls == uint(CITY_CLASS_GROUND)) {
             albedo = groundAlbedo(p, px, py);
-        } else {
-            vec3 lid = textureGrad(uGroundTexture, p.xz / uGroundTile, (px.xz - p.xz) / uGroundTile, (py.xz - p.xz) / uGroundTile).rgb;
-            albedo = mix(vec3(0.18, 0.16, 0.14), lid, 0.35);
+        } else { // the thesis' flat lid: a flat roof, gravel
+            albedo = roofAlbedo(p, px, py, n, texelFetch(uSegments, segmentTexel(id, 2), 0).b);
         }
         color = lightSurface(albedo, p, n);
     } else {

@@ -146,9 +146,10 @@ ImageRGBA8 ground()
     return image;
 }
 
-// The ground materials of the natural look (GroundMaterial order, one repeat each): paving slabs (4 x 4
-// slabs of 0.6 m: one repeat is 2.4 m), asphalt, earth and grass (one repeat 4 m). Low-contrast noise in
-// blocks of a few texels: detail that mipmapping keeps, not speckle that only aliases.
+// The ground materials of the natural look (CITY_MATERIAL_* order, one repeat each): paving slabs (4 x 4
+// slabs of 0.6 m: one repeat is 2.4 m), asphalt, earth and grass (one repeat 4 m), then the roofs' roof
+// tiles and gravel (roofMaterial). Low-contrast noise in blocks of a few texels: detail that mipmapping
+// keeps, not speckle that only aliases.
 ImageRGBA8 groundMaterial(int kind)
 {
     constexpr int size = 256;
@@ -157,16 +158,16 @@ ImageRGBA8 groundMaterial(int kind)
         for (int x = 0; x < size; ++x) {
             Rgb c{};
             int n = 0;
-            if (kind == 0) { // pavement: light slabs, darker joints, each slab a little different
+            if (kind == CITY_MATERIAL_PAVEMENT) { // light slabs, darker joints, each slab a little different
                 const int sx = x / 64, sy = y / 64;
                 const bool joint = x % 64 < 2 || y % 64 < 2;
                 const int slab = noise(90, sx, sy, 8);
                 c = joint ? Rgb{118, 114, 108} : Rgb{170 + slab, 165 + slab, 156 + slab};
                 n = noise(91, x / 2, y / 2, 5);
-            } else if (kind == 1) { // asphalt
+            } else if (kind == CITY_MATERIAL_ASPHALT) {
                 c = {74, 76, 80};
                 n = noise(92, x / 4, y / 4, 5) + noise(93, x, y, 4);
-            } else if (kind == 2) { // earth, gravel
+            } else if (kind == CITY_MATERIAL_EARTH) { // earth, gravel
                 c = {128, 110, 86};
                 n = noise(94, x / 8, y / 8, 10) + noise(95, x / 2, y / 2, 7);
             } else { // grass
@@ -178,6 +179,54 @@ ImageRGBA8 groundMaterial(int kind)
         }
     }
     return image;
+}
+
+// The roofs' materials, the same size as the ground's (the same texture array). CITY_MATERIAL_ROOF_TILES:
+// 8 rows of 8 clay tiles a repeat, x along the roof's contour lines, y DOWN the slope (row 0 is the top of
+// the texture, the shader's v runs up the slope); each row laid half a tile off the one above, a tile
+// rounded across its width, a shadow under the edge of the row above, its own lower edge catching the
+// light, each tile a little different in tone. CITY_MATERIAL_GRAVEL: a flat roof's grey gravel,
+// pebbles of 2 x 2 texels over faint larger patches (one repeat 4 m).
+ImageRGBA8 roofMaterial(int kind)
+{
+    constexpr int size = 256, cell = size / 8;
+    ImageRGBA8 image = blank(size, size);
+    for (int y = 0; y < size; ++y) {
+        for (int x = 0; x < size; ++x) {
+            if (kind == CITY_MATERIAL_GRAVEL) {
+                const int patch = noise(101, x / 32, y / 32, 4);
+                put(image, x, y, {112 + patch, 109 + patch, 103 + patch}, noise(102, x / 2, y / 2, 14) + noise(103, x, y, 4));
+                continue;
+            }
+            const int row = y / cell, ty = y % cell; // ty: 0 at the tile's top (under the row above), cell - 1 at its lower edge
+            const int shifted = x + (row % 2) * (cell / 2);
+            const int column = (shifted / cell) % 8, tx = shifted % cell;
+            const int tone = noise(104, column, row, 14);
+            const int sheen = int(std::lround(10.0 * std::sin(3.14159265 * (double(tx) + 0.5) / cell))); // rounded across
+            int r = 146 + tone + sheen, g = 84 + tone / 2 + sheen / 2, b = 66 + tone / 3 + sheen / 3;
+            if (ty < 4) { // the shadow the edge of the row above casts
+                const int dark = 52 - 9 * ty;
+                r -= dark, g -= dark / 2, b -= dark / 3;
+            } else if (ty >= cell - 2) { // the lower edge, in the light
+                r += 14, g += 8, b += 6;
+            }
+            if (tx < 2 || (ty >= cell - 6 && (tx < 3 || tx >= cell - 1))) { // the joint, a little wider at the rounded foot
+                r = r * 5 / 8, g = g * 5 / 8, b = b * 5 / 8;
+            }
+            put(image, x, y, {r, g, b}, noise(105, x / 2, y / 2, 4));
+        }
+    }
+    return image;
+}
+
+// Every layer of the ground materials array, CITY_MATERIAL_* order.
+std::vector<ImageRGBA8> groundMaterials()
+{
+    std::vector<ImageRGBA8> layers;
+    for (int kind = 0; kind < CITY_GROUND_MATERIAL_LAYERS; ++kind) {
+        layers.push_back(kind < CITY_MATERIAL_ROOF_TILES ? groundMaterial(kind) : roofMaterial(kind));
+    }
+    return layers;
 }
 
 // Sky: zenith (top row) deep blue to a pale horizon (bottom row).
@@ -238,9 +287,7 @@ TextureSet makeProceduralTextures()
     }
     set.ground = ground();
     set.sky = sky();
-    for (int kind = 0; kind < 4; ++kind) {
-        set.groundMaterials.push_back(groundMaterial(kind));
-    }
+    set.groundMaterials = groundMaterials();
     return set;
 }
 
@@ -254,9 +301,7 @@ TextureSet loadTextureSet(const std::filesystem::path& folder)
     set.shops = loadNumbered(folder, "shop");
     set.ground = readPng(folder / "ground.png");
     set.sky = readPng(folder / "sky.png");
-    for (int kind = 0; kind < 4; ++kind) {
-        set.groundMaterials.push_back(groundMaterial(kind));
-    }
+    set.groundMaterials = groundMaterials();
     return set;
 }
 

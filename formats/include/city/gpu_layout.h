@@ -92,7 +92,7 @@
 #define CITY_TEX_WEDGE_FIXED 11   /* R32F: wedge boundaries' fixed vertices */
 #define CITY_TEX_ROOFS 12
 #define CITY_TEX_GROUND_LAYOUT 13    /* RGBA8UI: the ground layout from the walls (runtime ground_layout.h) */
-#define CITY_TEX_GROUND_MATERIALS 14 /* the natural look's ground materials (texture array) */
+#define CITY_TEX_GROUND_MATERIALS 14 /* the natural look's ground and roof materials (texture array) */
 #define CITY_TEX_UNITS 15
 /* Image units: */
 #define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
@@ -122,5 +122,13 @@
 /* Procedural texture set sizes (thesis 4.1.1: 20 facades, 20 shops). */
 #define CITY_FACADE_TEXTURES 20
 #define CITY_SHOP_TEXTURES 20
+/* Layers of the natural look's materials array (CITY_TEX_GROUND_MATERIALS): the ground's, then the roofs'. */
+#define CITY_MATERIAL_PAVEMENT 0
+#define CITY_MATERIAL_ASPHALT 1
+#define CITY_MATERIAL_EARTH 2
+#define CITY_MATERIAL_GRASS 3
+#define CITY_MATERIAL_ROOF_TILES 4 /* sloped roofs: u along the contour lines, v up the slope */
+#define CITY_MATERIAL_GRAVEL 5     /* flat roofs */
+#define CITY_GROUND_MATERIAL_LAYERS 6
 
 #endif

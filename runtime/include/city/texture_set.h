@@ -13,10 +13,11 @@ namespace city {
 struct TextureSet {
     std::vector<ImageRGBA8> facades; // all the same size; segment texture layer % count picks one
     std::vector<ImageRGBA8> shops;   // all the same size
-    ImageRGBA8 ground;               // tiles the ground plane and (tinted) the roofs
+    ImageRGBA8 ground;               // tiles the ground plane and (tinted) the roofs of the classic look
     ImageRGBA8 sky;                  // x: azimuth (0..1 around), y: elevation, TOP row = zenith
-    // The natural look's ground (ground_layout.h): pavement, roadway, earth, grass, all the same size.
-    // Always procedural (a texture folder supplies the rest).
+    // The natural look's materials, CITY_MATERIAL_* order (gpu_layout.h): the ground's (ground_layout.h:
+    // pavement, roadway, earth, grass), then roof tiles and gravel, all the same size. Always procedural
+    // (a texture folder supplies the rest).
     std::vector<ImageRGBA8> groundMaterials;
 };
 
