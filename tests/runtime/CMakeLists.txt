@@ -28,4 +28,4 @@ target_include_directories(far_field_residual_test PRIVATE ../render)
 city_add_test(picking_test SOURCES picking_test.cpp LIBS city_runtime city_bake glm::glm LABELS gl)
 # Issue 12, the picture: the ground layout from the walls (CPU), and the natural and classic looks (gl).
 city_add_test(ground_layout_test SOURCES ground_layout_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm)
-city_add_test(natural_look_test SOURCES natural_look_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm LABELS gl)
+city_add_test(natural_look_test SOURCES natural_look_test.cpp scene_fixture.cpp LIBS city_runtime city_bake glm::glm LABELS gl)

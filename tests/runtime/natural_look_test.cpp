@@ -1,8 +1,10 @@
 // The textured looks of issue 12 on small in-memory scenes (offscreen, EGL): the classic look must give
 // the old image (its shading computed here from uniform textures), the class view must not depend on
 // the look, the natural look's ground must follow the walls (pavement, roadway, grass where
-// ground_layout.h says), slopes must be lit by their normal, and its texture filtering must come close
-// to a supersampled frame.
+// ground_layout.h says), slopes must be lit by their normal, roofs must show tiles in rows along their
+// contour lines when sloped and gravel when flat, and its texture filtering must come close to a
+// supersampled frame; the classic look keeps its old roofs. Set CITY_TEST_ARTIFACTS=folder to save the roofs' frames as roof_texture_<k>.png.
+#include "city/bake.h"
 #include "city/column_renderer.h"
 #include "city/gl_context.h"
 #include "city/ground_layout.h"
@@ -16,6 +18,10 @@
 
 #include <array>
 #include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 
 namespace city {
 namespace {
@@ -171,6 +177,167 @@ TEST_F(NaturalLookTest, FilteringComesCloseToSupersampling)
     const double c = supersampledQuality(classic, street, {160, 90}).psnr;
     EXPECT_GT(n, 30.0) << "natural " << n << " dB, classic " << c << " dB";
     EXPECT_GT(n, c) << "natural " << n << " dB, classic " << c << " dB";
+}
+
+// A house with a one-sided (shed) roof: footprint 2 hw by 2 hd about `centre` (plan x, z), turned by
+// `turn` radians, eaves at `eave` on the side toward -b and `eave + rise` on the side toward +b, where
+// b = (-sin turn, cos turn) (rise 0: a flat roof). Faces wound as the OBJ reader wants them (outward).
+void addShedHouse(InputScene& scene, glm::dvec2 centre, double turn, double hw, double hd, double eave, double rise)
+{
+    const glm::dvec2 a(std::cos(turn), std::sin(turn)), b(-std::sin(turn), std::cos(turn));
+    const glm::dvec2 plan[4] = {centre - hw * a - hd * b, centre + hw * a - hd * b, centre + hw * a + hd * b, centre - hw * a + hd * b};
+    const uint32_t base = uint32_t(scene.vertices.size());
+    for (int top = 0; top < 2; ++top) {
+        for (int k = 0; k < 4; ++k) {
+            const double y = top == 0 ? 0.0 : eave + (k >= 2 ? rise : 0.0);
+            scene.vertices.emplace_back(plan[k].x, y, plan[k].y);
+        }
+    }
+    const auto face = [&](std::initializer_list<uint32_t> corners) {
+        InputFace f;
+        f.firstCorner = uint32_t(scene.cornerVertex.size());
+        f.cornerCount = uint32_t(corners.size());
+        f.building = scene.buildingCount;
+        for (const uint32_t c : corners) {
+            scene.cornerVertex.push_back(base + c);
+        }
+        scene.faces.push_back(f);
+    };
+    for (uint32_t k = 0; k < 4; ++k) {
+        face({k, 4 + k, 4 + (k + 1) % 4, (k + 1) % 4});
+    }
+    face({4, 7, 6, 5});
+    Building building;
+    building.id = "house" + std::to_string(scene.buildingCount);
+    scene.buildings.push_back(building);
+    ++scene.buildingCount;
+}
+
+// The amplitude of the luminance's Fourier component of `cycles` periods over `samples` points evenly
+// along [centre - half, centre + half] (local metres), against the mean of the amplitudes of 3 to 7
+// periods over the same line (the texture's other, coarser content). Each point's luminance is the mean
+// of 16 pixels of `image` (seen from `p`) across the line, from -spread to +spread: a single line of
+// pixels would see a staggered row's joints and the next row's middle as a period of two rows.
+double periodicContrast(const ImageRGBA8& image, const CameraPose& p, const std::array<double, 3>& origin, glm::vec3 centre,
+                        glm::vec3 half, glm::vec3 spread, int cycles)
+{
+    constexpr int samples = 480, across = 16;
+    const LocalCamera camera = makeLocalCamera(p, origin, {image.width, image.height});
+    std::vector<double> lum;
+    for (int i = 0; i < samples; ++i) {
+        double sum = 0;
+        for (int j = 0; j < across; ++j) {
+            const glm::vec3 q = centre + half * (2.0f * float(i) / float(samples) - 1.0f) + spread * (2.0f * (float(j) + 0.5f) / float(across) - 1.0f);
+            const glm::vec4 c = camera.viewProjection * glm::vec4(q, 1.0f);
+            const int x = int(std::floor((c.x / c.w * 0.5f + 0.5f) * float(image.width)));
+            const int y = image.height - 1 - int(std::floor((c.y / c.w * 0.5f + 0.5f) * float(image.height)));
+            const std::array<int, 3> rgb = at(image, x, y);
+            sum += 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+        }
+        lum.push_back(sum / across);
+    }
+    const auto amplitude = [&](int k) {
+        std::complex<double> sum = 0;
+        for (int i = 0; i < samples; ++i) {
+            sum += lum[size_t(i)] * std::polar(1.0, -2.0 * M_PI * double(k) * double(i) / double(samples));
+        }
+        return std::abs(sum) / samples;
+    };
+    double coarse = 0;
+    for (int k = 3; k <= 7; ++k) {
+        coarse += amplitude(k) / 5.0;
+    }
+    return amplitude(cycles) / std::max(coarse, 1e-3);
+}
+
+// Two shed roofs of 8 x 8 m, 38.7 degrees, turned differently (one falling toward -z, one turned by 120
+// degrees), and a flat roof, 40 m apart; each with the pose that sees it straight on from 7 m.
+struct ThreeRoofs {
+    BakedCity city;
+    struct Roof {
+        glm::vec3 centre, upSlope, along, normal; // local; on the flat roof upSlope is +z
+        CameraPose view;
+    } roofs[3];
+};
+
+ThreeRoofs threeRoofs()
+{
+    InputScene scene;
+    scene.sourceName = "roofs";
+    const double turns[3] = {0.0, 2.0 * M_PI / 3.0, 0.0}, rises[3] = {6.4, 6.4, 0.0};
+    ThreeRoofs t;
+    glm::dvec3 centres[3];
+    for (int k = 0; k < 3; ++k) {
+        addShedHouse(scene, {40.0 * k, 0.0}, turns[k], 4, 4, 8, rises[k]);
+        centres[k] = {40.0 * k, 8.0 + 0.5 * rises[k], 0.0};
+    }
+    BakeReport report;
+    t.city = bakeScene(scene, BakeOptions{}, report);
+    const std::array<double, 3>& o = t.city.manifest.origin;
+    for (int k = 0; k < 3; ++k) {
+        const glm::dvec3 b(-std::sin(turns[k]), 0.0, std::cos(turns[k])), along(std::cos(turns[k]), 0.0, std::sin(turns[k]));
+        const glm::dvec3 upSlope = glm::normalize(8.0 * b + glm::dvec3(0.0, rises[k], 0.0));
+        const glm::dvec3 normal = glm::normalize(glm::cross(upSlope, along));
+        // The flat roof seen from above at -60 degrees (straight down would look along the view's singular pole).
+        const glm::dvec3 look = rises[k] > 0 ? -normal : glm::dvec3(0.5, -std::sqrt(0.75), 0.0);
+        const glm::dvec3 eye = centres[k] - 7.0 * look;
+        t.roofs[k] = {glm::vec3(centres[k] - glm::dvec3(o[0], o[1], o[2])), glm::vec3(upSlope), glm::vec3(along), glm::vec3(normal),
+                      pose(eye.x, eye.y, eye.z, std::atan2(look.z, look.x) * 180.0 / M_PI, std::asin(look.y) * 180.0 / M_PI)};
+    }
+    return t;
+}
+
+TEST_F(NaturalLookTest, RoofTilesRunAlongTheContourLinesAndFlatRoofsAreGravel)
+{
+    // Each roof straight on from 7 m at 640 x 360 (a 0.35 m tile row is ~13 pixels). Up the slope the
+    // luminance must repeat with the rows (12 over 4.2 m), clearly above the texture's coarser content;
+    // along the contour lines (joints every 0.25 m, rows staggered) and on the flat roof's gravel it must not.
+    const ThreeRoofs t = threeRoofs();
+    ASSERT_EQ(t.city.manifest.roofCount, 6u) << "two triangles a roof";
+    ColumnRenderer renderer(t.city, ColumnRendererOptions{});
+    double contrast[3][2];
+    for (int k = 0; k < 3; ++k) {
+        const ThreeRoofs::Roof& r = t.roofs[k];
+        const ImageRGBA8 image = render(renderer, r.view, Shading::Textured, 640, 360);
+        if (const char* folder = std::getenv("CITY_TEST_ARTIFACTS")) { // to look at
+            writePng(image, std::filesystem::path(folder) / ("roof_texture_" + std::to_string(k) + ".png"));
+        }
+        // Up the slope averaged across two tiles (0.5 m), along the contour lines across two rows (0.7 m).
+        const std::array<double, 3>& o = t.city.manifest.origin;
+        contrast[k][0] = periodicContrast(image, r.view, o, r.centre, 2.1f * r.upSlope, 0.25f * r.along, 12);
+        contrast[k][1] = periodicContrast(image, r.view, o, r.centre, 2.1f * r.along, 0.35f * r.upSlope, 12);
+    }
+    std::printf("rows up the slope, along the contour lines: roof 0 %.2f %.2f, roof 1 %.2f %.2f, flat %.2f %.2f\n", contrast[0][0],
+                contrast[0][1], contrast[1][0], contrast[1][1], contrast[2][0], contrast[2][1]);
+    for (int k = 0; k < 2; ++k) {
+        EXPECT_GT(contrast[k][0], 2.5) << "sloped roof " << k << ": rows up the slope";
+        EXPECT_LT(contrast[k][1], 0.25 * contrast[k][0]) << "sloped roof " << k << ": no rows along the contour lines";
+    }
+    EXPECT_LT(contrast[2][0], 1.6) << "flat roof: gravel, no rows";
+    EXPECT_LT(contrast[2][1], 1.6) << "flat roof: gravel, no rows";
+}
+
+TEST_F(NaturalLookTest, ClassicLookKeepsTheOldRoofs)
+{
+    // The classic look's roofs are the old tint of the street texture (uniform here), shaded 0.5 + 0.5
+    // max(n.sun, 0): red-brown mixed 25 % when sloped, grey mixed 35 % when flat.
+    const ThreeRoofs t = threeRoofs();
+    ColumnRendererOptions options;
+    options.look = Look::Classic;
+    options.textures = uniformTextures();
+    ColumnRenderer renderer(t.city, options);
+    const glm::vec3 ground = glm::vec3(90, 150, 210) / 255.0f, sun(0.42f, 0.80f, 0.43f);
+    for (int k : {0, 2}) {
+        const ThreeRoofs::Roof& r = t.roofs[k];
+        const bool level = r.normal.y > 0.99f;
+        const glm::vec3 tone = level ? glm::vec3(0.45f, 0.42f, 0.40f) : glm::vec3(0.55f, 0.30f, 0.24f);
+        const glm::vec3 expected =
+            255.0f * glm::mix(tone, ground, level ? 0.35f : 0.25f) * (0.5f + 0.5f * std::max(glm::dot(r.normal, sun), 0.0f));
+        const std::array<int, 3> got = at(render(renderer, r.view, Shading::Textured), 80, 45);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(got[size_t(c)], expected[c], 1.0) << "roof " << k << ", channel " << c;
+        }
+    }
 }
 
 TEST(ImageQualityTest, PsnrAndLinearDownsampling)
