@@ -415,36 +415,33 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         float slice = float(layer) - layers * floor(float(layer) / layers);
         vec3 albedo = cls == uint(CITY_CLASS_SHOP) ? boxFiltered(uShops, uv, slice, gx, gy) : boxFiltered(uFacades, uv, slice, gx, gy);
         color = lightSurface(albedo, p, normal);
-    } else if (cls == uint(CITY_CLASS_ROOF)) {
-        // The input's roof (format v3) on its own plane: tiles when sloped, gravel when flat, lit by its
-        // own normal.
-        vec3 n;
-        vec3 p = roofPoint(fragCoord, id, n);
+    } else if (cls == uint(CITY_CLASS_ROOF) || cls == uint(CITY_CLASS_CEILING)) {
+        // The input's roof (format v3) on its own plane, or the thesis' flat lid at its back wall's top:
+        // tiles when sloped, gravel when flat, lit by its own normal. One branch for both: llvmpipe runs
+        // the code of every branch some lane of a block takes, so each texture tap written costs.
+        vec3 n = vec3(0.0, 1.0, 0.0);
+        vec3 p;
+        uint building;
+        if (cls == uint(CITY_CLASS_ROOF)) {
+            p = roofPoint(fragCoord, id, n);
+            building = texelFetch(uRoofs, roofTexel(id, 2), 0).g;
+        } else {
+            p = planePoint(uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g), viewRay(fragCoord));
+            building = texelFetch(uSegments, segmentTexel(id, 2), 0).b;
+        }
         depth = windowDepth(p);
         vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        color = lightSurface(roofAlbedo(p, px, py, n, texelFetch(uRoofs, roofTexel(id, 2), 0).g), p, n);
-    } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
+        color = lightSurface(roofAlbedo(p, px, py, n, building), p, n);
+    } else if (cls == uint(CITY_CLASS_GROUND)) {
         vec3 r = viewRay(fragCoord);
-        float planeY = uGroundHeight;
-        if (cls == uint(CITY_CLASS_CEILING)) {
-            planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
-        }
-        vec3 p = planePoint(planeY, r);
+        vec3 p = planePoint(uGroundHeight, r);
 #ifdef CITY_TERRAIN
-        if (cls == uint(CITY_CLASS_GROUND)) {
-            p = onTerrain(r, gHit.x);
-        }
+        p = onTerrain(r, gHit.x);
 #endif
         depth = windowDepth(p);
-        vec3 n = cls == uint(CITY_CLASS_GROUND) ? groundNormal(p.xz) : vec3(0.0, 1.0, 0.0);
+        vec3 n = groundNormal(p.xz);
         vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        vec3 albedo;
-        if (cls == uint(CITY_CLASS_GROUND)) {
-            albedo = groundAlbedo(p, px, py);
-        } else { // the thesis' flat lid: a flat roof, gravel
-            albedo = roofAlbedo(p, px, py, n, texelFetch(uSegments, segmentTexel(id, 2), 0).b);
-        }
-        color = lightSurface(albedo, p, n);
+        color = lightSurface(groundAlbedo(p, px, py), p, n);
     } else {
         depth = 1.0;
         vec3 ray = viewRay(fragCoord);
