@@ -3,7 +3,8 @@
 // the look, the natural look's ground must follow the walls (pavement, roadway, grass where
 // ground_layout.h says), slopes must be lit by their normal, roofs must show tiles in rows along their
 // contour lines when sloped and gravel when flat, and its texture filtering must come close to a
-// supersampled frame; the classic look keeps its old roofs. Set CITY_TEST_ARTIFACTS=folder to save the roofs' frames as roof_texture_<k>.png.
+// supersampled frame; the classic look keeps its old roofs. Set CITY_TEST_ARTIFACTS=folder to save the
+// roofs' frames as roof_texture_<k>.png.
 #include "city/bake.h"
 #include "city/column_renderer.h"
 #include "city/gl_context.h"
