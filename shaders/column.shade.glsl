@@ -408,31 +408,30 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 {
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
+    // Each branch finds the surface point, its normal and its albedo; the light and the depth follow once:
+    // llvmpipe runs the code of every branch some lane of a pixel block takes, so each copy costs.
+    vec3 p = vec3(0.0), n = vec3(0.0, 1.0, 0.0), albedo = vec3(0.0);
+    bool surface = true;
     if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
-        vec3 p = wallPointOfRow(fragCoord, gHit);
-        depth = windowDepth(p);
+        p = wallPointOfRow(fragCoord, gHit);
         vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
         vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
         uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
         vec2 along = ends.zw - ends.xy;
-        vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
+        n = normalize(vec3(-along.y, 0.0, along.x));
         vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
         vec2 uv = vec2(dot(gHit - ends.xy, along) * scale.x, (p.y - h.x) * scale.y);
         // Gradients on the wall's own plane, one pixel right and up.
-        vec3 q = onPlane(fragCoord, p, normal);
-        vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, normal), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, normal);
+        vec3 q = onPlane(fragCoord, p, n);
+        vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, n), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
         vec2 gx = vec2(dot(qx.xz - q.xz, along) * scale.x, (qx.y - q.y) * scale.y);
         vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
         float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
         float slice = float(layer) - layers * floor(float(layer) / layers);
-        vec3 albedo = cls == uint(CITY_CLASS_SHOP) ? boxFiltered(uShops, uv, slice, gx, gy) : boxFiltered(uFacades, uv, slice, gx, gy);
-        color = lightSurface(albedo, p, normal);
+        albedo = cls == uint(CITY_CLASS_SHOP) ? boxFiltered(uShops, uv, slice, gx, gy) : boxFiltered(uFacades, uv, slice, gx, gy);
     } else if (cls == uint(CITY_CLASS_ROOF) || cls == uint(CITY_CLASS_CEILING)) {
         // The input's roof (format v3) on its own plane, or the thesis' flat lid at its back wall's top:
-        // tiles when sloped, gravel when flat, lit by its own normal. One branch for both: llvmpipe runs
-        // the code of every branch some lane of a block takes, so each texture tap written costs.
-        vec3 n = vec3(0.0, 1.0, 0.0);
-        vec3 p;
+        // tiles when sloped, gravel when flat, lit by its own normal.
         uint building;
         if (cls == uint(CITY_CLASS_ROOF)) {
             p = roofPoint(fragCoord, id, n);
@@ -441,25 +440,28 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
             p = planePoint(uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g), viewRay(fragCoord));
             building = texelFetch(uSegments, segmentTexel(id, 2), 0).b;
         }
-        depth = windowDepth(p);
         vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        color = lightSurface(roofAlbedo(p, px, py, n, building), p, n);
+        albedo = roofAlbedo(p, px, py, n, building);
     } else if (cls == uint(CITY_CLASS_GROUND)) {
         vec3 r = viewRay(fragCoord);
-        vec3 p = planePoint(uGroundHeight, r);
+        p = planePoint(uGroundHeight, r);
 #ifdef CITY_TERRAIN
         p = onTerrain(r, gHit.x);
 #endif
-        depth = windowDepth(p);
-        vec3 n = groundNormal(p.xz);
+        n = groundNormal(p.xz);
         vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        color = lightSurface(groundAlbedo(p, px, py), p, n);
+        albedo = groundAlbedo(p, px, py);
     } else {
-        depth = 1.0;
+        surface = false;
         vec3 ray = viewRay(fragCoord);
         float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
         float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
         color = textureLod(uSkyTexture, vec2(azimuth, elevation), 0.0).rgb; // smooth: no mip needed
+    }
+    depth = 1.0;
+    if (surface) {
+        depth = windowDepth(p);
+        color = lightSurface(albedo, p, n);
     }
     color = linearToSrgb(color);
 }
