@@ -2,8 +2,9 @@
 // geometry pipeline's fragment stage and the compute pipeline's copy pass. Texture coordinates and depth are computed per pixel from the
 // view ray, which makes ground and roof texturing perspective-correct (hard case 9) and writes true
 // depth so other geometry can share the frame.
-layout(binding = CITY_TEX_FACADES) uniform sampler2DArray uFacades;
-layout(binding = CITY_TEX_SHOPS) uniform sampler2DArray uShops;
+// The facades (layers [0, uFacadeLayers)) then the shop fronts (uShopLayers more), in one array: with two,
+// llvmpipe sampled both for every wall pixel (it runs both sides of a branch).
+layout(binding = CITY_TEX_WALLS) uniform sampler2DArray uWalls;
 layout(binding = CITY_TEX_GROUND) uniform sampler2D uGroundTexture;
 layout(binding = CITY_TEX_SKY) uniform sampler2D uSkyTexture;
 
@@ -24,6 +25,16 @@ const bool kClassShading = false; // textured
 #endif
 uniform int uFacadeLayers;
 uniform int uShopLayers;
+
+// The layer of uWalls a wall of class `cls` (wall or shop) with texture layer `layer` shows: the layer
+// modulo its set's size, in float (exact for these small numbers: llvmpipe divides integers by a uniform
+// lane by lane), shop fronts after the facades.
+float wallSlice(uint cls, uint layer)
+{
+    bool shop = cls == uint(CITY_CLASS_SHOP);
+    float layers = float(shop ? uShopLayers : uFacadeLayers);
+    return float(layer) - layers * floor(float(layer) / layers) + (shop ? float(uFacadeLayers) : 0.0);
+}
 
 vec3 rgb(int c) { return vec3((c >> 16) & 255, (c >> 8) & 255, c & 255) / 255.0; }
 
@@ -114,11 +125,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
             float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
             float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
             vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            // The layer modulo the set's size in float (exact for these small numbers): llvmpipe divides
-            // integers by a uniform lane by lane.
-            float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
-            float slice = float(layer) - layers * floor(float(layer) / layers);
-            vec4 texel = cls == uint(CITY_CLASS_SHOP) ? texture(uShops, vec3(s, t, slice)) : texture(uFacades, vec3(s, t, slice));
+            vec4 texel = texture(uWalls, vec3(s, t, wallSlice(cls, layer)));
             color = texel.rgb * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_ROOF)) {
@@ -426,9 +433,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, n), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
         vec2 gx = vec2(dot(qx.xz - q.xz, along) * scale.x, (qx.y - q.y) * scale.y);
         vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
-        float layers = float(cls == uint(CITY_CLASS_SHOP) ? uShopLayers : uFacadeLayers);
-        float slice = float(layer) - layers * floor(float(layer) / layers);
-        albedo = cls == uint(CITY_CLASS_SHOP) ? boxFiltered(uShops, uv, slice, gx, gy) : boxFiltered(uFacades, uv, slice, gx, gy);
+        albedo = boxFiltered(uWalls, uv, wallSlice(cls, layer), gx, gy);
     } else if (cls == uint(CITY_CLASS_ROOF) || cls == uint(CITY_CLASS_CEILING)) {
         // The input's roof (format v3) on its own plane, or the thesis' flat lid at its back wall's top:
         // tiles when sloped, gravel when flat, lit by its own normal.

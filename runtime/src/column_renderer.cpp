@@ -230,7 +230,7 @@ struct ColumnRenderer::Impl {
     int pyramidTop = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
-    GLuint facades = 0, shops = 0, ground = 0, sky = 0;
+    GLuint walls = 0, ground = 0, sky = 0; // walls: the facades, then the shop fronts (CITY_TEX_WALLS)
     GLuint groundLayout = 0, groundMaterials = 0; // Look::Natural
     GroundLayout layout;                          // its placement (texels dropped after upload)
     int facadeLayers = 1, shopLayers = 1;
@@ -359,8 +359,14 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     // The natural look shades in linear light: its colour textures are sRGB, decoded by the sampler.
     const bool natural = options.look == Look::Natural;
     const GLenum colorFormat = natural ? GL_SRGB8_ALPHA8 : GL_RGBA8;
-    s.facades = uploadColorArray(textures.facades, colorFormat);
-    s.shops = uploadColorArray(textures.shops, colorFormat);
+    std::vector<ImageRGBA8> walls = textures.facades;
+    for (const ImageRGBA8& shop : textures.shops) {
+        if (shop.width != walls.front().width || shop.height != walls.front().height) {
+            throw Error(ExitCode::Usage, "shop textures must have the facade textures' size (one texture array holds both)");
+        }
+        walls.push_back(shop);
+    }
+    s.walls = uploadColorArray(walls, colorFormat);
     s.ground = uploadColor(textures.ground, true, colorFormat);
     s.sky = uploadColor(textures.sky, false, colorFormat);
     if (natural) {
@@ -369,7 +375,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
         const bool llvmpipe = rendererName != nullptr && std::string(rendererName).find("llvmpipe") != std::string::npos;
         const float anisotropy = options.anisotropy > 0 ? float(options.anisotropy) : llvmpipe ? 1.0f : 8.0f;
-        for (const GLuint t : {s.facades, s.shops, s.ground}) {
+        for (const GLuint t : {s.walls, s.ground}) {
             setAnisotropy(t, anisotropy);
         }
         const std::vector<ImageRGBA8> materials =
@@ -450,9 +456,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid,          s.lists,   s.segments,     s.roofs,        s.facades,
-                               s.shops,         s.ground,  s.sky,          s.emptyDistance, s.terrain,
-                               s.heightPyramid, s.groundLayout, s.groundMaterials};
+    const GLuint textures[] = {s.grid,    s.lists,         s.segments, s.roofs,         s.walls,
+                               s.ground,  s.sky,           s.emptyDistance, s.terrain, s.heightPyramid,
+                               s.groundLayout, s.groundMaterials};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
@@ -625,8 +631,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_LISTS] = s.lists;
     units[CITY_TEX_SEGMENTS] = s.segments;
     units[CITY_TEX_ROOFS] = s.roofs;
-    units[CITY_TEX_FACADES] = s.facades;
-    units[CITY_TEX_SHOPS] = s.shops;
+    units[CITY_TEX_WALLS] = s.walls;
     units[CITY_TEX_GROUND] = s.ground;
     units[CITY_TEX_SKY] = s.sky;
     units[CITY_TEX_EMPTY_DISTANCE] = s.emptyDistance;

@@ -299,6 +299,13 @@ TextureSet loadTextureSet(const std::filesystem::path& folder)
     TextureSet set;
     set.facades = loadNumbered(folder, "facade");
     set.shops = loadNumbered(folder, "shop");
+    if (set.shops.front().width != set.facades.front().width || set.shops.front().height != set.facades.front().height) {
+        // The renderer keeps facades and shop fronts in one texture array.
+        throw Error(ExitCode::Input, "textures in '" + folder.string() + "': shop_00.png is " +
+                                         std::to_string(set.shops.front().width) + "x" + std::to_string(set.shops.front().height) +
+                                         ", facade_00.png " + std::to_string(set.facades.front().width) + "x" +
+                                         std::to_string(set.facades.front().height) + ": shop fronts must have the facades' size");
+    }
     set.ground = readPng(folder / "ground.png");
     set.sky = readPng(folder / "sky.png");
     set.groundMaterials = groundMaterials();

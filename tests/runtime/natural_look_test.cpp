@@ -7,6 +7,7 @@
 // roofs' frames as roof_texture_<k>.png.
 #include "city/bake.h"
 #include "city/column_renderer.h"
+#include "city/error.h"
 #include "city/gl_context.h"
 #include "city/ground_layout.h"
 #include "city/image_quality.h"
@@ -104,6 +105,40 @@ TEST_F(NaturalLookTest, ClassicLookIsTheOldShading)
     ColumnRenderer other(city, natural);
     const ImageRGBA8 changed = render(other, pose(-20, 1.7, 0, 0), Shading::Textured);
     EXPECT_NE(at(changed, 80, 30), wall);
+}
+
+// Facades and shop fronts share one texture array (CITY_TEX_WALLS), the shop fronts after the facades: a
+// shop wall shows the shop colour and a plain wall the facade colour, in both looks; shop fronts of
+// another size than the facades are refused.
+TEST_F(NaturalLookTest, ShopFrontsAndFacadesComeFromOneArray)
+{
+    TextureSet textures = uniformTextures();
+    textures.facades = {solid(200, 40, 40), solid(200, 40, 40)};
+    textures.shops = {solid(40, 40, 200)};
+    for (const bool shop : {false, true}) {
+        std::vector<Segment> walls = test::boxWalls({{0, -60, 10, 60, 30}});
+        for (Segment& w : walls) {
+            w.flags = shop ? CITY_FLAG_SHOP : 0u;
+            w.textureLayer = 1; // the second facade; modulo one shop front, the first shop front
+        }
+        const BakedCity city = test::makeCity(walls);
+        for (const Look look : {Look::Classic, Look::Natural}) {
+            ColumnRendererOptions options;
+            options.look = look;
+            options.textures = textures;
+            ColumnRenderer renderer(city, options);
+            const std::array<int, 3> wall = at(render(renderer, pose(-20, 1.7, 0, 0), Shading::Textured), 80, 30);
+            if (shop) {
+                EXPECT_GT(wall[2], wall[0]) << "a shop wall shows the facade texture (look " << int(look) << ")";
+            } else {
+                EXPECT_GT(wall[0], wall[2]) << "a plain wall shows the shop texture (look " << int(look) << ")";
+            }
+        }
+    }
+    ColumnRendererOptions options;
+    options.textures = textures;
+    options.textures->shops = {ImageRGBA8{8, 8, std::vector<uint8_t>(8 * 8 * 4, 255)}};
+    EXPECT_THROW(ColumnRenderer(test::makeCity(test::boxWalls({{0, -60, 10, 60, 30}})), options), Error);
 }
 
 TEST_F(NaturalLookTest, ClassViewDoesNotDependOnTheLook)

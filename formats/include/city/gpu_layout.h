@@ -86,8 +86,8 @@
 #define CITY_TEX_GRID 0
 #define CITY_TEX_LISTS 1
 #define CITY_TEX_SEGMENTS 2
-#define CITY_TEX_FACADES 3
-#define CITY_TEX_SHOPS 4
+#define CITY_TEX_WALLS 3          /* one texture array: the facades, then the shop fronts */
+/* 4: free (the shop fronts had a unit of their own) */
 #define CITY_TEX_GROUND 5
 #define CITY_TEX_SKY 6
 #define CITY_TEX_EMPTY_DISTANCE 7

@@ -12,7 +12,7 @@ namespace city {
 
 struct TextureSet {
     std::vector<ImageRGBA8> facades; // all the same size; segment texture layer % count picks one
-    std::vector<ImageRGBA8> shops;   // all the same size
+    std::vector<ImageRGBA8> shops;   // all the size of the facades (one texture array holds both)
     ImageRGBA8 ground;               // tiles the ground plane and (tinted) the roofs of the classic look
     ImageRGBA8 sky;                  // x: azimuth (0..1 around), y: elevation, TOP row = zenith
     // The natural look's materials, CITY_MATERIAL_* order (gpu_layout.h): the ground's (ground_layout.h:
