@@ -85,7 +85,7 @@ file (and removing DIR again if it created it and no frame was complete). To mak
 small --size such as 640x360 first.
 
 Textures (--textures DIR): facade_00.png, facade_01.png, ... and shop_00.png, ... (consecutive numbers
-from 00; all facades one size, all shops one size), ground.png (tiles 8 m of ground) and sky.png (x:
+from 00; the facades and the shop fronts all one size: one texture array holds them), ground.png (tiles 8 m of ground) and sky.png (x:
 azimuth, top row: zenith, bottom row: horizon). Without it a procedural set is generated.
 
 Picking (--pick X,Y): renders offscreen like --screenshot would (same --size, --camera, --yaw, --pitch,
