@@ -24,6 +24,8 @@ namespace city {
 namespace {
 
 // Per emitted vertex: gl_Position (4) + gInfo (1) + gHit (2), rounded up to 8 for drivers that pad.
+// The shared code in front of every trace stage (geometry or compute shader).
+const std::vector<std::string> kTraceShaders = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"};
 constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;
@@ -257,7 +259,7 @@ struct ColumnRenderer::Impl {
             const std::string defines = shadeDefines + (shading == Shading::Classes ? "#define CITY_SHADE_CLASSES\n" : "");
             if (quads) {
                 built = buildProgram({{GL_VERTEX_SHADER, "column.vert.glsl"},
-                                      {GL_GEOMETRY_SHADER, "column.geom.glsl", {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"}},
+                                      {GL_GEOMETRY_SHADER, "column.geom.glsl", kTraceShaders},
                                       {GL_FRAGMENT_SHADER, "column.frag.glsl", {"column.common.glsl", "column.shade.glsl"}}},
                                      defines);
             } else {
@@ -415,8 +417,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.quads = options.spanOutput == SpanOutput::Quads;
     s.shadeDefines = defines + (s.groundLayout != 0 ? "#define CITY_LOOK_NATURAL\n" : "");
     if (!s.quads) {
-        std::vector<std::string> record = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl",
-                                           "column.spans.glsl", "column.record.glsl"};
+        std::vector<std::string> record = kTraceShaders;
+        record.insert(record.end(), {"column.spans.glsl", "column.record.glsl"});
         if (options.pipeline == Pipeline::Compute) {
             s.program = buildProgram({{GL_COMPUTE_SHADER, "column.comp.glsl", record}}, defines);
         } else {
@@ -613,7 +615,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     // margin (the framebuffer's edges still bound the pixels drawn) and the shader maps pixels into it.
     GLint savedViewport[4] = {0, 0, viewport.width, viewport.height};
     glGetIntegerv(GL_VIEWPORT, savedViewport);
-    const bool quads = s.resolveProgram == 0;
+    const bool quads = s.quads;
     if (fan.wedges > 0 && quads) {
         GLint maxViewport[2] = {16384, 16384};
         glGetIntegerv(GL_MAX_VIEWPORT_DIMS, maxViewport);

@@ -186,7 +186,10 @@ template <typename Real> struct Walk {
             const uint32_t id = listEntry(city.lists, uint64_t(offset) + i);
             Real t = 0;
             uint32_t key = 0;
-            if ((id & CITY_LIST_ROOF_BIT) != 0u || !intersectSegment(id, tEnter, tExit, t, key)) { // walls only
+            if ((id & CITY_LIST_ROOF_BIT) != 0u) { // walls only: the roof triangles follow the segments
+                break;
+            }
+            if (!intersectSegment(id, tEnter, tExit, t, key)) {
                 continue;
             }
             if (n == kMaxHits) {

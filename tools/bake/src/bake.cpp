@@ -124,10 +124,11 @@ uint64_t storedListEntries(const CellLists& lists) {
     return n;
 }
 
-// The list texture, and each cell's grid word (its count and first stored entry) into R of `grid`.
-Texture packLists(const CellLists& lists, Texture& grid) {
+// The list texture of `storedEntries` entries (storedListEntries), and each cell's grid word (its count
+// and first stored entry) into R of `grid`.
+Texture packLists(const CellLists& lists, uint64_t storedEntries, Texture& grid) {
     std::vector<uint32_t> entries;
-    entries.reserve(storedListEntries(lists));
+    entries.reserve(storedEntries);
     for (size_t c = 0; c + 1 < lists.first.size(); ++c)
         grid.texels[2 * c] = appendCellList(entries, lists.ids.data() + lists.first[c], lists.first[c + 1] - lists.first[c]);
     const auto [w, h] = listTextureSize(entries.size());
@@ -321,7 +322,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         city.grid = Texture{grid.cellsX, grid.cellsZ, 2, std::vector<uint32_t>(size_t(grid.cellsX) * grid.cellsZ * 2, 0u)};
         const auto packOthers = [&] {
             city.segments = packSegments(segments);
-            city.lists = packLists(lists, city.grid);
+            city.lists = packLists(lists, storedEntries, city.grid);
             city.roofs = packRoofs(roofs);
         };
         const unsigned threads = options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
