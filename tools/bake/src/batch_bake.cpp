@@ -244,7 +244,8 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
     }
     t << "\n  roofs: " << r.roofTriangles << " triangles from " << r.roofFaces[size_t(RoofFaceFate::Roof)]
       << " faces, " << r.roofPlanArea << " m2 in plan (" << r.roofSurfaceArea << " m2 sloped); not roofs: "
-      << r.roofFaces[size_t(RoofFaceFate::Downward)] << " downward, " << r.roofFaces[size_t(RoofFaceFate::Degenerate)]
+      << r.roofFaces[size_t(RoofFaceFate::Downward)] << " downward, " << r.roofFaces[size_t(RoofFaceFate::Floor)]
+      << " floors facing up, " << r.roofFaces[size_t(RoofFaceFate::Degenerate)]
       << " degenerate, " << r.roofFaces[size_t(RoofFaceFate::Untriangulated)] << " untriangulated faces";
     if (r.roofsFlattenedByRounding)
         t << ", " << r.roofsFlattenedByRounding << " triangles flattened by float rounding";

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <limits>
 
 namespace city {
 
@@ -15,6 +16,7 @@ const char* roofFaceFateName(RoofFaceFate fate) {
     switch (fate) {
     case RoofFaceFate::Roof: return "roof";
     case RoofFaceFate::Downward: return "downward";
+    case RoofFaceFate::Floor: return "floor";
     case RoofFaceFate::Degenerate: return "degenerate";
     case RoofFaceFate::Untriangulated: return "untriangulated";
     case RoofFaceFate::Count: break;
@@ -84,11 +86,27 @@ double planCross(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) 
     return (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x);
 }
 
+// The height of each building's lowest corner (+infinity for a building without faces).
+std::vector<double> buildingFeet(const InputScene& scene) {
+    std::vector<double> feet(scene.buildingCount, std::numeric_limits<double>::infinity());
+    for (const InputFace& face : scene.faces) {
+        if (face.building >= feet.size())
+            feet.resize(size_t(face.building) + 1, std::numeric_limits<double>::infinity());
+        double& foot = feet[face.building];
+        const size_t end = std::min(size_t(face.firstCorner) + face.cornerCount, scene.cornerVertex.size());
+        for (size_t c = face.firstCorner; c < end; ++c)
+            if (scene.cornerVertex[c] < scene.vertices.size())
+                foot = std::min(foot, scene.vertices[scene.cornerVertex[c]].y); // NaN never lowers it
+    }
+    return feet;
+}
+
 } // namespace
 
 RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& flip) {
     RoofResult result;
     const double sinLean = detail::ExtractLimits::of(options).sinLean; // the wall extractor's limit
+    const std::vector<double> feet = buildingFeet(scene);
     PlanTessellator tessellator;
     std::vector<glm::dvec3> corners, triangles;
     for (const InputFace& face : scene.faces) {
@@ -126,6 +144,15 @@ RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, 
         if (face.surface != SurfaceKind::Roof && normal.y < 0) {
             ++result.faces[size_t(RoofFaceFate::Downward)];
             continue;
+        }
+        if (face.surface != SurfaceKind::Roof) {
+            double top = -std::numeric_limits<double>::infinity();
+            for (const glm::dvec3& p : corners)
+                top = std::max(top, p.y);
+            if (top <= feet[face.building] + kFloorBand) {
+                ++result.faces[size_t(RoofFaceFate::Floor)];
+                continue;
+            }
         }
         for (glm::dvec3& p : corners)
             p -= o;

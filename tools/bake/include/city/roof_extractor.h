@@ -21,11 +21,17 @@ struct WorldRoofTriangle {
 enum class RoofFaceFate : uint8_t {
     Roof,        // kept: triangulated into roof triangles
     Downward,    // faces down (a building's floor, the underside of an overhang): never seen from above
+    Floor,       // faces up but lies at its building's foot (kFloorBand): a floor wound the wrong way
     Degenerate,  // fewer than 3 distinct corners, no area in plan, invalid numbers
     Untriangulated, // the tessellator made no triangles of it (a self-overlapping outline)
     Count
 };
 const char* roofFaceFateName(RoofFaceFate fate); // "roof", "downward", ...
+
+// Metres above its building's lowest corner within which a face of unknown kind is a floor, not a roof,
+// whichever way it faces: whole Linz has 59,483 upward faces within 0.1 m of their building's foot (floors
+// wound the wrong way) and 304 more within 0.5 m; as roofs at ground level they showed through the walls.
+constexpr double kFloorBand = 0.5;
 
 struct RoofResult {
     std::vector<WorldRoofTriangle> triangles;      // in the input order of their faces
@@ -37,7 +43,8 @@ struct RoofResult {
 // The roof faces: those the input calls RoofSurface, and faces of unknown kind whose normal points up
 // more than the wall extractor's lean limit (sin of angleTolerance; the buildings marked in `insideOut`,
 // ExtractResult::insideOut, are judged turned right side out, as the wall extractor did). Ground and wall
-// surfaces are never roofs. Polygons are triangulated in plan (XZ) by the GLU tessellator (odd winding rule).
+// surfaces are never roofs, nor faces lying within kFloorBand of their building's lowest corner (unless the
+// input calls them RoofSurface). Polygons are triangulated in plan (XZ) by the GLU tessellator (odd winding rule).
 RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& insideOut);
 
 } // namespace city
