@@ -178,15 +178,23 @@ void span(int top, uint cls, uint segment, vec2 hit)
 }
 
 #ifdef CITY_ROOFS
-// A roof piece seen from row `near` (its near edge) up to row `top`.
+// A roof piece seen from row `near` (its near edge) up to row `top`. A piece seen from below (an eave
+// above the eye) shows nothing above its near edge: it neither waits nor joins a waiting roof.
+// One roof waits at a time: a piece whose rows touch it joins it; a piece apart from it is another roof,
+// and the lower of the two waits (a later span reaches it first) while the higher is not drawn. Joining
+// every piece painted roof over all the rows between two eaves (whole Linz: blocks of roof beside a
+// building whose eave a ray passed under, up to a far building's eave).
 void roofSpan(int near, int top, uint id, vec2 hit)
 {
-    if (gRoofPending) { // one waiting roof at a time: pieces met while one waits join it
+    if (top <= near) {
+        return;
+    }
+    if (gRoofPending && near <= gRoofTop && top >= gRoofNear) {
         gRoofNear = min(gRoofNear, max(near, gLast));
         gRoofTop = max(gRoofTop, top);
     } else if (near <= gLast) {
         emitSpan(top, uint(CITY_CLASS_ROOF), id, hit);
-    } else if (top > gLast) {
+    } else if (!gRoofPending || top < gRoofNear) {
         gRoofPending = true;
         gRoofNear = near;
         gRoofTop = top;

@@ -12,6 +12,7 @@
 #include "city/render_target.h"
 #include "city/scene_generator.h"
 
+#include "../common/box_scene.h"
 #include "gl_fixture.h"
 
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ namespace {
 
 constexpr Viewport kView{320, 180};
 
-struct GabledBlock {
+struct BakedInput { // an input scene and its bake
     InputScene input;
     BakeReport report;
     BakedCity baked;
@@ -32,8 +33,8 @@ struct GabledBlock {
 
 // 4 x 4 houses of 20 m with 10 m streets, every one gabled (ridge 2-5 m above 8-20 m eaves), with
 // floors facing down (which must not become roofs).
-const GabledBlock& gabledBlock() {
-    static const GabledBlock s = [] {
+const BakedInput& gabledBlock() {
+    static const BakedInput s = [] {
         SceneSpec spec;
         spec.kind = SceneKind::Boxes;
         spec.boxesX = spec.boxesZ = 4;
@@ -43,7 +44,7 @@ const GabledBlock& gabledBlock() {
         spec.maxHeight = 20;
         spec.gableShare = 1.0;
         spec.floors = true;
-        GabledBlock b;
+        BakedInput b;
         b.input = generateScene(spec);
         b.baked = bakeScene(b.input, BakeOptions{}, b.report);
         return b;
@@ -62,7 +63,7 @@ ImageRGBA8 renderColumn(const BakedCity& baked, const CameraPose& pose, bool roo
     return target.readColor();
 }
 
-ImageRGBA8 renderMesh(const GabledBlock& s, const CameraPose& pose) {
+ImageRGBA8 renderMesh(const BakedInput& s, const CameraPose& pose) {
     MeshRendererOptions o;
     o.origin = s.baked.manifest.origin;
     o.groundHeight = s.baked.manifest.groundHeight;
@@ -84,8 +85,7 @@ struct Pair {
     ImageComparison roofs, flat;
 };
 
-Pair compare(const CameraPose& pose, const std::string& name) {
-    const GabledBlock& s = gabledBlock();
+Pair compare(const BakedInput& s, const CameraPose& pose, const std::string& name) {
     const ImageRGBA8 mesh = renderMesh(s, pose);
     const ImageRGBA8 withRoofs = renderColumn(s.baked, pose, true);
     const ImageRGBA8 flat = renderColumn(s.baked, pose, false);
@@ -100,7 +100,7 @@ Pair compare(const CameraPose& pose, const std::string& name) {
 }
 
 TEST_F(GlTest, RoofBakeKeepsSlopesAndDropsFloors) {
-    const GabledBlock& s = gabledBlock();
+    const BakedInput& s = gabledBlock();
     // 16 houses: two slopes each, as the generator writes them (triangles), and 16 floors facing down.
     EXPECT_EQ(s.report.roofFaces[size_t(RoofFaceFate::Downward)], 16u);
     EXPECT_GE(s.report.roofFaces[size_t(RoofFaceFate::Roof)], 32u);
@@ -124,7 +124,7 @@ TEST_F(GlTest, RoofsMatchTheOriginalMeshFromTheStreetAndFromAbove) {
         {"down_60", {{40, 70, 40}, 45, -60}, true},
     };
     for (const auto& c : cameras) {
-        const Pair p = compare(c.pose, c.name);
+        const Pair p = compare(gabledBlock(), c.pose, c.name);
         EXPECT_LE(p.roofs.interiorFraction(), 0.005) << c.name << ": " << describe(p.roofs);
         EXPECT_LE(p.roofs.seeThrough, p.flat.seeThrough) << c.name << ": " << describe(p.roofs);
         // Without roofs the column shows flat lids at eave height and the gable walls' stepped covering
@@ -133,6 +133,34 @@ TEST_F(GlTest, RoofsMatchTheOriginalMeshFromTheStreetAndFromAbove) {
             EXPECT_GT(double(p.flat.differing), 1.3 * double(p.roofs.differing)) << c.name << ": " << describe(p.flat);
         }
     }
+}
+
+// A closed box whose flat roof reaches `overhang` metres beyond its walls on every side (eaves).
+void addEavedBox(InputScene& scene, double x0, double z0, double x1, double z1, double height, double overhang) {
+    addBox(scene, x0, z0, x1, z1, 0, height);
+    InputFace& roof = scene.faces[scene.faces.size() - 2]; // addBox: walls, roof, floor
+    const glm::dvec3 corners[4] = {{x0 - overhang, height, z0 - overhang}, {x0 - overhang, height, z1 + overhang},
+                                   {x1 + overhang, height, z1 + overhang}, {x1 + overhang, height, z0 - overhang}};
+    for (uint32_t k = 0; k < 4; ++k) {
+        scene.cornerVertex[roof.firstCorner + k] = uint32_t(scene.vertices.size());
+        scene.vertices.push_back(corners[k]);
+    }
+}
+
+TEST_F(GlTest, AnEaveSeenFromBelowPaintsNoRoofOverWhatLiesBeyondIt) {
+    // Rays passing beside a tall house, under its 1 m eave but not through its walls, then reach a low
+    // house far behind whose own eave (seen from above) waits for its wall. The two waiting roof pieces
+    // were once joined into one, which painted roof from the far eave up to the near one (whole Linz:
+    // blocks of roof beside a building in the street view).
+    BakedInput s;
+    addEavedBox(s.input, 0, 0, 10, 10, 20, 1.0);
+    addEavedBox(s.input, 20, 60, 35, 70, 1.0, 0.3);
+    s.baked = bakeScene(s.input, BakeOptions{}, s.report);
+    const CameraPose pose{{5, 1.7, -20}, 90, 10};
+    const Pair p = compare(s, pose, "eave_from_below");
+    // The eave's underside is not drawn (a few rows beside the house): well under 0.5 %; the joined roof
+    // covered about 100 rows of 10 columns (1.7 %).
+    EXPECT_LE(p.roofs.interiorFraction(), 0.005) << describe(p.roofs);
 }
 
 } // namespace
