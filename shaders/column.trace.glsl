@@ -667,9 +667,8 @@ bool gridInterval(out float t0, out float t1)
 }
 
 #ifdef CITY_TERRAIN
-// The ground where the ray is outside the grid (no walls there), from tFrom to tTo, Voxel Space as inside
-// the grid: the ground rises to the terrain at each place the ray crosses a line of terrain samples
-// (there the bilinear field is linear along the line, so ridges are not missed between samples; beyond
+// The ground from tFrom to tTo (a step inside the grid, or where the ray is outside it), Voxel Space: the
+// ground rises to the terrain at each place the ray crosses a line of terrain samples (there the bilinear field is linear along the line, so ridges are not missed between samples; beyond
 // the samples' range on an axis the field is clamped and only the other axis' lines count), and at tTo.
 // At most 512 crossings: a longer march samples evenly instead. Without it a hill beyond the grid's
 // edge, or between an eye outside the grid and the grid, would be sky.
@@ -832,9 +831,10 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         float tExit = max(tEnter, min(min(tx, tz), t1));
         processCell(g, tEnter, tExit);
 #ifdef CITY_TERRAIN
-        // Voxel Space: the ground up to the step's end rises to the terrain there.
-        float groundAt = terrainAt(gEye + gDir * tExit);
-        span(rowAt(tExit, groundAt), uint(CITY_CLASS_GROUND), 0u, vec2(groundAt, 0.0));
+        // Voxel Space: the ground rises to the terrain at every line of terrain samples the step crosses
+        // and at its end. Sampled at the step's end alone, a crest between (terrain samples finer than the
+        // cells: the Linz tile's 2 m under 5.5 m cells) was cut off: sky over a hillside's silhouette.
+        marchTerrain(tEnter, tExit);
 #endif
 #ifdef CITY_HEIGHT_PYRAMID
         quiet = gLast == startLast ? quiet + 1 : 0;

@@ -356,8 +356,7 @@ template <typename Real> struct Walk {
             const Real tExit = std::max(tEnter, std::min(std::min(tx, tz), t1));
             processCell(packed, tEnter, tExit);
             if (terrain) {
-                const Real groundAt = terrainAt(eye + dir * tExit);
-                span(rowAt(tExit, groundAt), CITY_CLASS_GROUND, 0u, Vec2<Real>(groundAt, Real(0)));
+                marchTerrain(tEnter, tExit); // every line of terrain samples in the step, and its end
             }
             if (columnDone() || tExit >= t1) {
                 return;

@@ -146,6 +146,16 @@ TEST_F(GlTest, TerrainLinzTileMatchesReference) {
         above(444090, 5350650, 44, 35), // above the roofs, south-west, looking in
         above(444227, 5350900, 6, 270), // north of the tile looking south
         above(444227, 5350900, 1.7, 300),
+        // citybench's street pose looking into the hillside, level and looking up: the terrain's 2 m
+        // samples lie under 5.5 m cells, and with the ground sampled at each cell's end only the crests
+        // between were cut off (1.37 % and 4.87 % differing against this reference; 0.02 % once the
+        // march crosses every line of samples in the cell).
+        above(444258.943, 5350765.878, 1.7, 202.5),
+        [&] {
+            CameraPose p = above(444258.943, 5350765.878, 1.7, 202.5);
+            p.pitchDegrees = 30;
+            return p;
+        }(),
     };
     int k = 0;
     for (const CameraPose& pose : cameras) {

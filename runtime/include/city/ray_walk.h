@@ -1,8 +1,8 @@
 // A CPU mirror of one ray of the column renderer (shaders/column.trace.glsl), GL-free: the same 2D ray
 // clipped to the grid box, the same Amanatides & Woo walk and tie rules, the same hit acceptance inside
 // each cell's [tEnter, tExit] with the same slack, the same sort key, the same spans (ground, gap,
-// wall/shop, ceiling; lastPoint), the same terrain (a step of ground per grid step inside the grid,
-// marched sample lines outside it) and the same finish (ground to the horizon, sky). Tests use it as an
+// wall/shop, ceiling; lastPoint), the same terrain (the ground rises at every line of terrain samples crossed,
+// inside the grid and beyond it) and the same finish (ground to the horizon, sky). Tests use it as an
 // oracle for the shader, and it explains differences against other renderers one ray at a time.
 //
 // Templated on the scalar type: RayWalker<float> does the shader's float arithmetic in the shader's
