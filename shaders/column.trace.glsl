@@ -667,48 +667,78 @@ bool gridInterval(out float t0, out float t1)
 }
 
 #ifdef CITY_TERRAIN
-// The ground from tFrom to tTo (a step inside the grid, or where the ray is outside it), Voxel Space: the
-// ground rises to the terrain at each place the ray crosses a line of terrain samples (there the bilinear field is linear along the line, so ridges are not missed between samples; beyond
-// the samples' range on an axis the field is clamped and only the other axis' lines count), and at tTo.
-// At most 512 crossings: a longer march samples evenly instead. Without it a hill beyond the grid's
-// edge, or between an eye outside the grid and the grid, would be sky.
+// The terrain march: the ground rises to the terrain at each place the ray crosses a line of terrain
+// samples (there the bilinear field is linear along the line, so ridges are not missed between samples;
+// beyond the samples' range on an axis the field is clamped and only the other axis' lines count). Its
+// cursor is the index of the next sample line on each axis; a line's distance is computed from its index
+// alone, so a march resumed anywhere (a grid step, a block skipped, a pass) meets it at the same distance.
+vec2 gTerrainLine = vec2(0.0); // next sample line crossed, per axis (index from the terrain's origin)
+
+float terrainLineT(int axis)
+{
+    return gDir[axis] == 0.0 ? kInf : (uTerrainOrigin[axis] + gTerrainLine[axis] * uTerrainCell - gEye[axis]) / gDir[axis];
+}
+
+// Points the cursor at the first sample lines at or beyond distance t, in the ray's direction.
+void terrainCursorAt(float t)
+{
+    for (int axis = 0; axis < 2; ++axis) {
+        float p = (gEye[axis] + gDir[axis] * t - uTerrainOrigin[axis]) / uTerrainCell;
+        gTerrainLine[axis] = gDir[axis] > 0.0 ? floor(p) + 1.0 : ceil(p) - 1.0;
+    }
+}
+
+// The ground up to tTo: every sample line the cursor meets before it (the cursor moves on), then tTo.
+void marchTerrainTo(float tTo)
+{
+    vec2 next = vec2(terrainLineT(0), terrainLineT(1));
+    CITY_ITERATE;
+    for (int i = 0; i < 514 && !columnDone(); ++i) {
+        CITY_ITERATE;
+        int axis = next.x <= next.y ? 0 : 1;
+        float t = min(next[axis], tTo);
+        if (next[axis] <= tTo) {
+            gTerrainLine[axis] += gDir[axis] > 0.0 ? 1.0 : -1.0;
+            next[axis] = terrainLineT(axis);
+        }
+        if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
+            terrainCursorAt(tTo); // no terrain this far or farther can rise above the filled rows any more
+            break;
+        }
+        float h = terrainAt(gEye + gDir * t);
+        span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
+        if (t >= tTo) {
+            break;
+        }
+    }
+}
+
+// The ground from tFrom to tTo where the ray is outside the grid (no walls there). At most 512 sample
+// lines: a longer march samples evenly instead. Without it a hill beyond the grid's edge, or between an
+// eye outside the grid and the grid, would be sky.
 void marchTerrain(float tFrom, float tTo)
 {
     if (!(tTo > tFrom)) {
         return;
     }
-    vec2 lo = uTerrainOrigin, hi = uTerrainOrigin + vec2(uTerrainSamples - 1) * uTerrainCell;
-    vec2 next = vec2(kInf), stride = vec2(kInf);
-    for (int axis = 0; axis < 2; ++axis) {
-        if (gDir[axis] != 0.0) {
-            stride[axis] = uTerrainCell / abs(gDir[axis]);
-            // The first sample line at or beyond tFrom in the ray's direction.
-            float p = gEye[axis] + gDir[axis] * tFrom;
-            float k = gDir[axis] > 0.0 ? floor((p - lo[axis]) / uTerrainCell) + 1.0 : ceil((p - lo[axis]) / uTerrainCell) - 1.0;
-            next[axis] = (lo[axis] + k * uTerrainCell - gEye[axis]) / gDir[axis];
-        }
-    }
-    float even = (tTo - tFrom) / 512.0;
-    bool evenly = (tTo - tFrom) / min(stride.x, stride.y) > 512.0;
-    float t = tFrom;
-    CITY_ITERATE;
-    for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
+    vec2 stride = vec2(uTerrainCell) / max(abs(gDir), vec2(1e-30));
+    if ((tTo - tFrom) / min(stride.x, stride.y) > 512.0) {
+        float even = (tTo - tFrom) / 512.0;
+        float t = tFrom;
         CITY_ITERATE;
-        if (evenly) {
+        for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
+            CITY_ITERATE;
             t = min(t + even, tTo);
-        } else if (next.x <= next.y) {
-            t = min(next.x, tTo);
-            next.x += stride.x;
-        } else {
-            t = min(next.y, tTo);
-            next.y += stride.y;
+            if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
+                break;
+            }
+            float h = terrainAt(gEye + gDir * t);
+            span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
         }
-        if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
-            break; // no terrain this far or farther can rise above the filled rows any more
-        }
-        float h = terrainAt(gEye + gDir * t);
-        span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
+        return;
     }
+    terrainCursorAt(tFrom);
+    marchTerrainTo(tTo);
 }
 
 // Beyond this distance the clamped height field no longer changes along the ray: the ray has left the
@@ -761,6 +791,9 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         cell = resumeCell;
         tEnter = resumeT;
     }
+#ifdef CITY_TERRAIN
+    terrainCursorAt(tEnter);
+#endif
     int maxSteps = uCells.x + uCells.y + 4;
 #ifdef CITY_HEIGHT_PYRAMID
     int level = uPyramidTop; // the block size tried first at the next cell
@@ -805,6 +838,9 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         }
         if (level > 0) {
             jumpPast(cell, tEnter, stepDir, far, 1 << level);
+#ifdef CITY_TERRAIN
+            terrainCursorAt(tEnter); // the skipped block's terrain stays below the filled rows
+#endif
             level = (cell[0] & ((2 << level) - 1)) == 0 || (cell[1] & ((2 << level) - 1)) == 0 ? min(level + 1, uPyramidTop) : level;
             if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
                 return;
@@ -834,7 +870,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         // Voxel Space: the ground rises to the terrain at every line of terrain samples the step crosses
         // and at its end. Sampled at the step's end alone, a crest between (terrain samples finer than the
         // cells: the Linz tile's 2 m under 5.5 m cells) was cut off: sky over a hillside's silhouette.
-        marchTerrain(tEnter, tExit);
+        marchTerrainTo(tExit);
 #endif
 #ifdef CITY_HEIGHT_PYRAMID
         quiet = gLast == startLast ? quiet + 1 : 0;

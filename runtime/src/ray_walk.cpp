@@ -269,42 +269,68 @@ template <typename Real> struct Walk {
         return t0 <= t1;
     }
 
-    void marchTerrain(Real tFrom, Real tTo) {
-        if (!(tTo > tFrom)) {
-            return;
-        }
+    // The terrain march (column.trace.glsl): the cursor is the index of the next sample line per axis, a
+    // line's distance computed from its index alone.
+    Vec2<Real> terrainLine{Real(0)};
+
+    Real terrainLineT(int axis) const {
+        const TerrainSpec& spec = city.manifest.terrain;
+        const Real origin = axis == 0 ? Real(spec.originX) : Real(spec.originZ);
+        return dir[axis] == Real(0) ? Real(kInf)
+                                    : (origin + terrainLine[axis] * Real(spec.cellSize) - eye[axis]) / dir[axis];
+    }
+
+    void terrainCursorAt(Real t) {
         const TerrainSpec& spec = city.manifest.terrain;
         const Vec2<Real> lo(Real(spec.originX), Real(spec.originZ));
-        const Real cell = Real(spec.cellSize);
-        Vec2<Real> next{Real(kInf)}, stride{Real(kInf)};
         for (int axis = 0; axis < 2; ++axis) {
-            if (dir[axis] != Real(0)) {
-                stride[axis] = cell / std::abs(dir[axis]);
-                const Real p = eye[axis] + dir[axis] * tFrom;
-                const Real k = dir[axis] > Real(0) ? std::floor((p - lo[axis]) / cell) + Real(1)
-                                                   : std::ceil((p - lo[axis]) / cell) - Real(1);
-                next[axis] = (lo[axis] + k * cell - eye[axis]) / dir[axis];
-            }
+            const Real p = (eye[axis] + dir[axis] * t - lo[axis]) / Real(spec.cellSize);
+            terrainLine[axis] = dir[axis] > Real(0) ? std::floor(p) + Real(1) : std::ceil(p) - Real(1);
         }
-        const Real even = (tTo - tFrom) / Real(512);
-        const bool evenly = (tTo - tFrom) / std::min(stride.x, stride.y) > Real(512);
-        Real t = tFrom;
-        for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
-            if (evenly) {
-                t = std::min(t + even, tTo);
-            } else if (next.x <= next.y) {
-                t = std::min(next.x, tTo);
-                next.x += stride.x;
-            } else {
-                t = std::min(next.y, tTo);
-                next.y += stride.y;
+    }
+
+    void marchTerrainTo(Real tTo) {
+        Vec2<Real> next(terrainLineT(0), terrainLineT(1));
+        for (int i = 0; i < 514 && !columnDone(); ++i) {
+            const int axis = next.x <= next.y ? 0 : 1;
+            const Real t = std::min(next[axis], tTo);
+            if (next[axis] <= tTo) {
+                terrainLine[axis] += dir[axis] > Real(0) ? Real(1) : Real(-1);
+                next[axis] = terrainLineT(axis);
             }
             if (std::max(rowAt(t, tallestWall), out.horizonRow) <= last) {
+                terrainCursorAt(tTo);
                 break;
             }
             const Real h = terrainAt(eye + dir * t);
             span(rowAt(t, h), CITY_CLASS_GROUND, 0u, Vec2<Real>(h, Real(0)));
+            if (t >= tTo) {
+                break;
+            }
         }
+    }
+
+    void marchTerrain(Real tFrom, Real tTo) {
+        if (!(tTo > tFrom)) {
+            return;
+        }
+        const Real cell = Real(city.manifest.terrain.cellSize);
+        const Vec2<Real> stride(cell / std::max(std::abs(dir.x), Real(1e-30)), cell / std::max(std::abs(dir.y), Real(1e-30)));
+        if ((tTo - tFrom) / std::min(stride.x, stride.y) > Real(512)) {
+            const Real even = (tTo - tFrom) / Real(512);
+            Real t = tFrom;
+            for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
+                t = std::min(t + even, tTo);
+                if (std::max(rowAt(t, tallestWall), out.horizonRow) <= last) {
+                    break;
+                }
+                const Real h = terrainAt(eye + dir * t);
+                span(rowAt(t, h), CITY_CLASS_GROUND, 0u, Vec2<Real>(h, Real(0)));
+            }
+            return;
+        }
+        terrainCursorAt(tFrom);
+        marchTerrainTo(tTo);
     }
 
     Real terrainEnd() const {
@@ -347,6 +373,9 @@ template <typename Real> struct Walk {
             }
         }
         Real tEnter = t0;
+        if (terrain) {
+            terrainCursorAt(tEnter);
+        }
         const int maxSteps = n.x + n.y + 4;
         for (int k = 0; k < maxSteps; ++k) {
             const uint32_t packed = city.grid.at(uint32_t(cell.x), uint32_t(cell.y), 0);
@@ -356,7 +385,7 @@ template <typename Real> struct Walk {
             const Real tExit = std::max(tEnter, std::min(std::min(tx, tz), t1));
             processCell(packed, tEnter, tExit);
             if (terrain) {
-                marchTerrain(tEnter, tExit); // every line of terrain samples in the step, and its end
+                marchTerrainTo(tExit); // every line of terrain samples in the step, and its end
             }
             if (columnDone() || tExit >= t1) {
                 return;
