@@ -51,6 +51,23 @@ TEST(RoofExtractor, AFloorTheRightWayUpIsDownwardAndALowRoofStaysARoof) {
     EXPECT_EQ(r.triangles.size(), 4u);
 }
 
+TEST(RoofExtractor, ALonePlateIsARoofNotAFloor) {
+    // A canopy without posts: one upward face is the whole building, its lowest and its highest corner.
+    city::InputScene s;
+    city::InputFace plate;
+    for (const glm::dvec3& p : {glm::dvec3(0, 2.5, 0), glm::dvec3(0, 2.5, 4), glm::dvec3(4, 2.5, 4), glm::dvec3(4, 2.5, 0)}) {
+        s.cornerVertex.push_back(uint32_t(s.vertices.size()));
+        s.vertices.push_back(p);
+        ++plate.cornerCount;
+    }
+    s.faces.push_back(plate);
+    s.buildingCount = 1;
+    const city::RoofResult r = city::extractRoofs(s, {}, {});
+    EXPECT_EQ(fate(r, RoofFaceFate::Floor), 0u);
+    EXPECT_EQ(fate(r, RoofFaceFate::Roof), 1u);
+    EXPECT_DOUBLE_EQ(r.planArea, 16.0);
+}
+
 TEST(RoofExtractor, TheInputsRoofSurfaceIsKeptWhereverItLies) {
     city::InputScene s;
     city::test::addBox(s, 0, 0, 10, 10, 0, 12);

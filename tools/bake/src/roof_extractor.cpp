@@ -86,19 +86,27 @@ double planCross(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) 
     return (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x);
 }
 
-// The height of each building's lowest corner (+infinity for a building without faces).
-std::vector<double> buildingFeet(const InputScene& scene) {
-    std::vector<double> feet(scene.buildingCount, std::numeric_limits<double>::infinity());
+// Each building's lowest and highest corner (+infinity / -infinity for a building without faces).
+struct HeightRange {
+    double lowest = std::numeric_limits<double>::infinity();
+    double highest = -std::numeric_limits<double>::infinity();
+};
+
+std::vector<HeightRange> buildingHeights(const InputScene& scene) {
+    std::vector<HeightRange> heights(scene.buildingCount);
     for (const InputFace& face : scene.faces) {
-        if (face.building >= feet.size())
-            feet.resize(size_t(face.building) + 1, std::numeric_limits<double>::infinity());
-        double& foot = feet[face.building];
+        if (face.building >= heights.size())
+            heights.resize(size_t(face.building) + 1);
+        HeightRange& range = heights[face.building];
         const size_t end = std::min(size_t(face.firstCorner) + face.cornerCount, scene.cornerVertex.size());
         for (size_t c = face.firstCorner; c < end; ++c)
-            if (scene.cornerVertex[c] < scene.vertices.size())
-                foot = std::min(foot, scene.vertices[scene.cornerVertex[c]].y); // NaN never lowers it
+            if (scene.cornerVertex[c] < scene.vertices.size()) {
+                const double y = scene.vertices[scene.cornerVertex[c]].y;
+                range.lowest = std::min(range.lowest, y); // NaN changes neither
+                range.highest = std::max(range.highest, y);
+            }
     }
-    return feet;
+    return heights;
 }
 
 } // namespace
@@ -106,7 +114,7 @@ std::vector<double> buildingFeet(const InputScene& scene) {
 RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& flip) {
     RoofResult result;
     const double sinLean = detail::ExtractLimits::of(options).sinLean; // the wall extractor's limit
-    const std::vector<double> feet = buildingFeet(scene);
+    const std::vector<HeightRange> heights = buildingHeights(scene);
     PlanTessellator tessellator;
     std::vector<glm::dvec3> corners, triangles;
     for (const InputFace& face : scene.faces) {
@@ -149,7 +157,9 @@ RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, 
             double top = -std::numeric_limits<double>::infinity();
             for (const glm::dvec3& p : corners)
                 top = std::max(top, p.y);
-            if (top <= feet[face.building] + kFloorBand) {
+            // At the foot of a building that rises above it: a lone plate (a canopy without posts) stays a roof.
+            const HeightRange& range = heights[face.building];
+            if (top <= range.lowest + kFloorBand && range.highest > range.lowest + kFloorBand) {
                 ++result.faces[size_t(RoofFaceFate::Floor)];
                 continue;
             }

@@ -29,7 +29,7 @@ enum class RoofFaceFate : uint8_t {
 const char* roofFaceFateName(RoofFaceFate fate); // "roof", "downward", ...
 
 // Metres above its building's lowest corner within which a face of unknown kind is a floor, not a roof,
-// whichever way it faces: whole Linz has 59,483 upward faces within 0.1 m of their building's foot (floors
+// whichever way it faces, when the building rises higher than that (a lone plate stays a roof): whole Linz has 59,483 upward faces within 0.1 m of their building's foot (floors
 // wound the wrong way) and 304 more within 0.5 m; as roofs at ground level they showed through the walls.
 constexpr double kFloorBand = 0.5;
 
