@@ -688,6 +688,18 @@ void terrainCursorAt(float t)
     }
 }
 
+// The ground rises to the terrain at distance t; false (and nothing drawn) once no terrain this far or
+// farther can rise above the filled rows any more.
+bool groundRisesAt(float t)
+{
+    if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
+        return false;
+    }
+    float h = terrainAt(gEye + gDir * t);
+    span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
+    return true;
+}
+
 // The ground up to tTo: every sample line the cursor meets before it (the cursor moves on), then tTo.
 void marchTerrainTo(float tTo)
 {
@@ -701,12 +713,10 @@ void marchTerrainTo(float tTo)
             gTerrainLine[axis] += gDir[axis] > 0.0 ? 1.0 : -1.0;
             next[axis] = terrainLineT(axis);
         }
-        if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
-            terrainCursorAt(tTo); // no terrain this far or farther can rise above the filled rows any more
+        if (!groundRisesAt(t)) {
+            terrainCursorAt(tTo); // the lines left before tTo cannot rise either
             break;
         }
-        float h = terrainAt(gEye + gDir * t);
-        span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
         if (t >= tTo) {
             break;
         }
@@ -729,11 +739,9 @@ void marchTerrain(float tFrom, float tTo)
         for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
             CITY_ITERATE;
             t = min(t + even, tTo);
-            if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
+            if (!groundRisesAt(t)) {
                 break;
             }
-            float h = terrainAt(gEye + gDir * t);
-            span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
         }
         return;
     }

@@ -23,9 +23,10 @@
 namespace city {
 namespace {
 
-// Per emitted vertex: gl_Position (4) + gInfo (1) + gHit (2), rounded up to 8 for drivers that pad.
 // The shared code in front of every trace stage (geometry or compute shader).
 const std::vector<std::string> kTraceShaders = {"column.common.glsl", "column.wedge.glsl", "column.trace.glsl"};
+
+// Per emitted vertex: gl_Position (4) + gInfo (1) + gHit (2), rounded up to 8 for drivers that pad.
 constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;

@@ -289,6 +289,15 @@ template <typename Real> struct Walk {
         }
     }
 
+    bool groundRisesAt(Real t) {
+        if (std::max(rowAt(t, tallestWall), out.horizonRow) <= last) {
+            return false;
+        }
+        const Real h = terrainAt(eye + dir * t);
+        span(rowAt(t, h), CITY_CLASS_GROUND, 0u, Vec2<Real>(h, Real(0)));
+        return true;
+    }
+
     void marchTerrainTo(Real tTo) {
         Vec2<Real> next(terrainLineT(0), terrainLineT(1));
         for (int i = 0; i < 514 && !columnDone(); ++i) {
@@ -298,12 +307,10 @@ template <typename Real> struct Walk {
                 terrainLine[axis] += dir[axis] > Real(0) ? Real(1) : Real(-1);
                 next[axis] = terrainLineT(axis);
             }
-            if (std::max(rowAt(t, tallestWall), out.horizonRow) <= last) {
+            if (!groundRisesAt(t)) {
                 terrainCursorAt(tTo);
                 break;
             }
-            const Real h = terrainAt(eye + dir * t);
-            span(rowAt(t, h), CITY_CLASS_GROUND, 0u, Vec2<Real>(h, Real(0)));
             if (t >= tTo) {
                 break;
             }
@@ -321,11 +328,9 @@ template <typename Real> struct Walk {
             Real t = tFrom;
             for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
                 t = std::min(t + even, tTo);
-                if (std::max(rowAt(t, tallestWall), out.horizonRow) <= last) {
+                if (!groundRisesAt(t)) {
                     break;
                 }
-                const Real h = terrainAt(eye + dir * t);
-                span(rowAt(t, h), CITY_CLASS_GROUND, 0u, Vec2<Real>(h, Real(0)));
             }
             return;
         }
