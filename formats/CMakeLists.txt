@@ -5,6 +5,7 @@ add_library(city_formats
   src/error.cpp
   src/packing.cpp
   src/texel_bytes.cpp
+  src/compact_storage.cpp
   src/file_io.cpp
   src/binary_texture_file.cpp
   src/exr_texture_file.cpp

@@ -1,6 +1,6 @@
 // Fuzz target for cityplay's input: readBakedCity on a baked folder with one file replaced by the fuzz
-// input. A known-good folder (data/cube.bcn, baked once at start-up with both texture formats) is the
-// base; the first input byte picks the file to replace (its low 4 bits, modulo the number of files in the
+// input. A known-good folder (data/cube.obj: walls and a roof of two triangles, baked once at start-up with
+// both texture formats) is the base; the first input byte picks the file to replace (its low 4 bits, modulo the number of files in the
 // base folder, sorted by name: buildings.json, grid.bin, grid.exr, ..., manifest.json, ...) and the
 // format the reader prefers (bits 4-5: binary, EXR, both); the rest of the input is that file's content.
 // `CITY_FUZZ_WRITE_SEEDS=DIR` writes one seed per file of the base folder into DIR and exits.
@@ -34,7 +34,7 @@ std::vector<uint8_t> readAll(const fs::path& path) {
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
     const fs::path base = city::fuzz::scratch() / "base";
     try {
-        const city::InputScene scene = city::readInput(fs::path(CITY_SOURCE_DIR) / "data" / "cube.bcn");
+        const city::InputScene scene = city::readInput(fs::path(CITY_SOURCE_DIR) / "data" / "cube.obj");
         city::BakeReport report;
         city::writeBakedCity(city::bakeScene(scene, city::BakeOptions{}, report), base, city::TextureFileFormat::Both);
     } catch (const std::exception& e) {

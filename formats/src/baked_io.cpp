@@ -5,6 +5,7 @@
 #include "binary_texture_file.h"
 #include "buildings_json.h"
 #include "city/error.h"
+#include "compact_storage.h"
 #include "exr_texture_file.h"
 #include "file_io.h"
 #include "manifest_json.h"
@@ -60,20 +61,21 @@ void readBuildingsFile(const fs::path& folder, const BuildingsRecord& record, Ba
 
 // Writes every file of the folder (textures in parallel, each fsynced and closed, then the manifest), and
 // returns the manifest record it wrote.
-ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, TextureFileFormat format,
-                                 unsigned threads) {
+ManifestFile writeFolderContents(const BakedCity& city, const StoredTextures& stored, const fs::path& folder,
+                                 TextureFileFormat format, unsigned threads) {
     const bool exr = format != TextureFileFormat::Binary;
     const bool binary = format != TextureFileFormat::Exr;
     ManifestFile file;
     file.manifest = city.manifest;
+    file.storage = stored.storage;
     std::array<uint32_t, kTextureKinds> crcs{};
     runTasks(std::size(kAllTextures), threads,
-             [&](size_t k) { crcs[k] = texelCrc32(textureOf(city, kAllTextures[k])); });
-    file.bakeId = bakeIdValue(city, crcs);
+             [&](size_t k) { crcs[k] = texelCrc32(stored.of(city, kAllTextures[k])); });
+    file.bakeId = bakeIdValue(city, stored.storage, crcs);
     file.manifest.bakeId = hex64(file.bakeId);
     std::vector<FileTask> tasks;
     for (TextureKind kind : kAllTextures) {
-        const Texture& texture = textureOf(city, kind);
+        const Texture& texture = stored.of(city, kind);
         TextureRecord& record = file.textures[size_t(kind)];
         record.shape = {texture.width, texture.height, texture.channels};
         record.crc32 = crcs[size_t(kind)];
@@ -92,9 +94,9 @@ ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, 
         const TextureFileInfo info{t.kind, record.shape, record.crc32, file.bakeId};
         const fs::path path = folder / textureFileName(t.kind, t.format);
         if (t.format == TextureFileFormat::Exr)
-            writeExrTexture(path, textureOf(city, t.kind), info);
+            writeExrTexture(path, stored.of(city, t.kind), info);
         else
-            writeBinaryTexture(path, textureOf(city, t.kind), info);
+            writeBinaryTexture(path, stored.of(city, t.kind), info);
     });
     writeBuildingsFile(city, folder, file);
     const std::string text = manifestToJson(file);
@@ -108,7 +110,8 @@ ManifestFile writeFolderContents(const BakedCity& city, const fs::path& folder, 
 // memory before writing, so each file need only prove it holds exactly those texels (every header field;
 // a binary payload equal to the texels byte for byte; the EXR attributes and the CRC32 of its decoded
 // texels) and the manifest must parse to the same record.
-void verifyFolderContents(const BakedCity& city, const fs::path& folder, const ManifestFile& written, unsigned threads) {
+void verifyFolderContents(const BakedCity& city, const StoredTextures& stored, const fs::path& folder,
+                          const ManifestFile& written, unsigned threads) {
     const fs::path manifestPath = folder / kManifestFileName;
     const ManifestFile file = parseManifest(readSmallFile(manifestPath, kMaxManifestBytes), manifestPath);
     if (file.bakeId != written.bakeId || manifestToJson(file) != manifestToJson(written))
@@ -135,7 +138,7 @@ void verifyFolderContents(const BakedCity& city, const fs::path& folder, const M
         if (t.format == TextureFileFormat::Exr)
             (void)readExrTexture(path, info);
         else
-            verifyBinaryTexture(path, info, textureOf(city, t.kind));
+            verifyBinaryTexture(path, info, stored.of(city, t.kind));
     });
 }
 
@@ -168,10 +171,11 @@ void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFo
     } catch (const Error& e) {
         throw Error(ExitCode::Runtime, std::string("refusing to write an invalid baked city: ") + e.what());
     }
+    const StoredTextures stored = storeTextures(city);
     StagingFolder staging(folder, bakedFileNames());
     ManifestFile written;
     try {
-        written = writeFolderContents(city, staging.path(), format, threads);
+        written = writeFolderContents(city, stored, staging.path(), format, threads);
     } catch (const fs::filesystem_error& e) {
         throw Error(ExitCode::Output, e.path1().string() + ": " + e.code().message());
     }
@@ -179,7 +183,7 @@ void writeBakedCity(const BakedCity& city, const fs::path& folder, TextureFileFo
     // folder the player refuses. The semantic validation ran on the city above; here every file must
     // decode to the texels whose CRCs the manifest records.
     try {
-        verifyFolderContents(city, staging.path(), written, threads);
+        verifyFolderContents(city, stored, staging.path(), written, threads);
     } catch (const Error& e) {
         if (e.code() == ExitCode::Output)
             throw;
@@ -209,8 +213,16 @@ BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
         textureOf(city, kind) = readTexture(folder, info, record, prefer); // its texels' CRC is record.crc32
         crcs[size_t(kind)] = record.crc32;
     }
+    // v5: terrain and roofs back from their stored form (FORMAT.md "Compact storage").
+    const auto storedName = [&](TextureKind kind) {
+        const TextureRecord& record = file.textures[size_t(kind)];
+        const bool exr = record.hasExr && (prefer == TextureFileFormat::Exr || !record.hasBinary);
+        return (folder / textureFileName(kind, exr ? TextureFileFormat::Exr : TextureFileFormat::Binary)).string();
+    };
+    city.terrain = terrainFromStorage(city.terrain, city.manifest, file.storage, storedName(TextureKind::Terrain));
+    city.roofs = roofsFromStorage(city.roofs, city.manifest, file.storage, storedName(TextureKind::Roofs));
     readBuildingsFile(folder, file.buildings, city);
-    const uint64_t bakeId = bakeIdValue(city, crcs);
+    const uint64_t bakeId = bakeIdValue(city, file.storage, crcs);
     if (bakeId != file.bakeId)
         throw Error(ExitCode::Input, manifestPath.string() + ": bake id " + hex64(file.bakeId) +
                                          " does not match the manifest's own values (" + hex64(bakeId) +

@@ -75,7 +75,7 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
     for (TextureKind kind : detail::kAllTextures) {
         const Texture& t = detail::textureOf(city, kind);
         const TextureShape have{t.width, t.height, t.channels};
-        const TextureShape want = detail::expectedShape(m, kind);
+        const TextureShape want = detail::memoryShape(m, kind);
         if (have != want)
             check.fail(std::string(detail::textureName(kind)) + " texture is " + detail::describe(have) +
                        ", the manifest's counts need " + detail::describe(want));

@@ -14,6 +14,9 @@ namespace {
 using ordered = nlohmann::ordered_json;
 using json = nlohmann::json;
 
+constexpr const char* kFloat32 = "float32";
+constexpr const char* kSteps16 = "steps16";
+
 const char* layoutText(TextureKind kind) {
     switch (kind) {
     case TextureKind::Grid:
@@ -26,11 +29,12 @@ const char* layoutText(TextureKind kind) {
         return "RGBA32UI, 3 texels a segment: float bits (x0,z0,x1,z1), (ymin,ymax,sRepeat,tRepeat), "
                "(layer, flags, 0, 0) (gpu_layout.h)";
     case TextureKind::Terrain:
-        return "R32UI, terrain.samplesX x samplesZ; float bits of the ground height at terrain.origin + (i, j) * "
-               "terrain.cellSize, bilinear between samples, clamped outside (gpu_layout.h)";
+        return "R32UI, as terrain.storage says: float bits of the ground height at terrain.origin + (i, j) * "
+               "terrain.cellSize (float32), or two 16-bit steps q a texel, height base + q * 2^stepLog2 "
+               "(steps16); bilinear between samples, clamped outside (FORMAT.md, gpu_layout.h)";
     case TextureKind::Roofs:
-        return "RGBA32UI, 3 texels a roof triangle: float bits (ax,az,bx,bz), (cx,cz,ay,by), "
-               "(cy, building, flags, 0) (gpu_layout.h)";
+        return "RGBA32UI word stream: 4 words a roof triangle (vertex indices a, b, c, building), then 3 "
+               "words a vertex (float bits x, y, z); read back into gpu_layout.h's roofs (FORMAT.md)";
     }
     return "";
 }
@@ -131,10 +135,17 @@ std::string manifestToJson(const ManifestFile& file) {
                     {"cellSize", double(m.terrain.cellSize)},
                     {"samplesX", m.terrain.samplesX},
                     {"samplesZ", m.terrain.samplesZ}};
+    if (file.storage.terrainEncoding == TerrainEncoding::Steps16)
+        j["terrain"]["storage"] = {{"encoding", kSteps16},
+                                   {"base", double(file.storage.terrainBase)},
+                                   {"stepLog2", file.storage.terrainStepLog2}};
+    else
+        j["terrain"]["storage"] = {{"encoding", kFloat32}};
     j["tallestWall"] = double(m.tallestWall);
     j["sceneBounds"] = {{"min", floats(m.sceneMin, 3)}, {"max", floats(m.sceneMax, 3)}};
     j["counts"] = {{"segments", m.segmentCount},
                    {"roofs", m.roofCount},
+                   {"roofVertices", file.storage.roofVertices},
                    {"listEntries", m.listEntryCount},
                    {"maxSegmentsPerCell", m.maxSegmentsPerCell}};
     ordered textures = ordered::object();
@@ -213,6 +224,21 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     m.terrain.samplesZ = r.u32(r.at(terrain, "terrain", "samplesZ"), "terrain.samplesZ", kMaxTextureSide);
     if (m.terrain.samplesX < 1 || m.terrain.samplesZ < 1)
         r.fail("terrain", "needs at least 1x1 samples");
+    const json& storage = r.at(terrain, "terrain", "storage");
+    const std::string encoding = r.str(r.at(storage, "terrain.storage", "encoding"), "terrain.storage.encoding");
+    if (encoding == kSteps16) {
+        file.storage.terrainEncoding = TerrainEncoding::Steps16;
+        file.storage.terrainBase = r.f32(r.at(storage, "terrain.storage", "base"), "terrain.storage.base");
+        const json& step = r.at(storage, "terrain.storage", "stepLog2");
+        if (!step.is_number_integer() || step.get<int64_t>() < kMinTerrainStepLog2 ||
+            step.get<int64_t>() > kMaxTerrainStepLog2)
+            r.fail("terrain.storage.stepLog2", "must be an integer in [" + std::to_string(kMinTerrainStepLog2) + ", " +
+                                                   std::to_string(kMaxTerrainStepLog2) + "] (" + step.dump() + ")");
+        file.storage.terrainStepLog2 = int32_t(step.get<int64_t>());
+    } else if (encoding != kFloat32) {
+        r.fail("terrain.storage.encoding", "must be \"" + std::string(kFloat32) + "\" or \"" + kSteps16 + "\" (\"" +
+                                               encoding + "\")");
+    }
     m.tallestWall = r.f32(r.at(j, "", "tallestWall"), "tallestWall");
     const json& bounds = r.at(j, "", "sceneBounds");
     const json& bmin = r.array(r.at(bounds, "sceneBounds", "min"), "sceneBounds.min", 3);
@@ -225,6 +251,8 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     const json& counts = r.at(j, "", "counts");
     m.segmentCount = r.u64(r.at(counts, "counts", "segments"), "counts.segments", CITY_MAX_SEGMENTS);
     m.roofCount = r.u64(r.at(counts, "counts", "roofs"), "counts.roofs", CITY_MAX_ROOFS);
+    file.storage.roofVertices =
+        r.u64(r.at(counts, "counts", "roofVertices"), "counts.roofVertices", 3 * m.roofCount);
     m.listEntryCount = r.u64(r.at(counts, "counts", "listEntries"), "counts.listEntries", CITY_MAX_LIST_ENTRIES);
     m.maxSegmentsPerCell = r.u32(r.at(counts, "counts", "maxSegmentsPerCell"), "counts.maxSegmentsPerCell",
                                  CITY_MAX_LIST_ENTRIES);
@@ -237,7 +265,7 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
         record.shape.width = r.u32(r.at(t, key, "width"), key + ".width", kMaxTextureSide);
         record.shape.height = r.u32(r.at(t, key, "height"), key + ".height", kMaxTextureSide);
         record.shape.channels = r.u32(r.at(t, key, "channels"), key + ".channels", 4);
-        const TextureShape wanted = expectedShape(m, kind);
+        const TextureShape wanted = storedShape(m, file.storage, kind);
         if (record.shape != wanted)
             r.fail(key, "size " + describe(record.shape) + " does not match the counts, which need " +
                             describe(wanted));

@@ -23,7 +23,8 @@ struct TextureRecord {
 struct ManifestFile {
     Manifest manifest;       // manifest.bakeId filled in
     uint64_t bakeId = 0;
-    std::array<TextureRecord, detail::kTextureKinds> textures; // indexed by TextureKind
+    StorageRecord storage;   // v5: how terrain and roofs are stored (compact_storage.h)
+    std::array<TextureRecord, detail::kTextureKinds> textures; // indexed by TextureKind; shapes as stored
     BuildingsRecord buildings;             // v3: buildings.json
 };
 

@@ -1,6 +1,7 @@
 #include "texel_bytes.h"
 
 #include "buildings_json.h"
+#include "compact_storage.h"
 
 #include "city/error.h"
 
@@ -51,7 +52,7 @@ Texture& textureOf(BakedCity& city, TextureKind kind) {
     return const_cast<Texture&>(textureOf(static_cast<const BakedCity&>(city), kind));
 }
 
-TextureShape expectedShape(const Manifest& manifest, TextureKind kind) {
+TextureShape memoryShape(const Manifest& manifest, TextureKind kind) {
     switch (kind) {
     case TextureKind::Grid: return {manifest.grid.cellsX, manifest.grid.cellsZ, 2};
     case TextureKind::Lists: {
@@ -69,6 +70,19 @@ TextureShape expectedShape(const Manifest& manifest, TextureKind kind) {
     }
     }
     return {};
+}
+
+uint64_t storedRoofWords(uint64_t roofs, uint64_t vertices) { return 4 * roofs + 3 * vertices; }
+
+TextureShape storedShape(const Manifest& manifest, const StorageRecord& storage, TextureKind kind) {
+    if (kind == TextureKind::Terrain && storage.terrainEncoding == TerrainEncoding::Steps16)
+        return {(manifest.terrain.samplesX + 1) / 2, manifest.terrain.samplesZ, 1};
+    if (kind == TextureKind::Roofs) {
+        const uint64_t texels = (storedRoofWords(manifest.roofCount, storage.roofVertices) + 3) / 4;
+        const auto size = listTextureSize(texels);
+        return {size[0], size[1], 4};
+    }
+    return memoryShape(manifest, kind);
 }
 
 std::string describe(const TextureShape& shape) {
@@ -123,13 +137,15 @@ struct Fnv64 {
 } // namespace
 
 uint64_t bakeIdValue(const BakedCity& city) {
+    const StoredTextures stored = storeTextures(city);
     std::array<uint32_t, kTextureKinds> crcs{};
     for (TextureKind kind : kAllTextures)
-        crcs[size_t(kind)] = texelCrc32(textureOf(city, kind));
-    return bakeIdValue(city, crcs);
+        crcs[size_t(kind)] = texelCrc32(stored.of(city, kind));
+    return bakeIdValue(city, stored.storage, crcs);
 }
 
-uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, kTextureKinds>& crcs) {
+uint64_t bakeIdValue(const BakedCity& city, const StorageRecord& storage,
+                     const std::array<uint32_t, kTextureKinds>& crcs) {
     const Manifest& m = city.manifest;
     Fnv64 h;
     h.add(uint64_t(m.formatVersion));
@@ -155,8 +171,13 @@ uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, kTextureK
     h.add(m.terrain.cellSize);
     h.add(uint64_t(m.terrain.samplesX));
     h.add(uint64_t(m.terrain.samplesZ));
+    // v5: how terrain and roofs are stored; the CRCs are of the stored texels.
+    h.add(uint64_t(storage.terrainEncoding));
+    h.add(storage.terrainBase);
+    h.add(uint64_t(uint32_t(storage.terrainStepLog2)));
+    h.add(storage.roofVertices);
     for (TextureKind kind : kAllTextures) {
-        const Texture& t = textureOf(city, kind);
+        const TextureShape t = storedShape(m, storage, kind);
         h.add(uint64_t(t.width));
         h.add(uint64_t(t.height));
         h.add(uint64_t(t.channels));

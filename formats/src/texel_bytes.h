@@ -22,7 +22,25 @@ struct TextureShape {
     uint32_t width = 0, height = 0, channels = 0;
     bool operator==(const TextureShape&) const = default;
 };
-TextureShape expectedShape(const Manifest& manifest, TextureKind kind);
+// In memory (what validateBakedCity checks):
+TextureShape memoryShape(const Manifest& manifest, TextureKind kind);
+
+// v5: how the files store the terrain and the roofs (FORMAT.md "Compact storage"); the manifest records it.
+enum class TerrainEncoding { Float32, Steps16 };
+struct StorageRecord {
+    TerrainEncoding terrainEncoding = TerrainEncoding::Float32;
+    float terrainBase = 0;       // Steps16: the height of step 0 (local metres)
+    int32_t terrainStepLog2 = 0; // Steps16: a step is 2^terrainStepLog2 metres
+    uint64_t roofVertices = 0;   // vertices in the stored roofs' shared table
+};
+// Steps16 steps are powers of two in this range, so that base + q * step is exact and rounds the same
+// in every implementation (the product is exact; the sum is one IEEE rounding).
+inline constexpr int32_t kMinTerrainStepLog2 = -24;
+inline constexpr int32_t kMaxTerrainStepLog2 = 100;
+// The words a stored roof texture holds: 4 per triangle (3 vertex indices, building), then 3 per vertex.
+uint64_t storedRoofWords(uint64_t roofs, uint64_t vertices);
+// In the files:
+TextureShape storedShape(const Manifest& manifest, const StorageRecord& storage, TextureKind kind);
 std::string describe(const TextureShape& shape); // "3x1x4"
 
 // Upper bound on width and height of any texture (and the grid's cell counts); bounds allocations
@@ -37,8 +55,10 @@ void texelsToLittleEndian(const uint32_t* texels, size_t count, unsigned char* o
 void littleEndianToTexels(const unsigned char* bytes, size_t count, uint32_t* out);
 
 uint64_t bakeIdValue(const BakedCity& city);
-// The same from CRCs already computed (texelCrc32 of each texture, indexed by TextureKind).
-uint64_t bakeIdValue(const BakedCity& city, const std::array<uint32_t, kTextureKinds>& crcs);
+// The same from the storage record and the CRCs already computed (texelCrc32 of each stored texture,
+// indexed by TextureKind).
+uint64_t bakeIdValue(const BakedCity& city, const StorageRecord& storage,
+                     const std::array<uint32_t, kTextureKinds>& crcs);
 std::string hex64(uint64_t value); // 16 lower-case digits
 std::string hex32(uint32_t value); // 8 lower-case digits
 // Parses exactly 8/16 hex digits; false on anything else.

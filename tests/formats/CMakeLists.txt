@@ -5,6 +5,7 @@ city_add_test(formats_test
     round_trip_test.cpp
     corruption_test.cpp
     validate_test.cpp
+    compact_storage_test.cpp
     output_test.cpp
     buildings_test.cpp
   LIBS city_formats OpenEXR::OpenEXR ZLIB::ZLIB)

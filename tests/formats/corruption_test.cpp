@@ -244,16 +244,17 @@ fs::path folderOfManifestVersion(const std::string& version) {
 } // namespace
 
 TEST(FormatsVersion, NewerManifestAsksForReBake) {
-    expectReadFails(folderOfManifestVersion("5, \"somethingNew\": {}"), TextureFileFormat::Binary,
-                    "file v5, this program supports v4: re-bake");
+    expectReadFails(folderOfManifestVersion("6, \"somethingNew\": {}"), TextureFileFormat::Binary,
+                    "file v6, this program supports v5: re-bake");
 }
 
 TEST(FormatsVersion, OlderFoldersAskForReBake) {
     // v1 had no terrain, v2 no roofs, v3 kept a count of 255 in the grid (v4 reads 255 as "the count is
-    // in the list"): each is refused before any missing key or texture is reported.
-    for (const char* version : {"1", "2", "3"})
+    // in the list"), v4 stored terrain and roofs as the GPU holds them: each is refused before any missing
+    // key or texture is reported.
+    for (const char* version : {"1", "2", "3", "4"})
         expectReadFails(folderOfManifestVersion(version), TextureFileFormat::Binary,
-                        std::string("file v") + version + ", this program supports v4: re-bake");
+                        std::string("file v") + version + ", this program supports v5: re-bake");
 }
 
 TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
@@ -261,7 +262,7 @@ TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     std::string bytes = readBytes(folder / "lists.bin");
     bytes[8] = char(CITY_FORMAT_VERSION + 1);
     writeBytes(folder / "lists.bin", bytes);
-    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v5, this program supports v4: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v6, this program supports v5: re-bake");
 }
 
 TEST(FormatsVersion, NewerExrAsksForReBake) {
@@ -270,7 +271,7 @@ TEST(FormatsVersion, NewerExrAsksForReBake) {
     ExrSpec spec;
     spec.version = CITY_FORMAT_VERSION + 1;
     writeHandMadeGridExr(folder / "grid.exr", computeBakeId(city), spec);
-    expectReadFails(folder, TextureFileFormat::Exr, "file v5, this program supports v4: re-bake");
+    expectReadFails(folder, TextureFileFormat::Exr, "file v6, this program supports v5: re-bake");
 }
 
 TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {
@@ -360,7 +361,7 @@ TEST(FormatsManifest, HostileValuesRejectedWithTheirKey) {
     withReplaced("\"samplesX\": 3", "\"samplesX\": 16385");
     expectReadFails(folder, TextureFileFormat::Binary, "terrain.samplesX: too large");
     withReplaced("\"samplesZ\": 2", "\"samplesZ\": 3");
-    expectReadFails(folder, TextureFileFormat::Binary, "textures.terrain: size 3x2x1 does not match");
+    expectReadFails(folder, TextureFileFormat::Binary, "textures.terrain: size 2x2x1 does not match the counts, which need 2x3x1");
     writeBytes(folder / "manifest.json", std::string(200000, '[') + std::string(200000, ']'));
     expectReadFails(folder, TextureFileFormat::Binary, "must be a JSON object");
     writeBytes(folder / "manifest.json", "{\"format\": \"something else\"}");

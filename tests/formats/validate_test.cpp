@@ -161,10 +161,10 @@ TEST(FormatsValidate, TextureSizesFollowTheManifest) {
 
 TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
-    city.manifest.formatVersion = 5;
-    expectInvalid(city, "file v5, this program supports v4: re-bake");
+    city.manifest.formatVersion = 6;
+    expectInvalid(city, "file v6, this program supports v5: re-bake");
     city.manifest.formatVersion = 3; // v3 stored counts of 255 in the grid
-    expectInvalid(city, "file v3, this program supports v4: re-bake");
+    expectInvalid(city, "file v3, this program supports v5: re-bake");
     city = smallCity();
     city.manifest.origin[2] = std::numeric_limits<double>::infinity();
     expectInvalid(city, "origin[2] is not finite");

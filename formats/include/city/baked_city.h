@@ -106,6 +106,12 @@ struct BakedCity {
 // The ground height the terrain texture defines at local (x, z): bilinear, clamped (gpu_layout.h).
 float terrainHeightAt(const TerrainSpec& spec, const Texture& terrain, double x, double z);
 
+// Rounds every height to the 16-bit lattice the files store the terrain in (v5, FORMAT.md "Compact
+// storage": 65536 power-of-two steps from the lowest sample), so that the terrain is stored in half the
+// bytes and reads back exactly as it is now. Returns the largest change in metres (half a step at most).
+// Heights that are not all finite are left alone (validateBakedCity refuses them).
+double snapTerrainToStorageSteps(Texture& terrain);
+
 // --- Exact packing (DESIGN hard case 10): integers stay integers, floats keep their bits. ---
 
 // A cell's grid word (gpu_layout.h "grid"). `offset` is the cell's first stored list entry: for a list of

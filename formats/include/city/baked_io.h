@@ -26,6 +26,18 @@ std::string textureFileName(TextureKind kind, TextureFileFormat format);
 // rejects a texture file carrying another bake's id. Same BakedCity, same id; provenance excluded.
 std::string computeBakeId(const BakedCity& city);
 
+// What each texture's files hold, in bytes of texels (v5: the terrain in 16-bit steps where its heights
+// are on that lattice, the roofs as indexed triangles over a shared vertex table; FORMAT.md "Compact
+// storage"), and how the terrain and roofs were stored. The player's GPU textures keep the in-memory
+// layouts of gpu_layout.h.
+struct StoredSizes {
+    uint64_t grid = 0, lists = 0, segments = 0, terrain = 0, roofs = 0;
+    bool terrainInSteps = false; // false: float bits (a height off the lattice, e.g. a hand-built city)
+    double terrainStep = 0;      // metres, when in steps
+    uint64_t roofVertices = 0;   // distinct roof corners stored
+};
+StoredSizes storedSizes(const BakedCity& city);
+
 // Writes `city` into `folder` (created if missing; its parent must exist). Files are written under
 // temporary names and renamed only when all of them are complete, so a failure leaves no partial
 // output behind. Throws city::Error(ExitCode::Output) on any write failure. An existing `folder` is

@@ -49,8 +49,10 @@
 
 /* v1: grid, lists, segments. v2: adds the terrain texture and the manifest's "terrain" object.
  * v3: adds the roofs texture, roof entries in the lists and counts.roofs.
- * v4: a cell may list more than 254 entries (CITY_CELL_COUNT_IN_LIST). */
-#define CITY_FORMAT_VERSION 4
+ * v4: a cell may list more than 254 entries (CITY_CELL_COUNT_IN_LIST).
+ * v5: the files store the terrain in 16-bit steps and the roofs as indexed triangles (FORMAT.md "Compact
+ *     storage"); the layouts below, in memory and on the GPU, are unchanged. */
+#define CITY_FORMAT_VERSION 5
 
 #define CITY_CELL_OFFSET_BITS 24
 #define CITY_CELL_OFFSET_MASK 0xFFFFFFu

@@ -1,4 +1,5 @@
 #include "city/bake.h"
+#include "city/baked_io.h"
 #include "city/error.h"
 #include "city/grid_rasterizer.h"
 #include "city/roof_rasterizer.h"
@@ -291,7 +292,7 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.terrainMaxGap = terrain.maxGap;
     report.terrainMaxBurial = terrain.maxBurial;
     report.terrainMaxBurialOffStep = terrain.maxBurialOffStep;
-    report.terrainBytes = city.terrain.bytes();
+    report.terrainStorageSnap = terrain.storageSnap;
     report.secondsTerrain = secondsSince(start);
 
     start = std::chrono::steady_clock::now();
@@ -364,10 +365,14 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
     report.nonEmptyCells = nonEmpty;
     report.listEntries = storedEntries;
     report.meanSegmentsPerNonEmptyCell = nonEmpty ? double(lists.ids.size()) / double(nonEmpty) : 0.0;
-    report.gridBytes = city.grid.bytes();
-    report.listBytes = city.lists.bytes();
-    report.segmentBytes = city.segments.bytes();
-    report.roofBytes = city.roofs.bytes();
+    const StoredSizes stored = storedSizes(city);
+    report.gridBytes = stored.grid;
+    report.listBytes = stored.lists;
+    report.segmentBytes = stored.segments;
+    report.terrainBytes = stored.terrain;
+    report.roofBytes = stored.roofs;
+    report.roofVertices = stored.roofVertices;
+    report.terrainStorageStep = stored.terrainStep;
     report.secondsPack = secondsSince(start);
     return city;
 }

@@ -254,7 +254,13 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
       << " (non-empty cells); " << r.listEntries << " list entries (" << r.roofListEntries << " roof)\n";
     t << "  bytes: grid " << humanBytes(r.gridBytes) << ", lists " << humanBytes(r.listBytes) << ", segments "
       << humanBytes(r.segmentBytes) << ", terrain " << humanBytes(r.terrainBytes) << ", roofs "
-      << humanBytes(r.roofBytes) << "\n";
+      << humanBytes(r.roofBytes) << " (" << r.roofVertices << " distinct corners)";
+    if (r.terrainStorageStep > 0)
+        t << "; terrain stored in 16-bit steps of " << r.terrainStorageStep * 1000 << " mm (samples moved "
+          << r.terrainStorageSnap * 1000 << " mm at most)";
+    else
+        t << "; terrain stored as floats";
+    t << "\n";
     t << "  terrain " << r.terrainSamplesX << " x " << r.terrainSamplesZ << " samples";
     if (r.terrainCellSize > 0)
         t << " every " << r.terrainCellSize << " m";
@@ -299,6 +305,7 @@ std::string reportJson(const BakeReport& r) {
         {"mean_segments_per_non_empty_cell", r.meanSegmentsPerNonEmptyCell},
         {"list_entries", r.listEntries},
         {"bytes", {{"grid", r.gridBytes}, {"lists", r.listBytes}, {"segments", r.segmentBytes}, {"terrain", r.terrainBytes}, {"roofs", r.roofBytes}}},
+        {"storage", {{"roof_vertices", r.roofVertices}, {"terrain_step", r.terrainStorageStep}, {"terrain_snap", r.terrainStorageSnap}}},
         {"roofs", roofs},
         {"terrain",
          {{"samples_x", r.terrainSamplesX},

@@ -548,6 +548,7 @@ TerrainResult buildTerrain(const std::vector<TerrainSample>& feet, const GridSpe
     result.texture = {wx, wz, 1, std::vector<uint32_t>(field.size())};
     for (size_t k = 0; k < field.size(); ++k)
         result.texture.texels[k] = floatBits(float(field[k]));
+    result.storageSnap = snapTerrainToStorageSteps(result.texture);
     result.levelsTried = tried;
     measureFeet(&standing, &chosen);
     return result;

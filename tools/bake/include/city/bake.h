@@ -45,7 +45,11 @@ struct BakeReport {
     double meanSegmentsPerNonEmptyCell = 0;
     uint64_t nonEmptyCells = 0;
     uint64_t listEntries = 0;
+    // Bytes of texels the files hold (storedSizes: v5 stores terrain and roofs compactly).
     uint64_t gridBytes = 0, listBytes = 0, segmentBytes = 0, terrainBytes = 0, roofBytes = 0;
+    uint64_t roofVertices = 0;      // distinct roof corners in the stored vertex table
+    double terrainStorageStep = 0;  // metres: the stored terrain's 16-bit step (0: stored as floats)
+    double terrainStorageSnap = 0;  // metres: the largest move of a sample onto those steps
     uint64_t roofTriangles = 0;     // kept (format v3 roofs texture)
     uint64_t roofListEntries = 0;   // of listEntries, those naming roof triangles
     std::array<uint64_t, size_t(RoofFaceFate::Count)> roofFaces{}; // non-wall faces by what became of them

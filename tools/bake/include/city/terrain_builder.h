@@ -50,10 +50,11 @@ std::vector<TerrainSample> terrainSamples(const InputScene& scene, const std::ve
 
 struct TerrainResult {
     TerrainSpec spec;
-    Texture texture;            // R32UI, float bits
+    Texture texture;            // R32UI, float bits, on the stored 16-bit steps (snapTerrainToStorageSteps)
     double step = 0;            // metres between samples (0 for a flat 1x1 terrain)
     double finestStep = 0;      // the finest step tried: the ground estimate the step was chosen against
     double levelError = 0;      // metres: the chosen field against that estimate, worst node
+    double storageSnap = 0;     // metres: the largest move of a sample onto the stored 16-bit steps
     uint32_t borderSamples = 0; // samples on each side relaxing to the plain level
     double plainLevel = 0;      // local y of the plain beyond the border
     // At points every half step along the feet (those standing on another's wall top left out), against
