@@ -381,8 +381,14 @@ void generateLines(uint id, float t, uint key, float tEnter, float tExit)
     vec2 hit = gEye + gDir * t;
     uvec4 heights = texelFetch(uSegments, segmentTexel(id, 1), 0);
     float ymin = uintBitsToFloat(heights.r);
-    float ymax = uintBitsToFloat(heights.g);
-    uint flags = texelFetch(uSegments, segmentTexel(id, 2), 0).g;
+    uvec4 attributes = texelFetch(uSegments, segmentTexel(id, 2), 0);
+    uint flags = attributes.g;
+    // The top where the ray meets the wall: ymax, less the sloped top's drop toward one end (v5).
+    vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+    vec2 along = ends.zw - ends.xy;
+    float u = clamp(dot(hit - ends.xy, along) / max(dot(along, along), 1e-12), 0.0, 1.0);
+    float drop = uintBitsToFloat(attributes.a);
+    float ymax = uintBitsToFloat(heights.g) - (drop > 0.0 ? drop * u : -drop * (1.0 - u));
     int rowMax = ndcToRow(projectNdcY(hit, ymax));
     if ((key >> 30) == 1u) { // front facing
         // The shop class comes from the baker's flag only (no height threshold here, thesis ch. 6).

@@ -136,8 +136,9 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
         if (seg.building >= city.buildings.size())
             check.fail(name() + ": building " + n(seg.building) + " past the building table (" +
                        n(city.buildings.size()) + " buildings)");
-        if (texel[11] != 0)
-            check.fail(name() + ": texel 2 channel A must be zero");
+        if (!std::isfinite(seg.topDrop) || std::fabs(seg.topDrop) > seg.ymax - seg.ymin)
+            check.fail(name() + ": top drop " + std::to_string(seg.topDrop) + " is not finite or exceeds its height " +
+                       std::to_string(seg.ymax - seg.ymin) + " (texel 2 A)");
     }
 
     // Roof triangles: finite, counter-clockwise seen from above (so never vertical), not above tallestWall.

@@ -69,7 +69,7 @@ void writeSegment(Texture& segments, uint32_t id, const Segment& s) {
     uint32_t* t = segments.texels.data() + segmentBase(segments, id);
     const uint32_t values[12] = {floatBits(s.x0),      floatBits(s.z0),      floatBits(s.x1),      floatBits(s.z1),
                                  floatBits(s.ymin),    floatBits(s.ymax),    floatBits(s.sRepeat), floatBits(s.tRepeat),
-                                 s.textureLayer,       s.flags,              s.building,           0};
+                                 s.textureLayer,       s.flags,              s.building,           floatBits(s.topDrop)};
     std::copy(values, values + 12, t);
 }
 
@@ -87,6 +87,7 @@ Segment readSegment(const Texture& segments, uint32_t id) {
     s.textureLayer = t[8];
     s.flags = t[9];
     s.building = t[10];
+    s.topDrop = bitsFloat(t[11]);
     return s;
 }
 

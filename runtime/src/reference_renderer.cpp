@@ -569,8 +569,8 @@ ReferenceRenderer::ReferenceRenderer(const ReferenceScene& scene, const Referenc
     v.reserve(scene.walls.size() * 6);
     for (const Segment& s : scene.walls) {
         const uint32_t cls = (s.flags & CITY_FLAG_SHOP) ? CITY_CLASS_SHOP : CITY_CLASS_WALL;
-        const Vertex a{s.x0, s.ymin, s.z0, cls}, b{s.x1, s.ymin, s.z1, cls}, c{s.x1, s.ymax, s.z1, cls},
-            d{s.x0, s.ymax, s.z0, cls};
+        const Vertex a{s.x0, s.ymin, s.z0, cls}, b{s.x1, s.ymin, s.z1, cls}, c{s.x1, segmentTopAt(s, 1.0f), s.z1, cls},
+            d{s.x0, segmentTopAt(s, 0.0f), s.z0, cls};
         v.insert(v.end(), {a, b, c, a, c, d});
     }
     std::vector<glm::vec3> tris;

@@ -207,13 +207,12 @@ TEST_F(HiddenWallsGl, StackedStoreysKeepTheImage) {
 }
 
 TEST_F(HiddenWallsGl, BackToBackGablesStay) {
-    // Two identical gabled houses side by side: their gable ends at x = 10 are covered by the same strips
-    // (laid out from the same world end). By hand, at 0.25 m with 1 m uncovered (a strip holds 1.25 m of a
-    // 0.75 m/m slope: 5/3 m), a gable end is 5 strips: [0, 5/3] [5/3, 10/3] [10/3, 17/3] (over the ridge)
-    // [17/3, 22/3] [22/3, 8], tops 6.25 7.5 8 6.75 6.25. They are back to back with the same tops, but above
-    // the 6 m eaves: from the street a ray over the eaves meets their back faces, which draw the house's
-    // upper part (removing them showed 59 and 36 different pixels from the first and fourth camera here).
-    // So they stay, and the image with them.
+    // Two identical gabled houses side by side: their gable ends at x = 10 are covered by the same segments
+    // (laid out from the same world end). By hand, with sloped tops (format v5) a gable end is 2 segments:
+    // [0, 4] rising from the 6 m eaves to the 9 m ridge (0.75 m/m) and [4, 8] falling again. They are back
+    // to back with the same tops, but above the 6 m eaves: from the street a ray over the eaves meets their
+    // back faces, which draw the house's upper part (removing the stepped strips of format v4 showed 59 and
+    // 36 different pixels from the first and fourth camera here). So they stay, and the image with them.
     InputScene scene;
     scene.sourceName = "gables";
     addGabledHouse(scene, 0);
@@ -225,7 +224,7 @@ TEST_F(HiddenWallsGl, BackToBackGablesStay) {
     const BakedCity all = bakeScene(scene, keep, r1);
     const BakedCity fewer = bakeScene(scene, remove, r2);
     EXPECT_EQ(r1.flippedBuildings, 0u);
-    EXPECT_EQ(all.manifest.segmentCount, 4u * 5u + 4u); // 4 gable ends of 5 strips, 4 long walls
+    EXPECT_EQ(all.manifest.segmentCount, 4u * 2u + 4u); // 4 gable ends of 2 segments, 4 long walls
     EXPECT_EQ(r2.hidden.wallsRemoved, 0u);
     EXPECT_EQ(fewer.manifest.segmentCount, all.manifest.segmentCount);
     const CameraPose views[] = {pose(-12, 1.7, -12, 45, 10), pose(10, 25, -15, 90, -45), pose(10, 12, 4, 0, -20),

@@ -162,7 +162,7 @@ double farthestOutside(const city::InputScene& scene, const city::ExtractResult&
             for (int j = 0; j <= 8; ++j) {
                 const double s = i / 8.0, t = j / 8.0;
                 const glm::dvec2 q = w.p0 + (w.p1 - w.p0) * s;
-                const glm::dvec3 p(q.x, w.ymin + (w.ymax - w.ymin) * t, q.y);
+                const glm::dvec3 p(q.x, w.ymin + (city::wallTopAt(w, s) - w.ymin) * t, q.y); // a sloped top (v5)
                 double best = std::numeric_limits<double>::infinity();
                 for (const auto& tri : byBuilding[w.building]) best = std::min(best, pointTriangleDistance(p, tri[0], tri[1], tri[2]));
                 worst = std::max(worst, best);
@@ -222,7 +222,8 @@ double sampledShare(const city::InputScene& scene, const city::ExtractResult& r)
                             const glm::dvec2 d = w->p1 - w->p0, q = glm::dvec2(p.x, p.z) - w->p0;
                             const double l2 = glm::dot(d, d), t = glm::dot(q, d) / l2;
                             const double across = std::abs(q.x * d.y - q.y * d.x) / std::sqrt(l2);
-                            if (t >= 0 && t <= 1 && across <= 0.25 && p.y >= w->ymin && p.y <= w->ymax) {
+                            if (t >= 0 && t <= 1 && across <= 0.25 && p.y >= w->ymin &&
+                                p.y <= city::wallTopAt(*w, std::clamp(t, 0.0, 1.0))) {
                                 held += weight;
                                 break;
                             }

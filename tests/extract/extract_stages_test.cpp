@@ -159,38 +159,57 @@ TEST(ExtractStages, AnEdgeSharedByManyFacesLinksThemInAChain) {
     EXPECT_EQ(pairsFor(20000), 19999u);
 }
 
-TEST(ExtractStages, CoverMakesRectanglesWithinTheToleranceOfTheOutline) {
+TEST(ExtractStages, CoverMakesSegmentsWithinTheToleranceOfTheOutline) {
     const SceneBuilder s = gableScene();
+    for (const bool sloped : {true, false}) {
+        city::ExtractOptions opt;
+        opt.slopedTops = sloped;
+        city::ExtractResult r;
+        detail::ClassifiedFaces f = detail::classifyFaces(s.scene, opt, {}, r);
+        const std::vector<uint32_t> weldVertex = detail::weldCorners(s.scene, opt.weldTolerance, f.vertices);
+        detail::markCopies(s.scene, opt, f.vertices, f.candidates, r);
+        const detail::FaceGroups g = detail::groupFaces(s.scene, opt, f, weldVertex, r);
+        const std::vector<detail::PendingWall> walls = detail::coverGroups(s.scene, opt, f, weldVertex, g, r);
+        ASSERT_GE(walls.size(), 3u);
+        uint32_t trapezoid = 0, faces = 0;
+        for (const detail::PendingWall& p : walls) {
+            faces += p.wall.sourceFaceCount;
+            if (p.firstFace != 0) continue;
+            ++trapezoid;
+            const city::Wall& w = p.wall;
+            EXPECT_EQ(w.p0.y, 0.0);
+            EXPECT_EQ(w.p1.y, 0.0);
+            EXPECT_EQ(w.ymin, 0.0);
+            // The top slopes from 8 (x = 0) to 5 (x = 10).
+            if (sloped) { // one segment whose top is that line
+                EXPECT_NEAR(city::wallTopAt(w, 0.0), 8.0 - 0.3 * w.p0.x, 1e-9);
+                EXPECT_NEAR(city::wallTopAt(w, 1.0), 8.0 - 0.3 * w.p1.x, 1e-9);
+                continue;
+            }
+            // Flat tops: each rectangle's top within the tolerance of it.
+            const double lo = std::min(w.p0.x, w.p1.x), hi = std::max(w.p0.x, w.p1.x);
+            EXPECT_EQ(w.topDrop, 0.0);
+            EXPECT_LE(w.ymax, 8.0 - 0.3 * lo + opt.wallTolerance + 1e-9);
+            EXPECT_GE(w.ymax, 8.0 - 0.3 * hi - 4.0 * opt.wallTolerance - 1e-9);
+        }
+        if (sloped)
+            EXPECT_EQ(trapezoid, 1u);
+        else
+            EXPECT_GT(trapezoid, 1u);             // a sloped top takes several rectangles
+        EXPECT_EQ(walls[0].wall.sourceFaceCount, 2u); // the group's faces count on its first segment
+        EXPECT_EQ(faces, 4u);                 // the trapezoid's two, the neighbour's, the side wall
+        EXPECT_EQ(r.mergedGroups, 1u);
+        EXPECT_EQ(r.coverage.coveredFaces, 3u);
+        EXPECT_EQ(r.coverage.coverRectangles, walls.size());
+        EXPECT_LE(r.coverage.maxOutside, opt.wallTolerance + 1e-9);
+    }
+
     const city::ExtractOptions opt;
     city::ExtractResult r;
     detail::ClassifiedFaces f = detail::classifyFaces(s.scene, opt, {}, r);
     const std::vector<uint32_t> weldVertex = detail::weldCorners(s.scene, opt.weldTolerance, f.vertices);
     detail::markCopies(s.scene, opt, f.vertices, f.candidates, r);
     const detail::FaceGroups g = detail::groupFaces(s.scene, opt, f, weldVertex, r);
-    const std::vector<detail::PendingWall> walls = detail::coverGroups(s.scene, opt, f, weldVertex, g, r);
-    ASSERT_GE(walls.size(), 3u);
-    uint32_t trapezoid = 0, faces = 0;
-    for (const detail::PendingWall& p : walls) {
-        faces += p.wall.sourceFaceCount;
-        if (p.firstFace != 0) continue;
-        ++trapezoid;
-        const city::Wall& w = p.wall;
-        EXPECT_EQ(w.p0.y, 0.0);
-        EXPECT_EQ(w.p1.y, 0.0);
-        EXPECT_EQ(w.ymin, 0.0);
-        // The top slopes from 8 (x = 0) to 5 (x = 10): each rectangle's top within the tolerance of it.
-        const double lo = std::min(w.p0.x, w.p1.x), hi = std::max(w.p0.x, w.p1.x);
-        EXPECT_LE(w.ymax, 8.0 - 0.3 * lo + opt.wallTolerance + 1e-9);
-        EXPECT_GE(w.ymax, 8.0 - 0.3 * hi - 4.0 * opt.wallTolerance - 1e-9);
-    }
-    EXPECT_GT(trapezoid, 1u);             // a sloped top takes several rectangles
-    EXPECT_EQ(walls[0].wall.sourceFaceCount, 2u); // the group's faces count on its first rectangle
-    EXPECT_EQ(faces, 4u);                 // the trapezoid's two, the neighbour's, the side wall
-    EXPECT_EQ(r.mergedGroups, 1u);
-    EXPECT_EQ(r.coverage.coveredFaces, 3u);
-    EXPECT_EQ(r.coverage.coverRectangles, walls.size());
-    EXPECT_LE(r.coverage.maxOutside, opt.wallTolerance + 1e-9);
-
     // Rectangles lower than minCoverHeight are dropped: then nothing covers the faces.
     city::ExtractOptions tall = opt;
     tall.minCoverHeight = 100;

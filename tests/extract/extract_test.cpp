@@ -202,9 +202,12 @@ TEST(ExtractReject, DegenerateFaces) {
     EXPECT_EQ(count(r, DiscardReason::Sliver), 2u);
     EXPECT_EQ(r.absorbedSlivers, 1u);
     EXPECT_EQ(count(r, DiscardReason::NotRectangle), 0u);
-    // The triangle (top rising 0.3 m per metre) is covered by strips holding (0.25 + 4 * 0.25) m of its
-    // top: 1.25 / 0.3 = 25/6 m wide, so 3 walls (the last one 10 - 50/6 m).
-    EXPECT_EQ(r.walls.size(), 3u);
+    // The triangle (top rising 0.3 m per metre) is one wall with a sloped top (format v5): 0 m at A up to
+    // 3 m at B, a drop of its whole height toward A.
+    ASSERT_EQ(r.walls.size(), 1u);
+    EXPECT_EQ(r.walls[0].ymin, 0.0);
+    EXPECT_NEAR(r.walls[0].ymax, 3.0, 1e-12);
+    EXPECT_NEAR(std::abs(r.walls[0].topDrop), 3.0, 1e-12);
     expectAccounted(r);
 }
 
@@ -279,14 +282,67 @@ void expectGableStrips(const city::ExtractResult& r, size_t first, double bottom
 
 } // namespace
 
-TEST(ExtractCover, GableDefault) {
+city::ExtractOptions flatTops() {
+    city::ExtractOptions o;
+    o.slopedTops = false;
+    return o;
+}
+
+TEST(ExtractCover, GableIsTwoSlopedSegments) {
+    // Format v5: each half of the gable is one segment whose top follows the slope (0.4 m/m from the 3 m
+    // eaves to the 5 m ridge at x = 5): the outline exactly, nothing outside, nothing uncovered.
+    SceneBuilder poly;
+    poly.face({A, B, C, kRidge, D});
+    const city::ExtractResult r = poly.extract();
+    ASSERT_EQ(r.walls.size(), 2u);
+    const double x[3] = {0, 5, 10};
+    for (size_t k = 0; k < 2; ++k) {
+        expectSegment(r.walls[k], {x[k], 0}, {x[k + 1], 0}, 1e-9);
+        EXPECT_EQ(r.walls[k].ymin, 0.0);
+        EXPECT_NEAR(r.walls[k].ymax, 5.0, 1e-9);
+        // The top at p0 is ymax - max(0, -drop), at p1 ymax - max(0, drop): 3 -> 5, then 5 -> 3.
+        EXPECT_NEAR(r.walls[k].topDrop, k == 0 ? -2.0 : 2.0, 1e-9);
+        EXPECT_NEAR(city::wallTopAt(r.walls[k], 0.0), k == 0 ? 3.0 : 5.0, 1e-9);
+        EXPECT_NEAR(city::wallTopAt(r.walls[k], 0.5), 4.0, 1e-9);
+    }
+    EXPECT_NEAR(r.coverage.coveredArea, 40.0, 1e-9);
+    EXPECT_NEAR(r.coverage.outsideArea, 0.0, 1e-9);
+    EXPECT_NEAR(r.coverage.segmentArea, 40.0, 1e-9); // 2 x 5 m x (5 - 2 / 2) m
+    EXPECT_NEAR(r.coverage.maxOutside, 0.0, 1e-9);
+    expectAccounted(r);
+
+    // Facing -z (its u axis runs the other way): the same two segments, reversed, drops swapped in sign.
+    SceneBuilder back;
+    back.face({D, kRidge, C, B, A});
+    const city::ExtractResult rb = back.extract();
+    ASSERT_EQ(rb.walls.size(), 2u);
+    for (const city::Wall& w : rb.walls) {
+        const bool left = std::max(w.p0.x, w.p1.x) < 5.0 + 1e-9; // [0, 5], from x = 5 to x = 0
+        EXPECT_NEAR(city::wallTopAt(w, 0.0), left ? 5.0 : 3.0, 1e-9);
+        EXPECT_NEAR(city::wallTopAt(w, 1.0), left ? 3.0 : 5.0, 1e-9);
+    }
+
+    // A roof's verge that only nearly follows a line: a chord within the tolerance (0.25 m) both ways
+    // keeps one segment a half; a bump of 0.3 m above the chord at x = 2.5 splits the half there.
+    SceneBuilder bumped;
+    bumped.face({A, B, C, kRidge, dvec3(2.5, 4.3, 0), D});
+    const city::ExtractResult r2 = bumped.extract();
+    EXPECT_EQ(r2.walls.size(), 3u);
+    EXPECT_LE(r2.coverage.maxOutside, 0.25 + 1e-9);
+    SceneBuilder nearly;
+    nearly.face({A, B, C, kRidge, dvec3(2.5, 4.2, 0), D});
+    EXPECT_EQ(nearly.extract().walls.size(), 2u);
+}
+
+TEST(ExtractCover, GableFlatTopsDefault) {
+    // --flat-wall-tops (format v4's rectangles).
     // At 0.25 m with the default 1 m left uncovered, a strip holds 1.25 m of the top (3.125 m of a slope):
     // [0, 3.125] top 3..4.25 -> 3.25; then from 4.25 over the ridge (5) down to 3.75 at 8.125 -> 4.0; then
     // [8.125, 10] top 3.75..3 -> 3.25. Covered: 10.078125 + 19.921875 + 6.015625 = 36.015625 m2 of 40;
     // outside: three 0.625 m pieces reaching 0.25 m over the slope, 3 * 0.078125 m2.
     SceneBuilder poly;
     poly.face({A, B, C, kRidge, D});
-    const city::ExtractResult r = poly.extract();
+    const city::ExtractResult r = poly.extract(flatTops());
     ASSERT_EQ(r.walls.size(), 3u);
     const double x[4] = {0, 3.125, 8.125, 10}, top[3] = {3.25, 4.0, 3.25};
     for (size_t k = 0; k < 3; ++k) {
@@ -301,10 +357,10 @@ TEST(ExtractCover, GableDefault) {
     expectAccounted(r);
 }
 
-TEST(ExtractCover, GableWithinToleranceBothWays) {
+TEST(ExtractCover, GableFlatTopsWithinToleranceBothWays) {
     SceneBuilder poly;
     poly.face({A, B, C, kRidge, D}); // one pentagon
-    city::ExtractOptions both;
+    city::ExtractOptions both = flatTops();
     both.uncoveredTolerance = both.wallTolerance; // nothing more than 0.25 m below the outline either
     const city::ExtractResult r1 = poly.extract(both);
     ASSERT_EQ(r1.walls.size(), 7u);
@@ -345,7 +401,7 @@ TEST(ExtractCover, GableWithinToleranceBothWays) {
     }
 
     // A tighter tolerance: more, narrower strips, less error. 0.05 m: slope strips of 0.25 m.
-    city::ExtractOptions o;
+    city::ExtractOptions o = flatTops();
     o.wallTolerance = o.uncoveredTolerance = 0.05;
     const city::ExtractResult r4 = poly.extract(o);
     EXPECT_EQ(r4.walls.size(), 39u); // 20 pieces of 0.25 m per slope, the two at the ridge share a strip
@@ -358,7 +414,7 @@ TEST(ExtractCover, AbsurdlyTallFaceIsBounded) {
     SceneBuilder s;
     s.face({A, B, dvec3(10, 900000, 0)});
     const auto t0 = std::chrono::steady_clock::now();
-    const city::ExtractResult r = s.extract();
+    const city::ExtractResult r = s.extract(flatTops());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_LE(r.walls.size(), 257u);
     EXPECT_GE(r.walls.size(), 200u);
@@ -366,6 +422,11 @@ TEST(ExtractCover, AbsurdlyTallFaceIsBounded) {
     EXPECT_LE(r.coverage.maxOutside, 0.25 + 1e-9); // never further outside
     EXPECT_LT(seconds, 0.5);
     expectAccounted(r);
+    // With sloped tops (the default) it is one wall whose top follows the slanted edge exactly.
+    const city::ExtractResult sloped = s.extract();
+    ASSERT_EQ(sloped.walls.size(), 1u);
+    EXPECT_NEAR(sloped.coverage.maxOutside, 0.0, 1e-6);
+    expectAccounted(sloped);
 }
 
 TEST(ExtractCover, ManyFacesOnOneEdgeStayLinear) {
@@ -560,9 +621,10 @@ TEST(ExtractMerge, DifferentBuildingsDoNotMerge) {
     s.face({A, B, C}, 0);
     s.face({A, C, D}, 1);
     const city::ExtractResult r = s.extract();
-    // Each triangle is its own face, covered by 3 strips of 25/6 m (its slanted edge rises 0.3 m per metre,
-    // a strip holds 1.25 m of it); no wall spans both.
-    ASSERT_EQ(r.walls.size(), 6u);
+    // Each triangle is its own face; no wall spans both. A B C's slanted edge is its top: one wall with a
+    // sloped top. A C D's is its bottom (rising 0.3 m per metre; a strip's bottom holds 1.25 m of it): 3
+    // strips of 25/6 m.
+    ASSERT_EQ(r.walls.size(), 4u);
     for (const city::Wall& w : r.walls) EXPECT_LE(w.sourceFaceCount, 1u);
     EXPECT_EQ(r.mergedGroups, 0u);
     EXPECT_EQ(r.walls[0].building, 0u);
@@ -782,12 +844,12 @@ TEST(ExtractOrientation, InsideOutBuildingWithSliverAndDuplicatesInBothWindings)
     EXPECT_EQ(r.flippedBuildings, 1u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 2u);
     EXPECT_EQ(count(r, DiscardReason::Sliver), 1u); // the +Z wall is a quad (no group to absorb it)
-    // 4 box walls + the gable in 3 strips (see ExtractCover.GableDefault), all facing out.
-    ASSERT_EQ(r.walls.size(), 7u);
-    EXPECT_EQ(outwardWalls(r), 7u);
+    // 4 box walls + the gable in 2 sloped segments (see ExtractCover.GableIsTwoSlopedSegments), all facing out.
+    ASSERT_EQ(r.walls.size(), 6u);
+    EXPECT_EQ(outwardWalls(r), 6u);
     size_t gable = 0;
     for (const city::Wall& w : r.walls) gable += w.ymin == 3.0;
-    EXPECT_EQ(gable, 3u);
+    EXPECT_EQ(gable, 2u);
     expectAccounted(r);
 }
 
@@ -849,14 +911,14 @@ TEST(ExtractAccounting, MixedSceneSumsUp) {
     s.face({A + off, C + off, D + off});
     s.face({dvec3(0, 3, 0), dvec3(0, 3, -10), dvec3(10, 3, -10), dvec3(10, 3, 0)});    // not vertical
     s.face({A + 2.0 * off, B + 2.0 * off, dvec3(10, 3, 0.05) + 2.0 * off, D + 2.0 * off}); // 1 cm off plane: 1 wall
-    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // gable: 3 walls
+    s.face({A, B, C, dvec3(5, 5, 0), D});                                              // gable: 2 walls
     s.face({A, dvec3(5, 0, 0), B});                                                    // sliver, absorbed by the gable
     s.face({A, B, dvec3(10, std::numeric_limits<double>::quiet_NaN(), 0), D});         // invalid
     s.face({A, B, B});                                                                 // degenerate
     s.face({A + off, B + off, dvec3(5, 0.0001, 50)});                                  // a sliver alone
     const city::ExtractResult r = s.extract();
     EXPECT_EQ(r.inputFaces, 11u);
-    EXPECT_EQ(r.walls.size(), 6u);
+    EXPECT_EQ(r.walls.size(), 5u);
     EXPECT_EQ(r.keptFaces, 6u);
     EXPECT_EQ(count(r, DiscardReason::Duplicate), 1u);
     EXPECT_EQ(count(r, DiscardReason::NotVertical), 1u);

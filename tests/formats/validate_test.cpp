@@ -124,8 +124,15 @@ TEST(FormatsValidate, SegmentValues) {
         expectInvalid(city, c.message);
     }
     BakedCity city = smallCity();
-    city.segments.texels[1 * 12 + 11] = 1; // texel 2, channel A of segment 1
-    expectInvalid(city, "segment 1: texel 2 channel A must be zero");
+    // v5: texel 2 A is the sloped top's drop: at most the wall's height (segment 1: 0 to 12.25 m), finite.
+    city.segments.texels[1 * 12 + 11] = floatBits(12.5f);
+    expectInvalid(city, "segment 1: top drop 12.500000 is not finite or exceeds its height 12.250000");
+    city.segments.texels[1 * 12 + 11] = floatBits(-12.5f);
+    expectInvalid(city, "segment 1: top drop -12.500000");
+    city.segments.texels[1 * 12 + 11] = floatBits(std::numeric_limits<float>::infinity());
+    expectInvalid(city, "segment 1: top drop inf");
+    city.segments.texels[1 * 12 + 11] = floatBits(-12.25f); // a pointed end: valid
+    validateBakedCity(city, "city-under-test");
     city = smallCity();
     city.segments.texels[1 * 12 + 10] = 3; // texel 2, channel B of segment 1: its building (v3)
     expectInvalid(city, "segment 1: building 3 past the building table (3 buildings)");

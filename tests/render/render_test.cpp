@@ -73,6 +73,7 @@ ReferenceScene referenceFromInput(const InputScene& input, const std::array<doub
         s.z1 = float(w.p1.y - origin[2]);
         s.ymin = float(w.ymin - origin[1]);
         s.ymax = float(w.ymax - origin[1]);
+        s.topDrop = float(w.topDrop); // a sloped top (v5)
         s.flags = w.ymin - ground < options.shopHeight ? CITY_FLAG_SHOP : 0u;
         if (raised == RaisedWalls::DownToGround)
             s.ymin = scene.groundHeight;

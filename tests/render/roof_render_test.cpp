@@ -120,15 +120,18 @@ TEST_F(GlTest, RoofsMatchTheOriginalMeshFromTheStreetAndFromAbove) {
         {"street", {{-15, 1.7, 25}, 0, 5}, false},
         {"street_up", {{25, 1.7, -10}, 90, 15}, false},
         {"fly_25", {{-15, 40, 55}, 0, -25}, true},
-        {"fly_45", {{10, 60, 40}, 20, -45}, true},
-        {"down_60", {{40, 70, 40}, 45, -60}, true},
+        // Steeper from above, the gable walls' sloped tops (format v5) already trace each roof's outline and
+        // the flat lids differ from the mesh little more than the roofs do (measured 0.39 / 0.33 %, 0.74 /
+        // 0.74 %; 1.1-2.2 % with stepped gables): the lids are clearly wrong only at -25.
+        {"fly_45", {{10, 60, 40}, 20, -45}, false},
+        {"down_60", {{40, 70, 40}, 45, -60}, false},
     };
     for (const auto& c : cameras) {
         const Pair p = compare(gabledBlock(), c.pose, c.name);
         EXPECT_LE(p.roofs.interiorFraction(), 0.005) << c.name << ": " << describe(p.roofs);
         EXPECT_LE(p.roofs.seeThrough, p.flat.seeThrough) << c.name << ": " << describe(p.roofs);
-        // Without roofs the column shows flat lids at eave height and the gable walls' stepped covering
-        // rectangles where the mesh shows slopes: measured 1.1-2.2 % differing against 0.6-1.0 % with roofs.
+        // Without roofs the column shows flat lids at eave height where the mesh shows slopes: at -25,
+        // 1.11 % differing against 0.20 % with roofs.
         if (c.fromAbove) {
             EXPECT_GT(double(p.flat.differing), 1.3 * double(p.roofs.differing)) << c.name << ": " << describe(p.flat);
         }

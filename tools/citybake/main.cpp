@@ -74,12 +74,16 @@ int main(int argc, char** argv) {
             cxxopts::value<uint32_t>()->default_value("16384"))
         ("vertical-tolerance", "a face is vertical when |normal.y| is at most this",
             cxxopts::value<double>()->default_value("0.02"))
-        ("wall-tolerance", "metres the rectangles covering a non-rectangular wall (gable, sloped top, step, kinked "
-            "footprint) may deviate from its true outline: fewer segments against more error",
+        ("wall-tolerance", "metres the segments covering a non-rectangular wall (gable, sloped top, step, kinked "
+            "footprint) may deviate from its true outline: fewer segments against more error. A segment's top "
+            "follows a sloped top as a chord within this both ways (format v5)",
             cxxopts::value<double>()->default_value("0.25"))
-        ("uncovered-tolerance", "metres of a non-rectangular wall's top the covering rectangles may leave uncovered "
-            "(default: 4 x the wall tolerance; equal to it: the outline is matched within the tolerance both ways)",
+        ("uncovered-tolerance", "metres of a non-rectangular wall's bottom (with --flat-wall-tops, also its top) the "
+            "covering segments may leave uncovered (default: 4 x the wall tolerance; equal to it: the outline is "
+            "matched within the tolerance both ways)",
             cxxopts::value<double>())
+        ("flat-wall-tops", "cover non-rectangular walls with flat-topped rectangles only (format v4's segments: a "
+            "gable becomes steps), for comparison")
         ("angle-tolerance", "degrees: faces leaning at most this are walls, and edge-connected faces whose normals "
             "differ by at most this form one wall face", cxxopts::value<double>()->default_value("6"))
         ("plane-tolerance", "metres: the faces of one wall face lie within a vertical slab this thick (default: "
@@ -131,6 +135,7 @@ int main(int argc, char** argv) {
         o.bake.maxTextureSize = args["max-texture-size"].as<uint32_t>();
         o.bake.extract.verticalTolerance = args["vertical-tolerance"].as<double>();
         o.bake.extract.wallTolerance = args["wall-tolerance"].as<double>();
+        o.bake.extract.slopedTops = args.count("flat-wall-tops") == 0;
         o.bake.extract.angleTolerance = args["angle-tolerance"].as<double>();
         if (args.count("uncovered-tolerance"))
             o.bake.extract.uncoveredTolerance = args["uncovered-tolerance"].as<double>();

@@ -20,7 +20,17 @@ struct Segment {
     uint32_t textureLayer = 0;
     uint32_t flags = 0; // CITY_FLAG_*
     uint32_t building = 0; // index into BakedCity::buildings (v3: segment texel 2, channel B)
+    // v5: a sloped top (a gable's half, a wall under a pitched verge): metres the top falls from ymax toward
+    // (x1, z1) if > 0, toward (x0, z0) if < 0, linearly along the wall; 0 for a rectangle. ymax stays the
+    // highest point. |topDrop| <= ymax - ymin. Segment texel 2, channel A.
+    float topDrop = 0;
 };
+
+// The top of `segment` at fraction u (0 at (x0, z0), 1 at (x1, z1)) of its length: ymax where it is
+// highest, down by |topDrop| at the other end (gpu_layout.h "segments", texel 2 A).
+inline float segmentTopAt(const Segment& s, float u) {
+    return s.ymax - (s.topDrop > 0 ? s.topDrop * u : -s.topDrop * (1.0f - u));
+}
 
 // One building of the input, as buildings.json records it (format v3; FORMAT.md "Buildings"). Every
 // wall (and roof) keeps the index of its building; this says which one that is.

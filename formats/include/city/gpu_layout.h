@@ -25,9 +25,12 @@
  *                     face's counter-clockwise winding seen from outside.
  *           texel 1 = float bits of (ymin, ymax, sRepeat, tRepeat): heights in local metres and the
  *                     number of texture repeats across the wall's width and height.
- *           texel 2 = (texture layer, flags, building, 0): layer in the facade or shop array, CITY_FLAG_*,
- *                     and (v3) the wall's building: an index into buildings.json's "buildings", below its
- *                     count (FORMAT.md "Buildings").
+ *           texel 2 = (texture layer, flags, building, top drop): layer in the facade or shop array,
+ *                     CITY_FLAG_*, (v3) the wall's building: an index into buildings.json's "buildings",
+ *                     below its count (FORMAT.md "Buildings"), and (v5) float bits of the top's drop: the
+ *                     top falls linearly from ymax at one end by |drop| at the other, toward (x1, z1) if
+ *                     drop > 0, toward (x0, z0) if < 0 (a gable's half); 0 for a rectangle;
+ *                     |drop| <= ymax - ymin. ymax is the highest point of the top either way.
  *  terrain  R32UI, samplesX x samplesZ texels (manifest "terrain"; v2). Texel (i, j) = float bits of the
  *           ground height (local y, metres) at the local point
  *           (terrain.originX + i * terrain.cellSize, terrain.originZ + j * terrain.cellSize).
@@ -51,7 +54,7 @@
  * v3: adds the roofs texture, roof entries in the lists and counts.roofs.
  * v4: a cell may list more than 254 entries (CITY_CELL_COUNT_IN_LIST).
  * v5: the files store the terrain in 16-bit steps and the roofs as indexed triangles (FORMAT.md "Compact
- *     storage"); the layouts below, in memory and on the GPU, are unchanged. */
+ *     storage"); segments may have a sloped top (texel 2 A). */
 #define CITY_FORMAT_VERSION 5
 
 #define CITY_CELL_OFFSET_BITS 24

@@ -29,7 +29,8 @@ struct ReferenceScene {
     // groundHeight.
     TerrainSpec terrain;
     std::vector<float> terrainHeights;
-    std::vector<Segment> walls;            // vertical quads from (x0,ymin,z0) to (x1,ymax,z1); CITY_FLAG_SHOP: shop
+    std::vector<Segment> walls;            // vertical quads from (x0,ymin,z0) to (x1,ymax,z1) (v5: a sloped top,
+                                           // Segment::topDrop); CITY_FLAG_SHOP: shop
     std::vector<std::vector<glm::vec3>> roofs; // simple polygons (any winding), drawn in the roof class
 };
 

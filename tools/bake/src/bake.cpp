@@ -50,6 +50,8 @@ std::vector<Segment> makeSegments(const std::vector<Wall>& walls, const std::arr
         s.z1 = float(w.p1.y - origin[2]);
         s.ymin = float(w.ymin - origin[1]);
         s.ymax = float(w.ymax - origin[1]);
+        // Within the float height, so that the top stays above the bottom at both ends (the validator's rule).
+        s.topDrop = std::clamp(float(w.topDrop), -(s.ymax - s.ymin), s.ymax - s.ymin);
         s.sRepeat = float(w.sRepeat);
         s.tRepeat = float(w.tRepeat);
         s.building = w.building;

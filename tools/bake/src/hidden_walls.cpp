@@ -119,6 +119,9 @@ HiddenWallStats removeHiddenWalls(std::vector<Wall>& walls, const HiddenWallOpti
         const Wall& a = walls[ia];
         const Wall& b = walls[ib];
         if (std::abs(a.ymax - b.ymax) > tol || std::min(a.ymax, b.ymax) <= std::max(a.ymin, b.ymin)) return;
+        // A sloped top (a gable's half) meets no neighbour's top along its length: it stays, and hides nothing
+        // (it still counts in the stacks above, as the top of its edge).
+        if (a.topDrop != 0 || b.topDrop != 0) return;
         // A wall with more of its building stacked above it on its edge is hidden on its own: the part above
         // draws the roof edge and the facade over the neighbour. Two facade tops go together or not at all
         // (each one's back face is its roof's edge until the other is gone too), and only when no higher

@@ -5,7 +5,10 @@
 // and the bottom's range within it stays at most 2 * tolerance, so that the rectangle [max b - tol,
 // min t + tol] (clamped to the ranges) deviates from the outline by at most the tolerance both ways.
 // Greedy growth gives the fewest strips for this bound. Footprint kinks: a strip also ends where the
-// footprint under it bends away from its chord by more than the tolerance.
+// footprint under it bends away from its chord by more than the tolerance. With sloped tops (format v5,
+// the default) a strip's top is instead the chord from the outline's top at its start to its top at its
+// end, kept while the outline's top corners lie within the tolerance of it both ways: a gable's half, or
+// a wall under a roof's verge, is one trapezoid; only the bottom keeps the band.
 #include "wall_cover.h"
 
 #include <algorithm>
@@ -18,6 +21,7 @@ namespace city::detail {
 namespace {
 
 constexpr double kEps = 1e-7; // metres: u values closer than this are one corner
+constexpr size_t kMaxChordSlabs = 64; // sloped tops: slabs one strip may span (each extension checks them all)
 
 double lerpAt(double a0, double a1, double t) { return (1.0 - t) * a0 + t * a1; } // exact at t = 0 and t = 1
 
@@ -48,21 +52,22 @@ double positivePart(double x0, double x1, double g0, double g1) {
     return 0.5 * w * pos * pos / std::abs(g1 - g0);
 }
 
-// Area of {(u, y): u in [x0, x1], max(bot(u), ybot) <= y <= min(top(u), ytop)} for linear top and bot.
-double clippedArea(double x0, double x1, double t0, double t1, double b0, double b1, double ytop, double ybot) {
+// Area of {(u, y): u in [x0, x1], max(bot(u), ybot) <= y <= min(top(u), clip(u))} for linear top, bot and
+// clip (the strip's top: c0 at x0, c1 at x1; flat for a rectangle).
+double clippedArea(double x0, double x1, double t0, double t1, double b0, double b1, double c0, double c1, double ybot) {
     double cuts[4] = {x0, x1, x0, x0};
     int n = 2;
-    auto cross = [&](double v0, double v1, double level) {
-        if ((v0 - level) * (v1 - level) < 0) cuts[n++] = x0 + (level - v0) / (v1 - v0) * (x1 - x0);
+    auto cross = [&](double v0, double v1) { // where the linear v (v0 at x0, v1 at x1) crosses 0
+        if (v0 * v1 < 0) cuts[n++] = x0 + v0 / (v0 - v1) * (x1 - x0);
     };
-    cross(t0, t1, ytop);
-    cross(b0, b1, ybot);
+    cross(t0 - c0, t1 - c1);
+    cross(b0 - ybot, b1 - ybot);
     for (int x = 1; x < n; ++x) // insertion sort of at most 4 values
         for (int y = x; y > 0 && cuts[y] < cuts[y - 1]; --y) std::swap(cuts[y], cuts[y - 1]);
     double area = 0;
     auto g = [&](double x) {
         const double s = x1 > x0 ? (x - x0) / (x1 - x0) : 0.0;
-        const double top = std::min(lerpAt(t0, t1, s), ytop), bot = std::max(lerpAt(b0, b1, s), ybot);
+        const double top = std::min(lerpAt(t0, t1, s), lerpAt(c0, c1, s)), bot = std::max(lerpAt(b0, b1, s), ybot);
         return top - bot;
     };
     for (int k = 0; k + 1 < n; ++k) area += positivePart(cuts[k], cuts[k + 1], g(cuts[k]), g(cuts[k + 1]));
@@ -81,7 +86,7 @@ double distanceToChord(const glm::dvec2& p, const glm::dvec2& a, const glm::dvec
 } // namespace
 
 bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double minWidth, double minHeight, bool fromHighU,
-               size_t maxStrips, CoverScratch& sc, std::vector<CoverStrip>& out) {
+               size_t maxStrips, CoverScratch& sc, std::vector<CoverStrip>& out, bool slopedTops) {
     // Normalise: u0 < u1; drop vertical edges (they bound no slab). Mirror u for fromHighU.
     size_t kept = 0;
     for (CoverEdge e : edges) {
@@ -164,6 +169,35 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
     }
     const bool coarsened = maxStrips > 0 && variation / (tol + under) > double(maxStrips);
     const double span = coarsened ? variation / double(maxStrips) : tol + under, thin = 0.02 * tol;
+    // Sloped tops: the chord over [x0, x1] from the top of the first non-thin slab of i..last at x0 to that of
+    // the last at x1, and how far it passes above (outside) and below (uncovered) the outline's top at the
+    // non-thin slabs' ends in between (the top is linear inside a slab, so its ends bound the deviation).
+    struct Chord {
+        double y0 = 0, y1 = 0, outside = 0, uncovered = 0;
+    };
+    const auto chordOf = [&](size_t first, size_t last, double x0, double x1) {
+        Chord c;
+        size_t a = first, b = last;
+        while (a < last && sc.slabs[a].b - sc.slabs[a].a < thin) ++a;
+        while (b > a && sc.slabs[b].b - sc.slabs[b].a < thin) --b;
+        c.y0 = ev.y(sc.slabs[a].top, std::max(x0, sc.slabs[a].a));
+        c.y1 = ev.y(sc.slabs[b].top, std::min(x1, sc.slabs[b].b));
+        for (size_t k = a; k <= b; ++k) {
+            const CoverScratch::Slab& sl = sc.slabs[k];
+            if (sl.b - sl.a < thin) continue;
+            for (double x : {std::max(x0, sl.a), std::min(x1, sl.b)}) {
+                const double chord = x1 > x0 ? lerpAt(c.y0, c.y1, (x - x0) / (x1 - x0)) : c.y0;
+                const double top = ev.y(sl.top, x);
+                c.outside = std::max(c.outside, chord - top);
+                c.uncovered = std::max(c.uncovered, top - chord);
+            }
+        }
+        return c;
+    };
+    const auto chordFits = [&](size_t first, size_t last, double x0, double x1) {
+        const Chord c = chordOf(first, last, x0, x1);
+        return c.outside <= tol + 1e-9 && c.uncovered <= tol + 1e-9; // the top matched within tol both ways
+    };
     size_t i = 0;
     double s = ns ? sc.slabs[0].a : 0;
     bool havePrev = false; // the previous strip ended at s: its end point is this one's start
@@ -183,8 +217,11 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
         auto take = [&](double t, double b) {
             tmin = std::min(tmin, t), tmax = std::max(tmax, t), bmin = std::min(bmin, b), bmax = std::max(bmax, b);
         };
+        // Sloped tops: the strip's top is the chord from the outline's top at s to its top at the strip's
+        // end, and only the bottom keeps a band (the top never ends a strip inside a slab: it is linear there).
         auto fitsWith = [&](double t, double b) {
-            return std::max(tmax, t) - std::min(tmin, t) <= span + 1e-9 && std::max(bmax, b) - std::min(bmin, b) <= span + 1e-9;
+            return (slopedTops || std::max(tmax, t) - std::min(tmin, t) <= span + 1e-9) &&
+                   std::max(bmax, b) - std::min(bmin, b) <= span + 1e-9;
         };
         size_t j = i;
         double cur = s, end = s;
@@ -209,11 +246,18 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
                     const double bound = v1 > v0 ? lo + span : hi - span;
                     if (v1 != v0) uEnd = std::min(uEnd, cur + (bound - v0) / (v1 - v0) * (sl.b - cur));
                 };
-                limit(tS, tE, tmin, tmax);
+                if (!slopedTops) limit(tS, tE, tmin, tmax);
                 limit(bS, bE, bmin, bmax);
                 uEnd = std::max(uEnd, cur);
                 if (uEnd <= s) uEnd = std::min(sl.b, s + kEps); // always make progress
                 if (sl.b - uEnd < 1e-6) whole = true;          // the band ends at the slab end (rounding)
+            }
+            // Sloped tops: a slab (or part) joins only while the chord from s still follows the outline's top
+            // within the band; a strip of many slabs ends (bounds the checks on a fuzzed face).
+            if (slopedTops && !isThin && cur > s &&
+                (j - i >= kMaxChordSlabs || !chordFits(i, j, s, whole ? sl.b : uEnd))) {
+                end = cur;
+                break;
             }
             if (whole) {
                 if (!isThin) take(tE, bE);
@@ -253,7 +297,7 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
             bool bent = false;
             for (size_t k = i; k < last && !bent; ++k)
                 bent = distanceToChord(ev.p(sc.slabs[k].bot, sc.slabs[k].b), pStart, pEnd) > tol;
-            if (!bent) break;
+            if (!bent && (!slopedTops || chordFits(i, last, s, end))) break;
             --last;
             end = sc.slabs[last].b;
         }
@@ -275,14 +319,26 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
                 }
             }
         const glm::dvec2 pEnd = footAtEnd();
-        const double ytop = std::min(tmax, tmin + tol), ybot = std::max(bmin, bmax - tol); // at most tol outside
+        const double ybot = std::max(bmin, bmax - tol); // at most tol outside
+        // The strip's top at s and at end: flat (min top + tol, clamped to the range), or the chord.
+        double top0 = std::min(tmax, tmin + tol), top1 = top0, outsideTop = top0 - tmin;
+        bool anyWide = false; // a strip of thin slabs only keeps the flat top (their corners are within
+        for (size_t k = i; k <= last && !anyWide; ++k) // their width of the outline, steep edges between)
+            anyWide = !isThinSlab(k);
+        if (slopedTops && anyWide) {
+            const Chord c = chordOf(i, last, s, end);
+            top0 = std::max(c.y0, ybot), top1 = std::max(c.y1, ybot), outsideTop = c.outside;
+        }
+        const double ytop = std::max(top0, top1);
         if (end - s >= minWidth && ytop - ybot >= minHeight) {
-            CoverStrip st{s, end, pStart, pEnd, ybot, ytop, 0.0, std::max({0.0, ytop - tmin, bmax - ybot, thinWidth})};
+            CoverStrip st{s, end, pStart, pEnd, ybot, ytop, 0.0, std::max({0.0, outsideTop, bmax - ybot, thinWidth})};
+            st.top0 = top0, st.top1 = top1;
             for (size_t k = i; k <= last; ++k) {
                 const CoverScratch::Slab& sl = sc.slabs[k];
                 const double x0 = std::max(s, sl.a), x1 = std::min(end, sl.b);
                 if (x1 <= x0) continue;
-                st.coveredArea += clippedArea(x0, x1, ev.y(sl.top, x0), ev.y(sl.top, x1), ev.y(sl.bot, x0), ev.y(sl.bot, x1), ytop, ybot);
+                const double c0 = lerpAt(top0, top1, (x0 - s) / (end - s)), c1 = lerpAt(top0, top1, (x1 - s) / (end - s));
+                st.coveredArea += clippedArea(x0, x1, ev.y(sl.top, x0), ev.y(sl.top, x1), ev.y(sl.bot, x0), ev.y(sl.bot, x1), c0, c1, ybot);
             }
             for (size_t k = i; k < last; ++k)
                 st.maxOutside = std::max(st.maxOutside, distanceToChord(ev.p(sc.slabs[k].bot, sc.slabs[k].b), pStart, pEnd));
@@ -303,6 +359,7 @@ bool coverFace(std::vector<CoverEdge>& edges, double tol, double under, double m
             const double u0 = -st.u1, u1 = -st.u0;
             st.u0 = u0, st.u1 = u1;
             std::swap(st.p0, st.p1);
+            std::swap(st.top0, st.top1);
         }
         std::reverse(out.begin() + std::ptrdiff_t(firstOut), out.end());
     }

@@ -24,6 +24,7 @@ struct CoverStrip {
     double ybot, ytop;
     double coveredArea; // area of the rectangle inside the face's outline (in-plane)
     double maxOutside;  // how far (metres) the rectangle reaches outside the outline at most
+    double top0 = 0, top1 = 0; // the top at u0 and at u1 (both ytop for a rectangle; ytop is the higher)
 };
 
 struct CoverScratch {
@@ -60,7 +61,10 @@ struct CoverScratch {
 // maxStrips (0: no limit) bounds the strips the height band needs (the outline's total rise and fall over
 // the band): a taller face gets a wider band (more uncovered, never more outside); returns true then.
 // Steps and footprint bends may still add a strip each (bounded by the face's corners).
+// slopedTops: each strip's top is the chord from the outline's top at its start to its top at its end (a
+// gable's half is one strip), within `tolerance` above and below the outline's top at its corners; only
+// the bottom keeps the band (`under` below it). The strips then are trapezoids (top0, top1).
 bool coverFace(std::vector<CoverEdge>& edges, double tolerance, double under, double minWidth, double minHeight, bool fromHighU,
-               size_t maxStrips, CoverScratch& scratch, std::vector<CoverStrip>& out);
+               size_t maxStrips, CoverScratch& scratch, std::vector<CoverStrip>& out, bool slopedTops = false);
 
 } // namespace city::detail

@@ -144,7 +144,7 @@ struct BottomCorners {
 void discard(ExtractResult& result, DiscardReason reason, uint64_t n = 1) { result.discarded[size_t(reason)] += n; }
 
 double addWallArea(WallCoverage& cov, const Wall& w) {
-    const double a = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin);
+    const double a = glm::length(w.p1 - w.p0) * (w.ymax - w.ymin - 0.5 * std::abs(w.topDrop)); // a trapezoid
     cov.segmentArea += a;
     return a;
 }
@@ -722,7 +722,7 @@ std::vector<PendingWall> coverGroups(const InputScene& scene, const ExtractOptio
         strips.clear();
         if (coverFace(coverEdges, opt.wallTolerance,
                       opt.uncoveredTolerance >= 0 ? opt.uncoveredTolerance : 4.0 * opt.wallTolerance, 1e-6,
-                      opt.minCoverHeight, fromHighU, opt.maxCoverRectangles, scratch, strips))
+                      opt.minCoverHeight, fromHighU, opt.maxCoverRectangles, scratch, strips, opt.slopedTops))
             ++cov.coarsenedFaces;
         if (strips.empty()) {
             for (uint32_t mi = 0; mi < group.memberCount; ++mi)
@@ -738,6 +738,7 @@ std::vector<PendingWall> coverGroups(const InputScene& scene, const ExtractOptio
             w.p1 = st.p1;
             w.ymin = st.ybot;
             w.ymax = st.ytop;
+            w.topDrop = st.top0 - st.top1;
             const double width = glm::length(w.p1 - w.p0), height = w.ymax - w.ymin;
             if (uv) {
                 w.sRepeat = (smax - smin) * (umax > umin ? (st.u1 - st.u0) / (umax - umin) : 1.0);
@@ -751,7 +752,7 @@ std::vector<PendingWall> coverGroups(const InputScene& scene, const ExtractOptio
             w.sourceFaceCount = k == 0 ? group.memberCount : 0u;
             addWallArea(cov, w);
             cov.coveredArea += st.coveredArea;
-            cov.outsideArea += std::max(0.0, (st.u1 - st.u0) * height - st.coveredArea);
+            cov.outsideArea += std::max(0.0, (st.u1 - st.u0) * (height - 0.5 * std::abs(w.topDrop)) - st.coveredArea);
             cov.maxOutside = std::max(cov.maxOutside, st.maxOutside);
             grouped.push_back({w, sc.face});
         }
@@ -771,7 +772,7 @@ void mergeWalls(const std::vector<PendingWall>& single, const std::vector<Pendin
     result.walls.reserve(result.walls.size() + total);
     const double invTol = 1.0 / opt.rectangleTolerance;
     struct WallKey {
-        std::array<int64_t, 6> q;
+        std::array<int64_t, 7> q;
         bool reversed;
     };
     // Bottom edge (ends in order) and heights, rounded; computed again for a kept wall when a new one meets
@@ -781,7 +782,9 @@ void mergeWalls(const std::vector<PendingWall>& single, const std::vector<Pendin
         std::array<int64_t, 2> b{quantize(w.p1.x, invTol), quantize(w.p1.y, invTol)};
         const bool reversed = b < a;
         if (reversed) std::swap(a, b);
-        return WallKey{{a[0], a[1], b[0], b[1], quantize(w.ymin, invTol), quantize(w.ymax, invTol)}, reversed};
+        // A sloped top's drop runs from p0 to p1: a reversed copy's drop has the other sign.
+        const int64_t drop = quantize(reversed ? -w.topDrop : w.topDrop, invTol);
+        return WallKey{{a[0], a[1], b[0], b[1], quantize(w.ymin, invTol), quantize(w.ymax, invTol), drop}, reversed};
     };
     std::vector<uint32_t> nextSame; // chain of kept walls with the same hash
     nextSame.reserve(total);

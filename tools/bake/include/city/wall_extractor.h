@@ -33,6 +33,9 @@ struct ExtractOptions {
     double uncoveredTolerance = -1; // metres a cover rectangle may stay below the face's top (above its
                                     // bottom); negative = 4 * wallTolerance. Larger: fewer rectangles, less
                                     // area; = wallTolerance: the outline is matched within it both ways
+    bool slopedTops = true;        // v5: a cover strip's top follows the face's top as a chord (a gable's half is
+                                   // one segment with a sloped top, within wallTolerance both ways); false: the
+                                   // flat rectangles of format v4 (citybake --flat-wall-tops)
     double minCoverHeight = 1e-3;  // metres: cover rectangles lower than this are dropped
     uint32_t maxCoverRectangles = 256; // per face, for the height band (0: no limit): a taller face (900 km in
                                        // a fuzzed file) is covered more coarsely, never further outside
@@ -65,12 +68,18 @@ const char* discardReasonName(DiscardReason reason); // "not_vertical", "not_rec
 struct Wall {
     glm::dvec2 p0, p1;
     double ymin = 0, ymax = 0;
+    double topDrop = 0; // a sloped top: how far it falls from ymax toward p1 (> 0) or toward p0 (< 0)
     double sRepeat = 1, tRepeat = 1; // texture repeats across width and height
     int32_t sourceTexture = -1;
     uint32_t building = 0;
     uint32_t sourceFaceCount = 1; // input faces merged into it (2 for a triangle pair); a face covered by
                                   // several rectangles counts its faces on the first one, 0 on the others
 };
+
+// The top of wall `w` at fraction u of the way from p0 to p1 (a sloped top falls from ymax toward one end).
+inline double wallTopAt(const Wall& w, double u) {
+    return w.ymax - (w.topDrop > 0 ? w.topDrop * u : -w.topDrop * (1.0 - u));
+}
 
 // How much of the input's wall area the walls represent (all areas in square metres).
 struct WallCoverage {
