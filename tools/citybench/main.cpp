@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
          cxxopts::value<std::string>())
         ("cell-size", "bake cell size in metres (0 = automatic)", cxxopts::value<double>()->default_value("0"))
         ("shop-height", "metres above the ground below which walls are shops", cxxopts::value<double>()->default_value("4"))
+        ("flat-wall-tops", "bake non-rectangular walls as flat-topped rectangles (citybake --flat-wall-tops), for "
+                           "comparison with the sloped tops of format v5")
         ("size", "frame size WxH", cxxopts::value<std::string>()->default_value("1280x720"))
         ("walk-frames", "frames of the street walk", cxxopts::value<int>()->default_value("16"))
         ("fly-frames", "frames of the fly-over (pitch -25 at twice the tallest wall)", cxxopts::value<int>()->default_value("8"))
@@ -120,6 +122,7 @@ int main(int argc, char** argv) {
             o.path = args["path"].as<std::string>();
         o.cellSize = args["cell-size"].as<double>();
         o.shopHeight = args["shop-height"].as<double>();
+        o.flatWallTops = args.count("flat-wall-tops") != 0;
         if (o.cellSize < 0)
             throw city::Error(city::ExitCode::Usage, "--cell-size must not be negative");
         o.viewport = parseSize(args["size"].as<std::string>());

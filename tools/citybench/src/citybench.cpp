@@ -400,6 +400,7 @@ BenchResult runCityBench(const BenchOptions& options, std::ostream& log) {
         BakeOptions bakeOptions;
         bakeOptions.cellSize = options.cellSize;
         bakeOptions.shopHeight = options.shopHeight;
+        bakeOptions.extract.slopedTops = !options.flatWallTops;
         t = Clock::now();
         BakeReport report;
         BakedCity baked = bakeScene(input, bakeOptions, report);

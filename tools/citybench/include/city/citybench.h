@@ -31,6 +31,7 @@ struct BenchOptions {
     std::filesystem::path path;     // camera path file (cityplay --path format) replacing the generated walk
     double cellSize = 0;            // bake cell size, metres; 0 = the baker's automatic choice
     double shopHeight = 4.0;
+    bool flatWallTops = false; // bake format v4's flat-topped rectangles (citybake --flat-wall-tops)
     Viewport viewport{1280, 720};
     int walkFrames = 16, flyFrames = 8;
     int highFrames = 4; // the high fly-over: pitch -45 from 1,500 m above the terrain
