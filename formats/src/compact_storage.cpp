@@ -113,8 +113,8 @@ StoredTextures storeTextures(const BakedCity& city) {
     const uint64_t count = city.manifest.roofCount;
     std::unordered_map<VertexKey, uint32_t, VertexHash> index;
     index.reserve(size_t(count) * 3 / 2);
-    std::vector<uint32_t> triangles, vertices;
-    triangles.reserve(size_t(count) * 4);
+    std::vector<uint32_t> triangles, runs, vertices; // runs: (building, triangles) for each run of one building
+    triangles.reserve(size_t(count) * 3);
     for (uint64_t r = 0; r < count; ++r) {
         const RoofTriangle t = readRoof(city.roofs, uint32_t(r));
         if (t.flags != 0)
@@ -128,12 +128,16 @@ StoredTextures storeTextures(const BakedCity& city) {
                 vertices.insert(vertices.end(), {key.x, key.y, key.z});
             triangles.push_back(it->second);
         }
-        triangles.push_back(t.building);
+        if (runs.empty() || runs[runs.size() - 2] != t.building)
+            runs.insert(runs.end(), {t.building, 0u});
+        ++runs.back();
     }
     out.storage.roofVertices = vertices.size() / 3;
-    out.roofs = wordTexture(storedRoofWords(count, out.storage.roofVertices));
-    std::copy(triangles.begin(), triangles.end(), out.roofs.texels.begin());
-    std::copy(vertices.begin(), vertices.end(), out.roofs.texels.begin() + ptrdiff_t(triangles.size()));
+    out.storage.roofRuns = runs.size() / 2;
+    out.roofs = wordTexture(storedRoofWords(count, out.storage.roofRuns, out.storage.roofVertices));
+    auto at = out.roofs.texels.begin();
+    for (const std::vector<uint32_t>* part : {&triangles, &runs, &vertices})
+        at = std::copy(part->begin(), part->end(), at);
     return out;
 }
 
@@ -156,19 +160,36 @@ Texture terrainFromStorage(const Texture& stored, const Manifest& manifest, cons
 
 Texture roofsFromStorage(const Texture& stored, const Manifest& manifest, const StorageRecord& storage,
                          const std::string& path) {
-    const uint64_t count = manifest.roofCount, vertices = storage.roofVertices;
-    const uint64_t words = storedRoofWords(count, vertices);
+    const uint64_t count = manifest.roofCount, vertices = storage.roofVertices, runs = storage.roofRuns;
+    const uint64_t words = storedRoofWords(count, runs, vertices);
     const std::vector<uint32_t>& w = stored.texels;
     for (size_t k = size_t(words); k < w.size(); ++k)
         if (w[k] != 0)
             throw Error(ExitCode::Input, path + ": word " + std::to_string(k) + " is past the " +
-                                             std::to_string(count) + " roof triangles and " + std::to_string(vertices) +
+                                             std::to_string(count) + " roof triangles, " + std::to_string(runs) +
+                                             " building runs and " + std::to_string(vertices) +
                                              " vertices but is not zero");
+    // The building of every triangle, from the runs; they must cover the triangles exactly.
+    std::vector<uint32_t> building(static_cast<size_t>(count));
+    const uint32_t* run = w.data() + 3 * count;
+    uint64_t covered = 0;
+    for (uint64_t k = 0; k < runs; ++k) {
+        const uint32_t length = run[2 * k + 1];
+        if (length == 0 || length > count - covered)
+            throw Error(ExitCode::Input, path + ": building run " + std::to_string(k) + " holds " +
+                                             std::to_string(length) + " triangles, " + std::to_string(count - covered) +
+                                             " are left of " + std::to_string(count));
+        std::fill_n(building.begin() + ptrdiff_t(covered), length, run[2 * k]);
+        covered += length;
+    }
+    if (covered != count)
+        throw Error(ExitCode::Input, path + ": the building runs hold " + std::to_string(covered) + " of the " +
+                                         std::to_string(count) + " roof triangles");
     const auto size = roofTextureSize(count);
     Texture out{size[0], size[1], 4, std::vector<uint32_t>(size_t(size[0]) * size[1] * 4, 0u)};
-    const uint32_t* table = w.data() + 4 * count;
+    const uint32_t* table = w.data() + 3 * count + 2 * runs;
     for (uint64_t r = 0; r < count; ++r) {
-        const uint32_t* t = w.data() + 4 * r;
+        const uint32_t* t = w.data() + 3 * r;
         float corners[9];
         for (int c = 0; c < 3; ++c) {
             if (t[c] >= vertices)
@@ -182,7 +203,7 @@ Texture roofsFromStorage(const Texture& stored, const Manifest& manifest, const 
         roof.ax = corners[0], roof.ay = corners[1], roof.az = corners[2];
         roof.bx = corners[3], roof.by = corners[4], roof.bz = corners[5];
         roof.cx = corners[6], roof.cy = corners[7], roof.cz = corners[8];
-        roof.building = t[3];
+        roof.building = building[size_t(r)];
         writeRoof(out, uint32_t(r), roof);
     }
     return out;

@@ -33,8 +33,9 @@ const char* layoutText(TextureKind kind) {
                "terrain.cellSize (float32), or two 16-bit steps q a texel, height base + q * 2^stepLog2 "
                "(steps16); bilinear between samples, clamped outside (FORMAT.md, gpu_layout.h)";
     case TextureKind::Roofs:
-        return "RGBA32UI word stream: 4 words a roof triangle (vertex indices a, b, c, building), then 3 "
-               "words a vertex (float bits x, y, z); read back into gpu_layout.h's roofs (FORMAT.md)";
+        return "RGBA32UI word stream: 3 words a roof triangle (vertex indices a, b, c), 2 a building run "
+               "(building, triangles), 3 a vertex (float bits x, y, z); read back into gpu_layout.h's roofs "
+               "(FORMAT.md)";
     }
     return "";
 }
@@ -146,6 +147,7 @@ std::string manifestToJson(const ManifestFile& file) {
     j["counts"] = {{"segments", m.segmentCount},
                    {"roofs", m.roofCount},
                    {"roofVertices", file.storage.roofVertices},
+                   {"roofBuildingRuns", file.storage.roofRuns},
                    {"listEntries", m.listEntryCount},
                    {"maxSegmentsPerCell", m.maxSegmentsPerCell}};
     ordered textures = ordered::object();
@@ -253,6 +255,7 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     m.roofCount = r.u64(r.at(counts, "counts", "roofs"), "counts.roofs", CITY_MAX_ROOFS);
     file.storage.roofVertices =
         r.u64(r.at(counts, "counts", "roofVertices"), "counts.roofVertices", 3 * m.roofCount);
+    file.storage.roofRuns = r.u64(r.at(counts, "counts", "roofBuildingRuns"), "counts.roofBuildingRuns", m.roofCount);
     m.listEntryCount = r.u64(r.at(counts, "counts", "listEntries"), "counts.listEntries", CITY_MAX_LIST_ENTRIES);
     m.maxSegmentsPerCell = r.u32(r.at(counts, "counts", "maxSegmentsPerCell"), "counts.maxSegmentsPerCell",
                                  CITY_MAX_LIST_ENTRIES);

@@ -51,6 +51,22 @@ TEST(RoofExtractor, AFloorTheRightWayUpIsDownwardAndALowRoofStaysARoof) {
     EXPECT_EQ(r.triangles.size(), 4u);
 }
 
+TEST(RoofExtractor, ALowTerraceOfATallerBuildingIsARoofNotAFloor) {
+    // A 0.4 m terrace beside a 12 m part of the same building (whole Linz, walk pose 449956, 5344705:
+    // such a slab drawn as ground showed 5 % of the frame wrong): its top lies within the floor band of the
+    // building's lowest corner, but it stands on walls (corners directly below its own), so it is a roof.
+    // The tall part's floor, turned over, has nothing below its corners: still a floor.
+    city::InputScene s;
+    city::test::addBox(s, 0, 0, 10, 10, 0, 12);
+    turnFloorOver(s);
+    city::test::addBox(s, 10, 0, 20, 10, 0, 0.4, 0);
+    const city::RoofResult r = city::extractRoofs(s, {}, {});
+    EXPECT_EQ(fate(r, RoofFaceFate::Floor), 1u);
+    EXPECT_EQ(fate(r, RoofFaceFate::Roof), 2u); // the tall lid and the terrace
+    EXPECT_EQ(fate(r, RoofFaceFate::Downward), 1u); // the terrace's floor, the right way up
+    EXPECT_DOUBLE_EQ(r.planArea, 200.0);
+}
+
 TEST(RoofExtractor, ALonePlateIsARoofNotAFloor) {
     // A canopy without posts: one upward face is the whole building, its lowest and its highest corner.
     city::InputScene s;

@@ -93,12 +93,14 @@ TEST(FormatsCompactStorage, SnappingMovesHalfAStepAtMostAndThenStoresInSteps) {
 }
 
 TEST(FormatsCompactStorage, RoofCornersAreStoredOnce) {
-    // roofedCity's two triangles share their corner (1.5, 12, 0): 5 distinct corners. Words: 4 a triangle,
-    // then 3 a corner = 23, in 6 RGBA texels.
+    // roofedCity's two triangles share their corner (1.5, 12, 0): 5 distinct corners; they belong to
+    // buildings 1 and 2: 2 building runs. Words: 3 a triangle, 2 a run, 3 a corner = 25, in 7 RGBA texels.
     const BakedCity city = roofedCity();
     const fs::path folder = written(city);
-    EXPECT_NE(readBytes(folder / "manifest.json").find("\"roofVertices\": 5"), std::string::npos);
-    EXPECT_EQ(readBytes(folder / "roofs.bin").size(), kBinaryHeader + 6 * 16);
+    const std::string manifest = readBytes(folder / "manifest.json");
+    EXPECT_NE(manifest.find("\"roofVertices\": 5"), std::string::npos);
+    EXPECT_NE(manifest.find("\"roofBuildingRuns\": 2"), std::string::npos);
+    EXPECT_EQ(readBytes(folder / "roofs.bin").size(), kBinaryHeader + 7 * 16);
     EXPECT_EQ(storedSizes(city).roofVertices, 5u);
     expectSameCity(city, readBakedCity(folder));
     expectSameCity(city, readBakedCity(written(city, TextureFileFormat::Exr), TextureFileFormat::Exr));
@@ -112,12 +114,25 @@ TEST(FormatsCompactStorage, StoredRoofsNoWriterMakesAreRefused) {
         expectError([&] { (void)detail::roofsFromStorage(roofs, city.manifest, stored.storage, "roofs.bin"); },
                     ExitCode::Input, message);
     };
+    ASSERT_EQ(stored.storage.roofRuns, 2u);
     Texture bad = stored.roofs;
-    bad.texels[4 + 1] = 5; // triangle 1, corner b
+    bad.texels[3 + 1] = 5; // triangle 1, corner b
     refused(bad, "roofs.bin: roof triangle 1 corner 1 names vertex 5, the table has 5");
     bad = stored.roofs;
-    bad.texels[23] = 1; // the padding after 23 words
-    refused(bad, "roofs.bin: word 23 is past the 2 roof triangles and 5 vertices but is not zero");
+    bad.texels[25] = 1; // the padding after 25 words
+    refused(bad, "roofs.bin: word 25 is past the 2 roof triangles, 2 building runs and 5 vertices but is not zero");
+    // The runs (building, triangles) at words 6..9 must cover the triangles exactly.
+    bad = stored.roofs;
+    bad.texels[7] = 0;
+    refused(bad, "roofs.bin: building run 0 holds 0 triangles, 2 are left of 2");
+    bad = stored.roofs;
+    bad.texels[7] = 2;
+    refused(bad, "roofs.bin: building run 1 holds 1 triangles, 0 are left of 2");
+    bad = stored.roofs;
+    bad.texels[9] = 0;
+    refused(bad, "roofs.bin: building run 1 holds 0 triangles");
+    EXPECT_EQ(stored.roofs.texels[6], 1u); // building 1, then building 2
+    EXPECT_EQ(stored.roofs.texels[8], 2u);
     expectSameCity(city, [&] {
         BakedCity back = city;
         back.roofs = detail::roofsFromStorage(stored.roofs, city.manifest, stored.storage, "roofs.bin");
@@ -148,8 +163,9 @@ TEST(FormatsCompactStorage, ManifestStorageValuesRejectedWithTheirKey) {
     refusedWith("\"stepLog2\": -13", "\"stepLog2\": 101", "terrain.storage.stepLog2: must be an integer in [-24, 100]");
     refusedWith("\"stepLog2\": -13", "\"stepLog2\": -13.5", "terrain.storage.stepLog2");
     refusedWith("\"roofVertices\": 5", "\"roofVertices\": 7", "counts.roofVertices: too large");
+    refusedWith("\"roofBuildingRuns\": 2", "\"roofBuildingRuns\": 3", "counts.roofBuildingRuns: too large");
     // A base edited by hand would move the whole terrain: the bake id covers it.
     refusedWith("\"base\": 0.0", "\"base\": 1.0", "bake id");
     // One vertex fewer than the triangles name: the roof texture no longer has the size the counts need.
-    refusedWith("\"roofVertices\": 5", "\"roofVertices\": 4", "textures.roofs: size 6x1x4 does not match");
+    refusedWith("\"roofVertices\": 5", "\"roofVertices\": 4", "textures.roofs: size 7x1x4 does not match the counts, which need 6x1x4");
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <unordered_map>
 
 namespace city {
 
@@ -109,12 +110,52 @@ std::vector<HeightRange> buildingHeights(const InputScene& scene) {
     return heights;
 }
 
+// Is anything of the scene directly below one of `corners` (a vertex within 1 cm in plan, more than 5 cm
+// lower)? A floor at a building's foot has nothing under it; a low terrace's top stands on its walls.
+// The lowest vertex of every 1 cm column, built on the first question.
+class StandsOnSomething {
+public:
+    explicit StandsOnSomething(const InputScene& scene) : scene_(scene) {}
+    bool operator()(const std::vector<glm::dvec3>& corners) {
+        if (lowest_.empty())
+            build();
+        for (const glm::dvec3& p : corners) {
+            const int64_t qx = column(p.x), qz = column(p.z);
+            for (int64_t dz = -1; dz <= 1; ++dz)
+                for (int64_t dx = -1; dx <= 1; ++dx) {
+                    const auto it = lowest_.find(key(qx + dx, qz + dz));
+                    if (it != lowest_.end() && it->second < p.y - kBelow)
+                        return true;
+                }
+        }
+        return false;
+    }
+
+private:
+    static constexpr double kColumn = 0.01, kBelow = 0.05; // metres
+    static int64_t column(double v) { return int64_t(std::floor(v / kColumn)); }
+    static uint64_t key(int64_t qx, int64_t qz) { return uint64_t(qx) * 0x9E3779B97F4A7C15ull ^ uint64_t(qz); }
+    void build() {
+        lowest_.reserve(scene_.vertices.size());
+        for (const glm::dvec3& v : scene_.vertices) {
+            if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
+                continue;
+            const auto [it, added] = lowest_.try_emplace(key(column(v.x), column(v.z)), v.y);
+            if (!added)
+                it->second = std::min(it->second, v.y);
+        }
+    }
+    const InputScene& scene_;
+    std::unordered_map<uint64_t, double> lowest_;
+};
+
 } // namespace
 
 RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, const std::vector<uint8_t>& flip) {
     RoofResult result;
     const double sinLean = detail::ExtractLimits::of(options).sinLean; // the wall extractor's limit
     const std::vector<HeightRange> heights = buildingHeights(scene);
+    StandsOnSomething standsOnSomething(scene);
     PlanTessellator tessellator;
     std::vector<glm::dvec3> corners, triangles;
     for (const InputFace& face : scene.faces) {
@@ -157,9 +198,11 @@ RoofResult extractRoofs(const InputScene& scene, const ExtractOptions& options, 
             double top = -std::numeric_limits<double>::infinity();
             for (const glm::dvec3& p : corners)
                 top = std::max(top, p.y);
-            // At the foot of a building that rises above it: a lone plate (a canopy without posts) stays a roof.
+            // At the foot of a building that rises above it, and on nothing: a lone plate (a canopy without
+            // posts) stays a roof, and so does a low terrace on its walls.
             const HeightRange& range = heights[face.building];
-            if (top <= range.lowest + kFloorBand && range.highest > range.lowest + kFloorBand) {
+            if (top <= range.lowest + kFloorBand && range.highest > range.lowest + kFloorBand &&
+                !standsOnSomething(corners)) {
                 ++result.faces[size_t(RoofFaceFate::Floor)];
                 continue;
             }
