@@ -133,8 +133,9 @@ public:
 
 private:
     static constexpr double kColumn = 0.01, kBelow = 0.05; // metres
-    static int64_t column(double v) { return int64_t(std::floor(v / kColumn)); }
-    static uint64_t key(int64_t qx, int64_t qz) { return uint64_t(qx) * 0x9E3779B97F4A7C15ull ^ uint64_t(qz); }
+    static int64_t column(double v) { return int64_t(std::clamp(std::floor(v / kColumn), -4e18, 4e18)); } // finite v
+    // Exact for |coordinate| < 21,000 km (32 bits of centimetres each); beyond, columns may share a key.
+    static uint64_t key(int64_t qx, int64_t qz) { return uint64_t(uint32_t(qx)) << 32 | uint64_t(uint32_t(qz)); }
     void build() {
         lowest_.reserve(scene_.vertices.size());
         for (const glm::dvec3& v : scene_.vertices) {
