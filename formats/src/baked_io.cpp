@@ -142,6 +142,12 @@ void verifyFolderContents(const BakedCity& city, const StoredTextures& stored, c
     });
 }
 
+// The file format readBakedCity decodes a texture from (Both: the binary, after comparing the two).
+TextureFileFormat formatRead(const TextureRecord& record, TextureFileFormat prefer) {
+    return record.hasExr && (prefer == TextureFileFormat::Exr || !record.hasBinary) ? TextureFileFormat::Exr
+                                                                                    : TextureFileFormat::Binary;
+}
+
 Texture readTexture(const fs::path& folder, const TextureFileInfo& info, const TextureRecord& record,
                     TextureFileFormat prefer) {
     const fs::path exrPath = folder / textureFileName(info.kind, TextureFileFormat::Exr);
@@ -153,8 +159,8 @@ Texture readTexture(const fs::path& folder, const TextureFileInfo& info, const T
             throw Error(ExitCode::Input, exrPath.string() + ": texels differ from " + binPath.string());
         return fromBin;
     }
-    const bool useExr = record.hasExr && (prefer == TextureFileFormat::Exr || !record.hasBinary);
-    return useExr ? readExrTexture(exrPath, info) : readBinaryTexture(binPath, info);
+    return formatRead(record, prefer) == TextureFileFormat::Exr ? readExrTexture(exrPath, info)
+                                                                : readBinaryTexture(binPath, info);
 }
 
 } // namespace
@@ -215,9 +221,7 @@ BakedCity readBakedCity(const fs::path& folder, TextureFileFormat prefer) {
     }
     // v5: terrain and roofs back from their stored form (FORMAT.md "Compact storage").
     const auto storedName = [&](TextureKind kind) {
-        const TextureRecord& record = file.textures[size_t(kind)];
-        const bool exr = record.hasExr && (prefer == TextureFileFormat::Exr || !record.hasBinary);
-        return (folder / textureFileName(kind, exr ? TextureFileFormat::Exr : TextureFileFormat::Binary)).string();
+        return (folder / textureFileName(kind, formatRead(file.textures[size_t(kind)], prefer))).string();
     };
     city.terrain = terrainFromStorage(city.terrain, city.manifest, file.storage, storedName(TextureKind::Terrain));
     city.roofs = roofsFromStorage(city.roofs, city.manifest, file.storage, storedName(TextureKind::Roofs));

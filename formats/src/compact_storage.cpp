@@ -80,12 +80,6 @@ struct VertexHash {
     }
 };
 
-// Words in a 4-channel texture of listTextureSize(ceil(words / 4)) texels, zero past the end.
-Texture wordTexture(uint64_t words) {
-    const auto size = listTextureSize((words + 3) / 4);
-    return {size[0], size[1], 4, std::vector<uint32_t>(size_t(size[0]) * size[1] * 4, 0u)};
-}
-
 } // namespace
 
 const Texture& StoredTextures::of(const BakedCity& city, TextureKind kind) const {
@@ -134,7 +128,9 @@ StoredTextures storeTextures(const BakedCity& city) {
     }
     out.storage.roofVertices = vertices.size() / 3;
     out.storage.roofRuns = runs.size() / 2;
-    out.roofs = wordTexture(storedRoofWords(count, out.storage.roofRuns, out.storage.roofVertices));
+    const TextureShape shape = storedShape(city.manifest, out.storage, TextureKind::Roofs); // zero past the words
+    out.roofs = {shape.width, shape.height, shape.channels,
+                 std::vector<uint32_t>(size_t(shape.width) * shape.height * shape.channels, 0u)};
     auto at = out.roofs.texels.begin();
     for (const std::vector<uint32_t>* part : {&triangles, &runs, &vertices})
         at = std::copy(part->begin(), part->end(), at);

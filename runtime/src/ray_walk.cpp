@@ -147,8 +147,7 @@ template <typename Real> struct Walk {
         const Vec2<Real> a{Real(s.x0), Real(s.z0)}, along{Real(s.x1) - Real(s.x0), Real(s.z1) - Real(s.z0)};
         const Real lengthSquared = std::max(along.x * along.x + along.y * along.y, Real(1e-12));
         const Real u = std::clamp(((hit.x - a.x) * along.x + (hit.y - a.y) * along.y) / lengthSquared, Real(0), Real(1));
-        const Real drop = Real(s.topDrop);
-        const Real ymin = Real(s.ymin), ymax = Real(s.ymax) - (drop > 0 ? drop * u : -drop * (1 - u));
+        const Real ymin = Real(s.ymin), ymax = slopedTopAt(Real(s.ymax), Real(s.topDrop), u);
         const int rowMax = ndcToRow(projectNdcY(hit, ymax));
         out.hits.push_back({double(t), id, key, rowMax});
         if ((key >> 30) == 1u) {

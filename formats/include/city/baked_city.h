@@ -26,11 +26,15 @@ struct Segment {
     float topDrop = 0;
 };
 
-// The top of `segment` at fraction u (0 at (x0, z0), 1 at (x1, z1)) of its length: ymax where it is
-// highest, down by |topDrop| at the other end (gpu_layout.h "segments", texel 2 A).
-inline float segmentTopAt(const Segment& s, float u) {
-    return s.ymax - (s.topDrop > 0 ? s.topDrop * u : -s.topDrop * (1.0f - u));
+// A sloped top's height at fraction u of the way from a wall's first end to its second: ymax where it is
+// highest, down by |drop| at the other end (gpu_layout.h "segments", texel 2 A). The bake's walls, the
+// segments and the CPU mirror of the walk share it; column.trace.glsl writes it once more in GLSL.
+template <typename Real> Real slopedTopAt(Real ymax, Real drop, Real u) {
+    return ymax - (drop > 0 ? drop * u : -drop * (Real(1) - u));
 }
+
+// The top of `segment` at fraction u (0 at (x0, z0), 1 at (x1, z1)) of its length.
+inline float segmentTopAt(const Segment& s, float u) { return slopedTopAt(s.ymax, s.topDrop, u); }
 
 // One building of the input, as buildings.json records it (format v3; FORMAT.md "Buildings"). Every
 // wall (and roof) keeps the index of its building; this says which one that is.

@@ -1,6 +1,7 @@
 // Turns input faces into walls: vertical rectangles, each one segment with a min and max height.
 #pragma once
 
+#include "city/baked_city.h"
 #include "city/input_scene.h"
 
 #include <array>
@@ -77,9 +78,7 @@ struct Wall {
 };
 
 // The top of wall `w` at fraction u of the way from p0 to p1 (a sloped top falls from ymax toward one end).
-inline double wallTopAt(const Wall& w, double u) {
-    return w.ymax - (w.topDrop > 0 ? w.topDrop * u : -w.topDrop * (1.0 - u));
-}
+inline double wallTopAt(const Wall& w, double u) { return slopedTopAt(w.ymax, w.topDrop, u); }
 
 // How much of the input's wall area the walls represent (all areas in square metres).
 struct WallCoverage {
