@@ -338,6 +338,24 @@ TEST(CityJson, KeysAndAttributesFillTheBuildingTable) {
     const InputScene seq = readCityJsonSeq(kCityJson / "3dbag_small.city.jsonl", {}, rs);
     ASSERT_EQ(seq.buildings.size(), 3u);
     EXPECT_EQ(seq.buildings[0].id, "NL.IMBAG.Pand.0503100000012869");
+    // 3DBAG's own names: height = b3_h_dak_max (roof top, NAP) - b3_h_maaiveld (ground, NAP), roof type
+    // b3_dak_type, year oorspronkelijkbouwjaar (values as the sample file spells them).
+    ASSERT_TRUE(seq.buildings[0].height);
+    EXPECT_NEAR(*seq.buildings[0].height, 3.25 - 0.47600001096725464, 1e-9);
+    EXPECT_EQ(seq.buildings[0].roofType, "horizontal");
+    EXPECT_EQ(seq.buildings[0].year, 1994);
+    EXPECT_EQ(seq.buildings[2].roofType, "slanted");
+    EXPECT_EQ(seq.buildings[2].year, 2000);
+    // The standard name wins where a file gives both.
+    std::string both = twoBoxesCityJson(0, 0);
+    both.insert(both.find(key) + key.size(),
+                R"("attributes":{"measuredHeight":20.5,"b3_h_dak_max":30,"b3_h_maaiveld":1,"roofType":"1000",)"
+                R"("b3_dak_type":"slanted","yearOfConstruction":1932,"oorspronkelijkbouwjaar":1990},)");
+    const InputScene u = readJsonText(dir, "both.city.json", both, r);
+    ASSERT_EQ(u.buildings.size(), 2u);
+    EXPECT_EQ(u.buildings[1].height, 20.5);
+    EXPECT_EQ(u.buildings[1].roofType, "1000");
+    EXPECT_EQ(u.buildings[1].year, 1932);
 }
 
 TEST(CityJson, SolidsMultiSolidsCompositeSurfacesHolesTemplatesAndSkippedTypes) {

@@ -372,25 +372,55 @@ class CityJsonSceneBuilder {
     }
 
     // The attributes worth showing (buildings.json), from the standard CityJSON names where the Building
-    // gives them: measuredHeight, roofType, yearOfConstruction. Other types and names are not read.
+    // gives them (measuredHeight, roofType, yearOfConstruction), else from 3DBAG's own: the roof's top
+    // less the ground (b3_h_dak_max - b3_h_maaiveld, both NAP heights), b3_dak_type and
+    // oorspronkelijkbouwjaar. Other names are not read.
+    static std::optional<double> number(dom::object attributes, std::string_view name) {
+        double value = 0;
+        int64_t whole = 0;
+        if (!attributes[name].get_double().get(value) && std::isfinite(value))
+            return value;
+        if (!attributes[name].get_int64().get(whole))
+            return double(whole);
+        return std::nullopt;
+    }
+
+    static std::optional<std::string> text(dom::object attributes, std::string_view name) {
+        std::string_view value;
+        int64_t whole = 0;
+        if (!attributes[name].get_string().get(value))
+            return std::string(value);
+        if (!attributes[name].get_int64().get(whole))
+            return std::to_string(whole);
+        return std::nullopt;
+    }
+
+    static std::optional<int64_t> year(dom::object attributes, std::string_view name) {
+        int64_t whole = 0;
+        std::string_view value;
+        if (!attributes[name].get_int64().get(whole))
+            return whole;
+        if (!attributes[name].get_string().get(value) && !value.empty() && value.size() < 10 &&
+            value.find_first_not_of("0123456789") == std::string_view::npos)
+            return std::stoll(std::string(value));
+        return std::nullopt;
+    }
+
     static void readAttributes(dom::object object, Building& info) {
         dom::object attributes;
         if (object["attributes"].get_object().get(attributes))
             return;
-        double height = 0;
-        if (!attributes["measuredHeight"].get_double().get(height) && std::isfinite(height))
-            info.height = height;
-        std::string_view text;
-        int64_t number = 0;
-        if (!attributes["roofType"].get_string().get(text))
-            info.roofType = std::string(text);
-        else if (!attributes["roofType"].get_int64().get(number))
-            info.roofType = std::to_string(number);
-        if (!attributes["yearOfConstruction"].get_int64().get(number))
-            info.year = number;
-        else if (!attributes["yearOfConstruction"].get_string().get(text) && !text.empty() && text.size() < 10 &&
-                 text.find_first_not_of("0123456789") == std::string_view::npos)
-            info.year = std::stoll(std::string(text));
+        info.height = number(attributes, "measuredHeight");
+        if (!info.height) {
+            const std::optional<double> top = number(attributes, "b3_h_dak_max");
+            const std::optional<double> ground = number(attributes, "b3_h_maaiveld");
+            if (top && ground)
+                info.height = *top - *ground;
+        }
+        info.roofType = text(attributes, "roofType").value_or(text(attributes, "b3_dak_type").value_or(""));
+        info.year = year(attributes, "yearOfConstruction");
+        if (!info.year)
+            info.year = year(attributes, "oorspronkelijkbouwjaar");
     }
 
     void readBuilding(std::string_view id,
