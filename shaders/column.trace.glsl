@@ -165,16 +165,26 @@ vec2 gRoofHit = vec2(0.0);
 #endif
 
 // Fills rows [gLast, top) with one span, if top is above gLast (below a waiting roof's edge, then the roof).
+// One emitSpan in the code, in a loop of as many pieces as there are: llvmpipe runs every inlined copy
+// of the span store for every lane, whichever branch the lane takes.
 void span(int top, uint cls, uint segment, vec2 hit)
 {
+    int first = 2;
 #ifdef CITY_ROOFS
     if (gRoofPending && min(top, uViewport.y) > gRoofNear) {
-        emitSpan(gRoofNear, cls, segment, hit);
         gRoofPending = false;
-        emitSpan(gRoofTop, uint(CITY_CLASS_ROOF), gRoofId, gRoofHit);
+        first = 0; // the rows below the waiting roof's edge, the roof, then this span
     }
 #endif
-    emitSpan(top, cls, segment, hit);
+    for (int k = first; k < 3; ++k) {
+#ifdef CITY_ROOFS
+        bool roof = k == 1;
+        emitSpan(k == 0 ? gRoofNear : roof ? gRoofTop : top, roof ? uint(CITY_CLASS_ROOF) : cls, roof ? gRoofId : segment,
+                 roof ? gRoofHit : hit);
+#else
+        emitSpan(top, cls, segment, hit);
+#endif
+    }
 }
 
 #ifdef CITY_ROOFS
@@ -184,23 +194,28 @@ void span(int top, uint cls, uint segment, vec2 hit)
 // and the lower of the two waits (a later span reaches it first) while the higher is not drawn. Joining
 // every piece painted roof over all the rows between two eaves (whole Linz: blocks of roof beside a
 // building whose eave a ray passed under, up to a far building's eave).
-void roofSpan(int near, int top, uint id, vec2 hit)
+// True when the piece is drawn now, rows [lastPoint, top) (the caller spans it).
+bool roofSpan(int near, int top, uint id, vec2 hit)
 {
     if (top <= near) {
-        return;
+        return false;
     }
     if (gRoofPending && near <= gRoofTop && top >= gRoofNear) {
         gRoofNear = min(gRoofNear, max(near, gLast));
         gRoofTop = max(gRoofTop, top);
-    } else if (near <= gLast) {
-        emitSpan(top, uint(CITY_CLASS_ROOF), id, hit);
-    } else if (!gRoofPending || top < gRoofNear) {
+        return false;
+    }
+    if (near <= gLast) {
+        return true; // a waiting roof apart from it lies above top: span() leaves it waiting
+    }
+    if (!gRoofPending || top < gRoofNear) {
         gRoofPending = true;
         gRoofNear = near;
         gRoofTop = top;
         gRoofId = id;
         gRoofHit = hit;
     }
+    return false;
 }
 #endif
 
@@ -301,8 +316,10 @@ bool roofPiece(vec2 a, vec2 b, vec2 c, vec3 h, float tEnter, float tExit, out ve
 }
 
 // Ray against roof triangle `id` inside the cell: it counts from where the ray enters it. Roofs sort after
-// walls at the same distance (the wall under an eave comes first, then the roof above it).
-bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key)
+// walls at the same distance (the wall under an eave comes first, then the roof above it). The rows it
+// would fill come out with it (near | top << 16, and tNear, the distance of its near edge), so that
+// drawing it reads nothing again: llvmpipe runs the roof's and the wall's drawing code for every hit.
+bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear)
 {
     vec2 a, b, c;
     vec3 h;
@@ -318,6 +335,17 @@ bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key
     if (!roofPiece(a, b, c, h, tEnter, tExit, range, yLo, yHi)) {
         return false;
     }
+    int near = rowAt(range.x, yLo);
+    int top = max(near, rowAt(range.y, yHi));
+#ifdef CITY_SKIP_SEGMENTS
+    // A piece whose top row is at or below lastPoint changes nothing (roofSpan), and lastPoint only rises
+    // (a far slope falling away behind its ridge, a roof under a nearer, taller one).
+    if (top <= gLast) {
+        return false;
+    }
+#endif
+    rows = uint(near) | uint(top) << 16;
+    tNear = range.x;
     t = min(range.z, range.y);
     key = 3u << 30 | (id & ((1u << CITY_SORT_ID_BITS) - 1u));
     return true;
@@ -325,11 +353,13 @@ bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key
 #endif
 
 // A list entry (segment, or roof triangle with CITY_LIST_ROOF_BIT) against the ray.
-bool intersectEntry(uint entry, float tEnter, float tExit, out float t, out uint key)
+bool intersectEntry(uint entry, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear)
 {
+    rows = 0u;
+    tNear = 0.0;
     if ((entry & CITY_LIST_ROOF_BIT) != 0u) {
 #ifdef CITY_ROOFS
-        return intersectRoof(entry & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key);
+        return intersectRoof(entry & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key, rows, tNear);
 #else
         return false;
 #endif
@@ -352,82 +382,86 @@ bool before(float ta, uint ka, float tb, uint kb)
     return abs(ta - tb) <= tie ? ka < kb : ta < tb;
 }
 
-#ifdef CITY_ROOFS
-// The roof seen across its piece: from lastPoint up to the higher of its ends' rows (a piece rising away
-// from the eye shows its whole slope; one falling away shows nothing above its near edge).
-void generateRoof(uint id, float tEnter, float tExit)
-{
-    vec2 a, b, c;
-    vec3 h;
-    roofCorners(id, a, b, c, h);
-    vec3 range;
-    float yLo, yHi;
-    if (roofPiece(a, b, c, h, tEnter, tExit, range, yLo, yHi)) {
-        int near = rowAt(range.x, yLo);
-        roofSpan(min(near, uViewport.y), min(max(near, rowAt(range.y, yHi)), uViewport.y), id, gEye + gDir * range.x);
-    }
-}
-#endif
-
-void generateLines(uint id, float t, uint key, float tEnter, float tExit)
+// What hit `id` shows, as up to three spans from slot `first` on: 0 the ground in front of a wall, 1 the
+// gap under a wall's foot (or the ground before a ceiling), 2 the wall, ceiling or roof itself. One span()
+// call site: llvmpipe runs the code of every branch some lane takes, so each inlined copy costs every hit.
+void generateLines(uint id, float t, uint key, uint rows, float tNear)
 {
     CITY_COUNT(gCountHits);
+    int first = 3;
+    float ground = 0.0;
+    int groundRow = 0, gapRow = 0, mainRow = 0;
+    uint gapClass = 0u, gapId = 0u, mainClass = 0u, mainId = id;
+    vec2 gapHit = vec2(0.0), mainHit = vec2(0.0);
 #ifdef CITY_ROOFS
     if ((id & CITY_LIST_ROOF_BIT) != 0u) {
-        generateRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit);
-        return;
+        // The roof seen across its piece (rows from intersectRoof): from lastPoint up to the higher of its
+        // ends' rows (a piece rising away from the eye shows its whole slope; one falling away shows
+        // nothing above its near edge).
+        int near = int(rows & 0xFFFFu), top = int(rows >> 16);
+        vec2 hit = gEye + gDir * tNear;
+        if (roofSpan(near, top, id & ~CITY_LIST_ROOF_BIT, hit)) {
+            first = 2;
+            mainRow = top;
+            mainClass = uint(CITY_CLASS_ROOF);
+            mainId = id & ~CITY_LIST_ROOF_BIT;
+            mainHit = hit;
+        }
+    } else
+#endif
+    {
+        vec2 hit = gEye + gDir * t;
+        uvec4 heights = texelFetch(uSegments, segmentTexel(id, 1), 0);
+        float ymin = uintBitsToFloat(heights.r);
+        uvec4 attributes = texelFetch(uSegments, segmentTexel(id, 2), 0);
+        uint flags = attributes.g;
+        // The top where the ray meets the wall: ymax, less the sloped top's drop toward one end (v5).
+        vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+        vec2 along = ends.zw - ends.xy;
+        float u = clamp(dot(hit - ends.xy, along) / max(dot(along, along), 1e-12), 0.0, 1.0);
+        float drop = uintBitsToFloat(attributes.a);
+        float ymax = uintBitsToFloat(heights.g) - (drop > 0.0 ? drop * u : -drop * (1.0 - u));
+        ground = terrainAt(hit); // the ground spans carry the ground height they end at (the resolve's plane)
+        groundRow = ndcToRow(projectNdcY(hit, ground));
+        mainRow = ndcToRow(projectNdcY(hit, ymax));
+        mainHit = hit;
+        if ((key >> 30) == 1u) { // front facing
+            // The shop class comes from the baker's flag only (no height threshold here, thesis ch. 6).
+            uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
+            // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall
+            // (nothing stacked below it) its own facade continued downwards.
+#ifdef CITY_TERRAIN
+            gapClass = ymin <= ground + 0.05 ? uint(CITY_CLASS_GROUND) : wallClass;
+            float foot = max(ymin, ground); // a foot below the terrain is hidden by it
+#else
+            gapClass = ymin <= uGroundHeight + 0.01 ? uint(CITY_CLASS_GROUND) : wallClass;
+            float foot = ymin;
+#endif
+            // The ground in front of the wall comes first: a raised wall stands on the ground under it, its
+            // facade continued down to that ground only, never to the bottom of the screen.
+            first = 0;
+            gapRow = ndcToRow(projectNdcY(hit, foot));
+            bool gapIsGround = gapClass == uint(CITY_CLASS_GROUND);
+            gapId = gapIsGround ? 0u : id;
+            gapHit = gapIsGround ? vec2(ground, 0.0) : hit;
+            mainClass = wallClass;
+        } else if ((key >> 30) != 2u || gLastClass != uint(CITY_CLASS_GROUND)) {
+            // (A back face met only within the slack beyond its end while the column shows ground is a ray
+            // passing just outside a convex corner, nearly along the other wall, whose hit lies too far
+            // beyond its own end to count: it never entered the building, and draws nothing.)
+            // A back face met while the column still shows ground (a building left open by walls the bake
+            // dropped) by an eye below its top: the ground runs on up to the foot of that wall before its
+            // ceiling. An eye above the top looks down onto the roof (the thesis' ceiling from lastPoint).
+            first = gLastClass == uint(CITY_CLASS_GROUND) && uEye.y < ymax ? 1 : 2;
+            gapRow = groundRow;
+            gapClass = uint(CITY_CLASS_GROUND);
+            gapHit = vec2(ground, 0.0);
+            mainClass = uint(CITY_CLASS_CEILING);
+        }
     }
-#endif
-    vec2 hit = gEye + gDir * t;
-    uvec4 heights = texelFetch(uSegments, segmentTexel(id, 1), 0);
-    float ymin = uintBitsToFloat(heights.r);
-    uvec4 attributes = texelFetch(uSegments, segmentTexel(id, 2), 0);
-    uint flags = attributes.g;
-    // The top where the ray meets the wall: ymax, less the sloped top's drop toward one end (v5).
-    vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
-    vec2 along = ends.zw - ends.xy;
-    float u = clamp(dot(hit - ends.xy, along) / max(dot(along, along), 1e-12), 0.0, 1.0);
-    float drop = uintBitsToFloat(attributes.a);
-    float ymax = uintBitsToFloat(heights.g) - (drop > 0.0 ? drop * u : -drop * (1.0 - u));
-    int rowMax = ndcToRow(projectNdcY(hit, ymax));
-    if ((key >> 30) == 1u) { // front facing
-        // The shop class comes from the baker's flag only (no height threshold here, thesis ch. 6).
-        uint wallClass = (flags & CITY_FLAG_SHOP) != 0u ? uint(CITY_CLASS_SHOP) : uint(CITY_CLASS_WALL);
-        // Below the wall's bottom: the ground between us and a wall standing on it; for a raised wall
-        // (nothing stacked below it) its own facade continued downwards.
-        float ground = terrainAt(hit);
-#ifdef CITY_TERRAIN
-        uint gapClass = ymin <= ground + 0.05 ? uint(CITY_CLASS_GROUND) : wallClass;
-#else
-        uint gapClass = ymin <= uGroundHeight + 0.01 ? uint(CITY_CLASS_GROUND) : wallClass;
-#endif
-        // Ground spans carry the ground height they end at (the fragment stage's plane).
-#ifdef CITY_TERRAIN
-        float foot = max(ymin, ground); // a foot below the terrain is hidden by it
-#else
-        float foot = ymin;
-#endif
-        // The ground in front of the wall comes first: a raised wall stands on the ground under it, its
-        // facade continued down to that ground only, never to the bottom of the screen.
-        span(ndcToRow(projectNdcY(hit, ground)), uint(CITY_CLASS_GROUND), 0u, vec2(ground, 0.0));
-        span(ndcToRow(projectNdcY(hit, foot)), gapClass, gapClass == uint(CITY_CLASS_GROUND) ? 0u : id,
-             gapClass == uint(CITY_CLASS_GROUND) ? vec2(ground, 0.0) : hit);
-        span(rowMax, wallClass, id, hit);
-    } else {
-        // A back face met only within the slack beyond its end while the column shows ground: a ray
-        // passing just outside a convex corner, nearly along the other wall (whose hit lies too far beyond
-        // its own end to count). It never entered the building: its ceiling would cover the ground.
-        if ((key >> 30) == 2u && gLastClass == uint(CITY_CLASS_GROUND)) {
-            return;
-        }
-        // A back face met while the column still shows ground (a building left open by walls the bake
-        // dropped) by an eye below its top: the ground runs on up to the foot of that wall before its
-        // ceiling. An eye above the top looks down onto the roof (the thesis' ceiling from lastPoint).
-        if (gLastClass == uint(CITY_CLASS_GROUND) && uEye.y < ymax) {
-            float ground = terrainAt(hit);
-            span(ndcToRow(projectNdcY(hit, ground)), uint(CITY_CLASS_GROUND), 0u, vec2(ground, 0.0));
-        }
-        span(rowMax, uint(CITY_CLASS_CEILING), id, hit);
+    for (int k = first; k < 3; ++k) {
+        span(k == 0 ? groundRow : k == 1 ? gapRow : mainRow, k == 0 ? uint(CITY_CLASS_GROUND) : k == 1 ? gapClass : mainClass,
+             k == 0 ? 0u : k == 1 ? gapId : mainId, k == 0 ? vec2(ground, 0.0) : k == 1 ? gapHit : mainHit);
     }
 }
 
@@ -435,9 +469,13 @@ void generateLines(uint id, float t, uint key, float tEnter, float tExit)
 float gHitT[kMaxHits];
 uint gHitKey[kMaxHits];
 uint gHitId[kMaxHits];
+#ifdef CITY_ROOFS
+uint gHitRows[kMaxHits]; // a roof's rows and the distance of its near edge (intersectRoof)
+float gHitNear[kMaxHits];
+#endif
 
 // Inserts hit n into the sorted hits (insertion sort, near to far); false when they are full.
-bool keepHit(int n, uint id, float t, uint key)
+bool keepHit(int n, uint id, float t, uint key, uint rows, float tNear)
 {
     if (n == kMaxHits) {
         return false;
@@ -449,11 +487,19 @@ bool keepHit(int n, uint id, float t, uint key)
         gHitT[j] = gHitT[j - 1];
         gHitKey[j] = gHitKey[j - 1];
         gHitId[j] = gHitId[j - 1];
+#ifdef CITY_ROOFS
+        gHitRows[j] = gHitRows[j - 1];
+        gHitNear[j] = gHitNear[j - 1];
+#endif
         --j;
     }
     gHitT[j] = t;
     gHitKey[j] = key;
     gHitId[j] = id;
+#ifdef CITY_ROOFS
+    gHitRows[j] = rows;
+    gHitNear[j] = tNear;
+#endif
     return true;
 }
 
@@ -492,7 +538,7 @@ void processCell(uvec2 g, float tEnter, float tExit)
         if (!intersectSegment(id, tEnter, tExit, t, key)) {
             continue;
         }
-        if (!keepHit(n, id, t, key)) {
+        if (!keepHit(n, id, t, key, 0u, 0.0)) {
             overflow = true;
             break;
         }
@@ -503,12 +549,12 @@ void processCell(uvec2 g, float tEnter, float tExit)
     for (; i < count && !overflow; ++i) {
         CITY_ITERATE;
         uint id = listEntry(offset + i);
-        float t;
-        uint key;
-        if (!intersectRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key)) {
+        float t, tNear;
+        uint key, rows;
+        if (!intersectRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key, rows, tNear)) {
             continue;
         }
-        if (!keepHit(n, id, t, key)) {
+        if (!keepHit(n, id, t, key, rows, tNear)) {
             overflow = true;
             break;
         }
@@ -519,7 +565,11 @@ void processCell(uvec2 g, float tEnter, float tExit)
         CITY_ITERATE;
         for (int j = 0; j < n && !columnDone(); ++j) {
             CITY_ITERATE;
-            generateLines(gHitId[j], gHitT[j], gHitKey[j], tEnter, tExit);
+#ifdef CITY_ROOFS
+            generateLines(gHitId[j], gHitT[j], gHitKey[j], gHitRows[j], gHitNear[j]);
+#else
+            generateLines(gHitId[j], gHitT[j], gHitKey[j], 0u, 0.0);
+#endif
         }
         return;
     }
@@ -530,26 +580,29 @@ void processCell(uvec2 g, float tEnter, float tExit)
     for (uint round = 0u; round <= count && !columnDone(); ++round) {
         CITY_ITERATE;
         float bestT = kInf;
-        uint bestKey = 0xFFFFFFFFu, bestId = 0u;
+        uint bestKey = 0xFFFFFFFFu, bestId = 0u, bestRows = 0u;
+        float bestNear = 0.0;
         bool found = false;
         CITY_ITERATE;
         for (uint i = 0u; i < count; ++i) {
             CITY_ITERATE;
             uint id = listEntry(offset + i);
-            float t;
-            uint key;
-            if (intersectEntry(id, tEnter, tExit, t, key) && before(lastT, lastKey, t, key) &&
+            float t, tNear;
+            uint key, rows;
+            if (intersectEntry(id, tEnter, tExit, t, key, rows, tNear) && before(lastT, lastKey, t, key) &&
                 (!found || before(t, key, bestT, bestKey))) {
                 bestT = t;
                 bestKey = key;
                 bestId = id;
+                bestRows = rows;
+                bestNear = tNear;
                 found = true;
             }
         }
         if (!found) {
             break;
         }
-        generateLines(bestId, bestT, bestKey, tEnter, tExit);
+        generateLines(bestId, bestT, bestKey, bestRows, bestNear);
         lastT = bestT;
         lastKey = bestKey;
     }
