@@ -449,11 +449,16 @@ void generateLines(uint id, float t, uint key, uint rows, float tNear)
             // (A back face met only within the slack beyond its end while the column shows ground is a ray
             // passing just outside a convex corner, nearly along the other wall, whose hit lies too far
             // beyond its own end to count: it never entered the building, and draws nothing.)
-            // A back face met while the column still shows ground (a building left open by walls the bake
-            // dropped) by an eye below its top: the ground runs on up to the foot of that wall before its
-            // ceiling. An eye above the top looks down onto the roof (the thesis' ceiling from lastPoint).
-            first = gLastClass == uint(CITY_CLASS_GROUND) && uEye.y < ymax ? 1 : 2;
+            // A back face met while the column still shows ground: the building is open toward the eye
+            // (walls the bake dropped, or the input's own: a part whose neighbour the input left out). The
+            // ground runs on up to the foot of that wall before its ceiling, and from above no farther than
+            // a waiting roof's near edge (the roof covers what lies beyond it). The thesis' ceiling from
+            // lastPoint painted the whole column below such a building from above (the Rotterdam sample).
+            first = gLastClass == uint(CITY_CLASS_GROUND) ? 1 : 2;
             gapRow = groundRow;
+#ifdef CITY_ROOFS
+            gapRow = gRoofPending ? min(groundRow, gRoofNear) : groundRow;
+#endif
             gapClass = uint(CITY_CLASS_GROUND);
             gapHit = vec2(ground, 0.0);
             mainClass = uint(CITY_CLASS_CEILING);

@@ -167,7 +167,7 @@ template <typename Real> struct Walk {
             if ((key >> 30) == 2u && lastClass == uint32_t(CITY_CLASS_GROUND)) {
                 return;
             }
-            if (lastClass == uint32_t(CITY_CLASS_GROUND) && view.eye.y < ymax) {
+            if (lastClass == uint32_t(CITY_CLASS_GROUND)) { // open toward the eye: ground to the foot first
                 const Real ground = terrainAt(hit);
                 span(ndcToRow(projectNdcY(hit, ground)), CITY_CLASS_GROUND, 0u, Vec2<Real>(ground, Real(0)));
             }

@@ -166,5 +166,40 @@ TEST_F(GlTest, AnEaveSeenFromBelowPaintsNoRoofOverWhatLiesBeyondIt) {
     EXPECT_LE(p.roofs.interiorFraction(), 0.005) << describe(p.roofs);
 }
 
+// A building open toward the eye, as the input has it (no wall on that side and no floor: a part whose
+// neighbour the input left out, like one of the Rotterdam sample's), seen from above: the rays entering
+// through the open side meet its back wall first. Its ceiling once ran from lastPoint, which painted roof
+// down the whole column below the building (the Rotterdam fly-over: a streak to the bottom of the screen).
+TEST_F(GlTest, ABuildingOpenTowardTheEyePaintsNoRoofBelowItFromAbove) {
+    BakedInput s;
+    addBox(s.input, 0, 40, 10, 50, 0, 10);
+    // addBox writes the walls z = z0, x = x1, z = z1, x = x0, then the roof and the floor.
+    s.input.faces.erase(s.input.faces.begin() + 5);
+    s.input.faces.erase(s.input.faces.begin());
+    s.baked = bakeScene(s.input, BakeOptions{}, s.report);
+    const CameraPose pose{{5, 25, 0}, 90, -25}; // south of the open side, looking north and down
+    const ImageRGBA8 mesh = renderMesh(s, pose);
+    for (bool roofs : {true, false}) {
+        const ImageRGBA8 column = renderColumn(s.baked, pose, roofs);
+        if (const auto dir = artifactDir())
+            writeComparisonPng(column, mesh, *dir / (std::string("RoofRender.open_side") + (roofs ? "" : ".flat") + ".png"));
+        // Roof pixels of the column renderer more than a pixel below the mesh's lowest building pixel of
+        // their column (rows count from the top).
+        int below = 0, buildingPixels = 0;
+        for (int x = 0; x < kView.width; ++x) {
+            int lowest = -1;
+            for (int y = 0; y < kView.height; ++y)
+                if (mesh.rgb(x, y) != CITY_COLOR_GROUND && mesh.rgb(x, y) != CITY_COLOR_SKY) {
+                    lowest = y;
+                    ++buildingPixels;
+                }
+            for (int y = lowest + 2; y < kView.height; ++y)
+                below += column.rgb(x, y) == CITY_COLOR_CEILING ? 1 : 0;
+        }
+        EXPECT_GT(buildingPixels, 500) << "the building is in view";
+        EXPECT_EQ(below, 0) << (roofs ? "with roofs" : "flat lids");
+    }
+}
+
 } // namespace
 } // namespace city::test
