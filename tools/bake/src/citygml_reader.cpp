@@ -8,6 +8,8 @@
 #include "city/city_model_readers.h"
 #include "city/error.h"
 
+#include "building_attribute_text.h"
+
 #include <citygml/citygml.h>
 #include <citygml/citygmllogger.h>
 #include <citygml/citymodel.h>
@@ -132,9 +134,7 @@ class CityGmlSceneBuilder {
         if (!height.empty() && end == height.c_str() + height.size() && std::isfinite(h))
             info.height = h;
         info.roofType = text("roofType");
-        const std::string year = text("yearOfConstruction");
-        if (!year.empty() && year.size() < 10 && year.find_first_not_of("0123456789") == std::string::npos)
-            info.year = std::stoll(year);
+        info.year = input_detail::yearFromText(text("yearOfConstruction"));
         return info;
     }
 

@@ -7,6 +7,7 @@
 #include "city/city_model_readers.h"
 #include "city/error.h"
 
+#include "building_attribute_text.h"
 #include "input_text_scanner.h"
 
 #include <nlohmann/json.hpp>
@@ -400,9 +401,8 @@ class CityJsonSceneBuilder {
         std::string_view value;
         if (!attributes[name].get_int64().get(whole))
             return whole;
-        if (!attributes[name].get_string().get(value) && !value.empty() && value.size() < 10 &&
-            value.find_first_not_of("0123456789") == std::string_view::npos)
-            return std::stoll(std::string(value));
+        if (!attributes[name].get_string().get(value))
+            return input_detail::yearFromText(value);
         return std::nullopt;
     }
 
