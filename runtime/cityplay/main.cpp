@@ -147,6 +147,9 @@ int main(int argc, char** argv)
             ("spans", "resolve (rays record their spans, one full-screen pass shades every pixel) or quads (the thesis: "
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
+            ("anisotropy", "natural look: the most samples of anisotropic texture filtering, 1 (off) to 16; 0 = automatic: 8, "
+                           "or off on Mesa llvmpipe, whose shader compiler takes 15-20 s per program on it",
+             cxxopts::value<int>()->default_value("0"), "N")
             ("flat-roofs", "ignore the baked roof triangles: every roof is the thesis' flat lid at the top of its back wall "
                            "(for comparison; a bake without roofs draws that way anyway)")
             ("pick", "render offscreen and print, as one line of JSON, the building whose wall or roof drew pixel X,Y "
@@ -276,6 +279,10 @@ int main(int argc, char** argv)
         settings.renderer.wedgeWidth = args["wedge-width"].as<float>();
         if (!(settings.renderer.wedgeWidth >= 0.05f && settings.renderer.wedgeWidth <= 4.0f)) {
             usage("--wedge-width must be between 0.05 and 4 pixels");
+        }
+        settings.renderer.anisotropy = args["anisotropy"].as<int>();
+        if (settings.renderer.anisotropy < 0 || settings.renderer.anisotropy > 16) {
+            usage("--anisotropy must be between 0 (automatic) and 16");
         }
         settings.renderer.gpuCounters = args.count("counters") > 0;
         settings.renderer.roofs = args.count("flat-roofs") == 0;
