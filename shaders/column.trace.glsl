@@ -299,14 +299,23 @@ void clipToEdge(vec2 p, vec2 q, inout vec3 range)
     }
 }
 
-// The ray's distances over the roof triangle a, b, c (plan) with corner heights h inside [tEnter, tExit]
-// (range.xy, with the slack; range.z the exact entry), and the roof's heights at range.x and range.y.
-bool roofPiece(vec2 a, vec2 b, vec2 c, vec3 h, float tEnter, float tExit, out vec3 range, out float yLo, out float yHi)
+// The ray's distances over roof polygon `id` inside [tEnter, tExit] (range.xy, with the slack; range.z the
+// exact entry), and the roof's heights at range.x and range.y: the fan of its first triangle a, b, c
+// (plan; corner heights h) and `fan` more, each adding its corner c (gpu_layout.h "roofs", v6), clipped
+// edge by edge; the heights from the first triangle's plane, which the whole polygon lies in.
+bool roofPiece(uint id, vec2 a, vec2 b, vec2 c, vec3 h, uint fan, float tEnter, float tExit, out vec3 range,
+               out float yLo, out float yHi)
 {
     range = vec3(tEnter, tExit, tEnter);
     clipToEdge(a, b, range);
     clipToEdge(b, c, range);
-    clipToEdge(c, a, range);
+    vec2 last = c;
+    for (uint k = 1u; k <= fan; ++k) {
+        vec2 next = uintBitsToFloat(texelFetch(uRoofs, roofTexel(id + k, 1), 0).xy);
+        clipToEdge(last, next, range);
+        last = next;
+    }
+    clipToEdge(last, a, range);
     vec2 ab = b - a, ac = c - a;
     float det = ab.x * ac.y - ab.y * ac.x; // > 0 (the format's winding)
     vec2 grad = vec2((h.y - h.x) * ac.y - (h.z - h.x) * ab.y, (h.z - h.x) * ab.x - (h.y - h.x) * ac.x) / det;
@@ -315,24 +324,27 @@ bool roofPiece(vec2 a, vec2 b, vec2 c, vec3 h, float tEnter, float tExit, out ve
     return range.y > range.x;
 }
 
-// Ray against roof triangle `id` inside the cell: it counts from where the ray enters it. Roofs sort after
-// walls at the same distance (the wall under an eave comes first, then the roof above it). The rows it
-// would fill come out with it (near | top << 16, and tNear, the distance of its near edge), so that
-// drawing it reads nothing again: llvmpipe runs the roof's and the wall's drawing code for every hit.
+// Ray against roof polygon `id` (its first triangle) inside the cell: it counts from where the ray enters
+// it. Roofs sort after walls at the same distance (the wall under an eave comes first, then the roof above
+// it). The rows it would fill come out with it (near | top << 16, and tNear, the distance of its near
+// edge), so that drawing it reads nothing again: llvmpipe runs the roof's and the wall's drawing code for
+// every hit.
 bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear)
 {
-    vec2 a, b, c;
-    vec3 h;
-    roofCorners(id, a, b, c, h);
+    uvec4 t0 = texelFetch(uRoofs, roofTexel(id, 0), 0);
+    uvec4 t1 = texelFetch(uRoofs, roofTexel(id, 1), 0);
+    uvec4 t2 = texelFetch(uRoofs, roofTexel(id, 2), 0);
 #ifdef CITY_SKIP_SEGMENTS
-    if (!canRise(max(h.x, max(h.y, h.z)), tEnter, tExit)) {
+    if (!canRise(uintBitsToFloat(t2.a), tEnter, tExit)) {
         return false; // its highest corner stays below what the column already shows
     }
 #endif
     CITY_COUNT(gCountTests);
+    vec2 a = uintBitsToFloat(t0.xy), b = uintBitsToFloat(t0.zw), c = uintBitsToFloat(t1.xy);
+    vec3 h = vec3(uintBitsToFloat(t1.zw), uintBitsToFloat(t2.r));
     vec3 range;
     float yLo, yHi;
-    if (!roofPiece(a, b, c, h, tEnter, tExit, range, yLo, yHi)) {
+    if (!roofPiece(id, a, b, c, h, min(t2.b, CITY_MAX_ROOF_FAN), tEnter, tExit, range, yLo, yHi)) {
         return false;
     }
     int near = rowAt(range.x, yLo);

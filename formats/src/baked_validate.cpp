@@ -4,7 +4,10 @@
 #include "city/error.h"
 #include "texel_bytes.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace city {
 
@@ -26,6 +29,61 @@ struct Checker {
 std::string n(uint64_t v) { return std::to_string(v); }
 
 std::string cellName(uint32_t x, uint32_t z) { return "cell (" + n(x) + "," + n(z) + ")"; }
+
+bool sameBits(float a, float b) { return floatBits(a) == floatBits(b); }
+
+// Twice the signed area of the plan triangle p, q, r: > 0 where it turns left (counter-clockwise).
+double turn(float px, float pz, float qx, float qz, float rx, float rz) {
+    return (double(qx) - px) * (double(rz) - pz) - (double(qz) - pz) * (double(rx) - px);
+}
+
+// The roof polygons (v6, gpu_layout.h "roofs"): fans that fit, of one building, convex, in one plane, with
+// their top. Returns the first triangle of every triangle's polygon.
+std::vector<uint32_t> checkRoofPolygons(const BakedCity& city, const Checker& check) {
+    const uint64_t count = city.manifest.roofCount;
+    std::vector<uint32_t> polygonOf(static_cast<size_t>(count));
+    for (uint32_t first = 0; first < count;) {
+        const RoofTriangle head = readRoof(city.roofs, first);
+        const std::string name = "roof polygon at triangle " + n(first);
+        if (head.fan > CITY_MAX_ROOF_FAN || head.fan >= count - first)
+            check.fail(name + ": fan of " + n(head.fan) + " more triangles (at most " + n(CITY_MAX_ROOF_FAN) +
+                       ", and " + n(count - first - 1) + " follow)");
+        const uint32_t end = first + 1 + head.fan;
+        float top = std::max({head.ay, head.by, head.cy});
+        RoofTriangle previous = head;
+        for (uint32_t r = first; r < end; ++r) {
+            const RoofTriangle t = r == first ? head : readRoof(city.roofs, r);
+            polygonOf[r] = first;
+            if (r == first)
+                continue;
+            const std::string at = name + ", triangle " + n(r);
+            if (t.fan != 0)
+                check.fail(at + ": fan " + n(t.fan) + " inside another polygon's fan");
+            if (t.building != head.building)
+                check.fail(at + ": building " + n(t.building) + ", the polygon's is " + n(head.building));
+            if (!sameBits(t.ax, head.ax) || !sameBits(t.ay, head.ay) || !sameBits(t.az, head.az) ||
+                !sameBits(t.bx, previous.cx) || !sameBits(t.by, previous.cy) || !sameBits(t.bz, previous.cz))
+                check.fail(at + " is not the fan's next triangle (corner a the first's, b the previous one's c)");
+            // Convex at the corner it shares with the previous triangle, and (last) at the fan's first corner.
+            if (!(turn(previous.bx, previous.bz, t.bx, t.bz, t.cx, t.cz) > 0))
+                check.fail(at + ": the polygon is not convex at corner b");
+            if (r + 1 == end && !(turn(t.bx, t.bz, t.cx, t.cz, head.ax, head.az) > 0 &&
+                                  turn(t.cx, t.cz, head.ax, head.az, head.bx, head.bz) > 0))
+                check.fail(at + ": the polygon is not convex where it closes");
+            if (roofOffPlane(head, t.cx, t.cy, t.cz) > kRoofPlaneSlack)
+                check.fail(at + ": corner c " + std::to_string(roofOffPlane(head, t.cx, t.cy, t.cz)) +
+                           " m off the plane of the polygon's first triangle");
+            top = std::max(top, t.cy);
+            previous = t;
+        }
+        for (uint32_t r = first; r < end; ++r)
+            if (!sameBits(readRoof(city.roofs, r).top, top))
+                check.fail("roof triangle " + n(r) + ": top " + std::to_string(readRoof(city.roofs, r).top) +
+                           ", its polygon's highest corner is " + std::to_string(top) + " (texel 2 A)");
+        first = end;
+    }
+    return polygonOf;
+}
 
 } // namespace
 
@@ -167,12 +225,11 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
             if (y > m.tallestWall)
                 check.fail(name() + ": corner height " + std::to_string(y) + " above tallestWall " +
                            std::to_string(m.tallestWall));
-        if (roof.flags != 0)
-            check.fail(name() + ": unknown flags (" + n(roof.flags) + ")");
         if (roof.building >= city.buildings.size())
             check.fail(name() + ": building " + n(roof.building) + " past the building table (" +
                        n(city.buildings.size()) + " buildings)");
     }
+    const std::vector<uint32_t> polygonOf = checkRoofPolygons(city, check);
 
     const Texture& lists = city.lists;
     // Long lists' count entries (gpu_layout.h "grid"): not ids, and inside no cell's list of ids.
@@ -236,7 +293,15 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
                     check.fail(cellName(x, z) + ": list entry " + n(k) + " names a segment after a roof triangle");
                 if (id & CITY_LIST_ROOF_BIT) {
                     roofs = true;
-                    const float roofTop = roofTopInCell(readRoof(city.roofs, id & ~CITY_LIST_ROOF_BIT), m.grid, x, z);
+                    const uint32_t first = id & ~CITY_LIST_ROOF_BIT;
+                    if (first < polygonOf.size() && polygonOf[first] != first)
+                        check.fail(cellName(x, z) + ": list entry " + n(k) + " names roof triangle " + n(first) +
+                                   ", which continues the polygon of triangle " + n(polygonOf[first]) +
+                                   " (lists name a polygon's first triangle)");
+                    float roofTop = -std::numeric_limits<float>::infinity();
+                    const RoofTriangle head = readRoof(city.roofs, first);
+                    for (uint32_t r = first; r <= first + head.fan && r < m.roofCount; ++r)
+                        roofTop = std::max(roofTop, roofTopInCell(readRoof(city.roofs, r), m.grid, x, z));
                     if (roofTop > top)
                         check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its roof's top " +
                                    std::to_string(roofTop));

@@ -103,36 +103,45 @@ StoredTextures storeTextures(const BakedCity& city) {
         out.terrain = city.terrain;
     }
 
-    // Roofs: each corner by its index in a table of the distinct corners, in the order first met.
+    // Roofs: each polygon (v6) as its corner count and its corners, each by its index in a table of the
+    // distinct corners, in the order first met; a fan's triangles are its first corner and two neighbours.
     const uint64_t count = city.manifest.roofCount;
     std::unordered_map<VertexKey, uint32_t, VertexHash> index;
     index.reserve(size_t(count) * 3 / 2);
-    std::vector<uint32_t> triangles, runs, vertices; // runs: (building, triangles) for each run of one building
-    triangles.reserve(size_t(count) * 3);
-    for (uint64_t r = 0; r < count; ++r) {
-        const RoofTriangle t = readRoof(city.roofs, uint32_t(r));
-        if (t.flags != 0)
-            throw Error(ExitCode::Runtime, "roof triangle " + std::to_string(r) + ": flags " +
-                                               std::to_string(t.flags) + " are not stored (none are defined)");
-        const float corners[3][3] = {{t.ax, t.ay, t.az}, {t.bx, t.by, t.bz}, {t.cx, t.cy, t.cz}};
-        for (const auto& c : corners) {
-            const VertexKey key{floatBits(c[0]), floatBits(c[1]), floatBits(c[2])};
-            const auto [it, added] = index.try_emplace(key, uint32_t(vertices.size() / 3));
-            if (added)
-                vertices.insert(vertices.end(), {key.x, key.y, key.z});
-            triangles.push_back(it->second);
+    std::vector<uint32_t> polygons, runs, vertices; // runs: (building, triangles) for each run of one building
+    polygons.reserve(size_t(count) * 2);
+    const auto corner = [&](float x, float y, float z) {
+        const VertexKey key{floatBits(x), floatBits(y), floatBits(z)};
+        const auto [it, added] = index.try_emplace(key, uint32_t(vertices.size() / 3));
+        if (added)
+            vertices.insert(vertices.end(), {key.x, key.y, key.z});
+        polygons.push_back(it->second);
+    };
+    uint64_t polygonCount = 0;
+    for (uint64_t r = 0; r < count;) {
+        const RoofTriangle head = readRoof(city.roofs, uint32_t(r));
+        const uint64_t end = std::min(count, r + 1 + head.fan); // validated: the fan fits
+        polygons.push_back(uint32_t(end - r + 2));
+        ++polygonCount;
+        corner(head.ax, head.ay, head.az);
+        corner(head.bx, head.by, head.bz);
+        for (uint64_t k = r; k < end; ++k) {
+            const RoofTriangle t = k == r ? head : readRoof(city.roofs, uint32_t(k));
+            corner(t.cx, t.cy, t.cz);
+            if (runs.empty() || runs[runs.size() - 2] != t.building)
+                runs.insert(runs.end(), {t.building, 0u});
+            ++runs.back();
         }
-        if (runs.empty() || runs[runs.size() - 2] != t.building)
-            runs.insert(runs.end(), {t.building, 0u});
-        ++runs.back();
+        r = end;
     }
     out.storage.roofVertices = vertices.size() / 3;
     out.storage.roofRuns = runs.size() / 2;
+    out.storage.roofPolygons = polygonCount;
     const TextureShape shape = storedShape(city.manifest, out.storage, TextureKind::Roofs); // zero past the words
     out.roofs = {shape.width, shape.height, shape.channels,
                  std::vector<uint32_t>(size_t(shape.width) * shape.height * shape.channels, 0u)};
     auto at = out.roofs.texels.begin();
-    for (const std::vector<uint32_t>* part : {&triangles, &runs, &vertices})
+    for (const std::vector<uint32_t>* part : {&polygons, &runs, &vertices})
         at = std::copy(part->begin(), part->end(), at);
     return out;
 }
@@ -157,17 +166,54 @@ Texture terrainFromStorage(const Texture& stored, const Manifest& manifest, cons
 Texture roofsFromStorage(const Texture& stored, const Manifest& manifest, const StorageRecord& storage,
                          const std::string& path) {
     const uint64_t count = manifest.roofCount, vertices = storage.roofVertices, runs = storage.roofRuns;
-    const uint64_t words = storedRoofWords(count, runs, vertices);
+    const uint64_t polygons = storage.roofPolygons;
+    const uint64_t words = storedRoofWords(count, runs, polygons, vertices);
     const std::vector<uint32_t>& w = stored.texels;
     for (size_t k = size_t(words); k < w.size(); ++k)
         if (w[k] != 0)
             throw Error(ExitCode::Input, path + ": word " + std::to_string(k) + " is past the " +
                                              std::to_string(count) + " roof triangles, " + std::to_string(runs) +
-                                             " building runs and " + std::to_string(vertices) +
+                                             " building runs, " + std::to_string(polygons) + " polygons and " +
+                                             std::to_string(vertices) +
                                              " vertices but is not zero");
+    // The polygons: corner counts and corners, their fans covering the triangles exactly.
+    const uint64_t polygonWords = count + 3 * polygons;
+    std::vector<RoofTriangle> roofs(static_cast<size_t>(count));
+    const uint32_t* table = w.data() + polygonWords + 2 * runs;
+    const auto at = [&](uint64_t triangle, uint32_t vertex, float& x, float& y, float& z) {
+        if (vertex >= vertices)
+            throw Error(ExitCode::Input, path + ": roof triangle " + std::to_string(triangle) + " names vertex " +
+                                             std::to_string(vertex) + ", the table has " + std::to_string(vertices));
+        x = bitsFloat(table[3 * size_t(vertex)]);
+        y = bitsFloat(table[3 * size_t(vertex) + 1]);
+        z = bitsFloat(table[3 * size_t(vertex) + 2]);
+    };
+    uint64_t pos = 0, triangle = 0;
+    for (uint64_t k = 0; k < polygons; ++k) {
+        const uint32_t corners = pos < polygonWords ? w[size_t(pos)] : 0u;
+        if (corners < 3 || corners > CITY_MAX_ROOF_FAN + 3 || corners - 2 > count - triangle ||
+            pos + 1 + corners > polygonWords)
+            throw Error(ExitCode::Input, path + ": roof polygon " + std::to_string(k) + " has " +
+                                             std::to_string(corners) + " corners (3 to " +
+                                             std::to_string(CITY_MAX_ROOF_FAN + 3) + "), " +
+                                             std::to_string(count - triangle) + " of " + std::to_string(count) +
+                                             " triangles are left");
+        const uint32_t* c = w.data() + pos + 1;
+        for (uint32_t f = 0; f + 2 < corners; ++f) {
+            RoofTriangle& t = roofs[size_t(triangle + f)];
+            at(triangle + f, c[0], t.ax, t.ay, t.az);
+            at(triangle + f, c[f + 1], t.bx, t.by, t.bz);
+            at(triangle + f, c[f + 2], t.cx, t.cy, t.cz);
+            t.fan = f == 0 ? corners - 3 : 0u;
+        }
+        triangle += corners - 2;
+        pos += 1 + corners;
+    }
+    if (triangle != count || pos != polygonWords)
+        throw Error(ExitCode::Input, path + ": the roof polygons hold " + std::to_string(triangle) + " of the " +
+                                         std::to_string(count) + " roof triangles");
     // The building of every triangle, from the runs; they must cover the triangles exactly.
-    std::vector<uint32_t> building(static_cast<size_t>(count));
-    const uint32_t* run = w.data() + 3 * count;
+    const uint32_t* run = w.data() + polygonWords;
     uint64_t covered = 0;
     for (uint64_t k = 0; k < runs; ++k) {
         const uint32_t length = run[2 * k + 1];
@@ -175,7 +221,8 @@ Texture roofsFromStorage(const Texture& stored, const Manifest& manifest, const 
             throw Error(ExitCode::Input, path + ": building run " + std::to_string(k) + " holds " +
                                              std::to_string(length) + " triangles, " + std::to_string(count - covered) +
                                              " are left of " + std::to_string(count));
-        std::fill_n(building.begin() + ptrdiff_t(covered), length, run[2 * k]);
+        for (uint64_t r = covered; r < covered + length; ++r)
+            roofs[size_t(r)].building = run[2 * k];
         covered += length;
     }
     if (covered != count)
@@ -183,25 +230,9 @@ Texture roofsFromStorage(const Texture& stored, const Manifest& manifest, const 
                                          std::to_string(count) + " roof triangles");
     const auto size = roofTextureSize(count);
     Texture out{size[0], size[1], 4, std::vector<uint32_t>(size_t(size[0]) * size[1] * 4, 0u)};
-    const uint32_t* table = w.data() + 3 * count + 2 * runs;
-    for (uint64_t r = 0; r < count; ++r) {
-        const uint32_t* t = w.data() + 3 * r;
-        float corners[9];
-        for (int c = 0; c < 3; ++c) {
-            if (t[c] >= vertices)
-                throw Error(ExitCode::Input, path + ": roof triangle " + std::to_string(r) + " corner " +
-                                                 std::to_string(c) + " names vertex " + std::to_string(t[c]) +
-                                                 ", the table has " + std::to_string(vertices));
-            for (int a = 0; a < 3; ++a)
-                corners[3 * c + a] = bitsFloat(table[3 * size_t(t[c]) + size_t(a)]);
-        }
-        RoofTriangle roof;
-        roof.ax = corners[0], roof.ay = corners[1], roof.az = corners[2];
-        roof.bx = corners[3], roof.by = corners[4], roof.bz = corners[5];
-        roof.cx = corners[6], roof.cy = corners[7], roof.cz = corners[8];
-        roof.building = building[size_t(r)];
-        writeRoof(out, uint32_t(r), roof);
-    }
+    setRoofPolygonTops(roofs);
+    for (uint64_t r = 0; r < count; ++r)
+        writeRoof(out, uint32_t(r), roofs[size_t(r)]);
     return out;
 }
 

@@ -148,6 +148,7 @@ std::string manifestToJson(const ManifestFile& file) {
                    {"roofs", m.roofCount},
                    {"roofVertices", file.storage.roofVertices},
                    {"roofBuildingRuns", file.storage.roofRuns},
+                   {"roofPolygons", file.storage.roofPolygons},
                    {"listEntries", m.listEntryCount},
                    {"maxSegmentsPerCell", m.maxSegmentsPerCell}};
     ordered textures = ordered::object();
@@ -256,6 +257,7 @@ ManifestFile parseManifest(const std::string& text, const std::filesystem::path&
     file.storage.roofVertices =
         r.u64(r.at(counts, "counts", "roofVertices"), "counts.roofVertices", 3 * m.roofCount);
     file.storage.roofRuns = r.u64(r.at(counts, "counts", "roofBuildingRuns"), "counts.roofBuildingRuns", m.roofCount);
+    file.storage.roofPolygons = r.u64(r.at(counts, "counts", "roofPolygons"), "counts.roofPolygons", m.roofCount);
     m.listEntryCount = r.u64(r.at(counts, "counts", "listEntries"), "counts.listEntries", CITY_MAX_LIST_ENTRIES);
     m.maxSegmentsPerCell = r.u32(r.at(counts, "counts", "maxSegmentsPerCell"), "counts.maxSegmentsPerCell",
                                  CITY_MAX_LIST_ENTRIES);

@@ -122,7 +122,7 @@ void writeRoof(Texture& roofs, uint32_t id, const RoofTriangle& r) {
     uint32_t* t = roofs.texels.data() + segmentBase(roofs, id);
     const uint32_t values[12] = {floatBits(r.ax), floatBits(r.az), floatBits(r.bx), floatBits(r.bz),
                                  floatBits(r.cx), floatBits(r.cz), floatBits(r.ay), floatBits(r.by),
-                                 floatBits(r.cy), r.building,      r.flags,         0};
+                                 floatBits(r.cy), r.building,      r.fan,           floatBits(r.top)};
     std::copy(values, values + 12, t);
 }
 
@@ -139,7 +139,8 @@ RoofTriangle readRoof(const Texture& roofs, uint32_t id) {
     r.by = bitsFloat(t[7]);
     r.cy = bitsFloat(t[8]);
     r.building = t[9];
-    r.flags = t[10];
+    r.fan = t[10];
+    r.top = bitsFloat(t[11]);
     return r;
 }
 
@@ -186,6 +187,26 @@ float roofTopInRectangle(const RoofTriangle& r, float x0, float z0, float x1, fl
 float roofTopInCell(const RoofTriangle& r, const GridSpec& grid, uint32_t i, uint32_t j) {
     const float x0 = grid.originX + float(i) * grid.cellSize, z0 = grid.originZ + float(j) * grid.cellSize;
     return roofTopInRectangle(r, x0, z0, x0 + grid.cellSize, z0 + grid.cellSize);
+}
+
+double roofOffPlane(const RoofTriangle& t, float x, float y, float z) {
+    const double ux = double(t.bx) - t.ax, uy = double(t.by) - t.ay, uz = double(t.bz) - t.az;
+    const double vx = double(t.cx) - t.ax, vy = double(t.cy) - t.ay, vz = double(t.cz) - t.az;
+    const double det = ux * vz - uz * vx;
+    const double gx = (uy * vz - vy * uz) / det, gz = (ux * vy - vx * uy) / det;
+    return std::abs(double(y) - (t.ay + gx * (double(x) - t.ax) + gz * (double(z) - t.az)));
+}
+
+void setRoofPolygonTops(std::vector<RoofTriangle>& roofs) {
+    for (size_t first = 0; first < roofs.size();) {
+        const size_t end = std::min(roofs.size(), first + 1 + size_t(roofs[first].fan));
+        float top = std::max({roofs[first].ay, roofs[first].by, roofs[first].cy});
+        for (size_t k = first + 1; k < end; ++k)
+            top = std::max(top, roofs[k].cy);
+        for (size_t k = first; k < end; ++k)
+            roofs[k].top = top;
+        first = end;
+    }
 }
 
 double roofWinding(const RoofTriangle& r) {

@@ -72,13 +72,15 @@ TextureShape memoryShape(const Manifest& manifest, TextureKind kind) {
     return {};
 }
 
-uint64_t storedRoofWords(uint64_t roofs, uint64_t runs, uint64_t vertices) { return 3 * roofs + 2 * runs + 3 * vertices; }
+uint64_t storedRoofWords(uint64_t roofs, uint64_t runs, uint64_t polygons, uint64_t vertices) {
+    return roofs + 3 * polygons + 2 * runs + 3 * vertices;
+}
 
 TextureShape storedShape(const Manifest& manifest, const StorageRecord& storage, TextureKind kind) {
     if (kind == TextureKind::Terrain && storage.terrainEncoding == TerrainEncoding::Steps16)
         return {(manifest.terrain.samplesX + 1) / 2, manifest.terrain.samplesZ, 1};
     if (kind == TextureKind::Roofs) {
-        const uint64_t texels = (storedRoofWords(manifest.roofCount, storage.roofRuns, storage.roofVertices) + 3) / 4;
+        const uint64_t texels = (storedRoofWords(manifest.roofCount, storage.roofRuns, storage.roofPolygons, storage.roofVertices) + 3) / 4;
         const auto size = listTextureSize(texels);
         return {size[0], size[1], 4};
     }
@@ -177,6 +179,7 @@ uint64_t bakeIdValue(const BakedCity& city, const StorageRecord& storage,
     h.add(uint64_t(uint32_t(storage.terrainStepLog2)));
     h.add(storage.roofVertices);
     h.add(storage.roofRuns);
+    h.add(storage.roofPolygons);
     for (TextureKind kind : kAllTextures) {
         const TextureShape t = storedShape(m, storage, kind);
         h.add(uint64_t(t.width));

@@ -33,14 +33,15 @@ struct StorageRecord {
     int32_t terrainStepLog2 = 0; // Steps16: a step is 2^terrainStepLog2 metres
     uint64_t roofVertices = 0;   // vertices in the stored roofs' shared table
     uint64_t roofRuns = 0;       // runs of consecutive roof triangles of one building
+    uint64_t roofPolygons = 0;   // v6: convex roof polygons (fans of consecutive triangles)
 };
 // Steps16 steps are powers of two in this range, so that base + q * step is exact and rounds the same
 // in every implementation (the product is exact; the sum is one IEEE rounding).
 inline constexpr int32_t kMinTerrainStepLog2 = -24;
 inline constexpr int32_t kMaxTerrainStepLog2 = 100;
-// The words a stored roof texture holds: 3 per triangle (its corners' vertex indices), 2 per building run
-// (building, triangles), 3 per vertex.
-uint64_t storedRoofWords(uint64_t roofs, uint64_t runs, uint64_t vertices);
+// The words a stored roof texture holds (v6): per polygon its corner count and corners' vertex indices
+// (triangles + 3 polygons in all), 2 per building run (building, triangles), 3 per vertex.
+uint64_t storedRoofWords(uint64_t roofs, uint64_t runs, uint64_t polygons, uint64_t vertices);
 // In the files:
 TextureShape storedShape(const Manifest& manifest, const StorageRecord& storage, TextureKind kind);
 std::string describe(const TextureShape& shape); // "3x1x4"

@@ -466,8 +466,8 @@ TEST(Bake, ALongCellListKeepsTheCellSize) {
 TEST(Bake, AVeryLongCellListRefinesAnAutomaticGridAndSaysSo) {
     InputScene s;
     s.sourceName = "crowded";
-    for (int k = 0; k < 300; ++k) // 1200 walls within 3 m: too many for one automatic cell, fine for 1.5 m
-        addBox(s, 0.01 * k, 0, 0.01 * k + 0.005, 0.3, 0, 10);
+    for (int k = 0; k < 400; ++k) // 1600 walls and 400 lids within 3 m: too many for one automatic cell
+        addBox(s, 0.0075 * k, 0, 0.0075 * k + 0.004, 0.3, 0, 10);
     addBox(s, 0, 400, 400, 410, 0, 10);
     BakeReport report;
     const BakedCity city = bakeScene(s, BakeOptions{}, report);

@@ -9,5 +9,5 @@ foreach(src ${CITY_READER_SOURCES})
   endif()
 endforeach()
 
-city_add_test(extract_test SOURCES extract_test.cpp extract_stages_test.cpp extract_linz_test.cpp hidden_walls_test.cpp bake_report_walls_test.cpp surface_kind_test.cpp roof_extractor_test.cpp LIBS city_bake city_scenegen)
+city_add_test(extract_test SOURCES extract_test.cpp extract_stages_test.cpp extract_linz_test.cpp hidden_walls_test.cpp bake_report_walls_test.cpp surface_kind_test.cpp roof_extractor_test.cpp roof_merger_test.cpp LIBS city_bake city_scenegen)
 target_compile_definitions(extract_test PRIVATE CITY_HAVE_READ_OBJ=${CITY_HAVE_READ_OBJ})

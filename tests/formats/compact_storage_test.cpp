@@ -94,16 +94,37 @@ TEST(FormatsCompactStorage, SnappingMovesHalfAStepAtMostAndThenStoresInSteps) {
 
 TEST(FormatsCompactStorage, RoofCornersAreStoredOnce) {
     // roofedCity's two triangles share their corner (1.5, 12, 0): 5 distinct corners; they belong to
-    // buildings 1 and 2: 2 building runs. Words: 3 a triangle, 2 a run, 3 a corner = 25, in 7 RGBA texels.
+    // buildings 1 and 2: 2 building runs; each is a polygon of its own (v6). Words: 1 + 3 a polygon, 2 a
+    // run, 3 a corner = 27, in 7 RGBA texels.
     const BakedCity city = roofedCity();
     const fs::path folder = written(city);
     const std::string manifest = readBytes(folder / "manifest.json");
     EXPECT_NE(manifest.find("\"roofVertices\": 5"), std::string::npos);
     EXPECT_NE(manifest.find("\"roofBuildingRuns\": 2"), std::string::npos);
+    EXPECT_NE(manifest.find("\"roofPolygons\": 2"), std::string::npos);
     EXPECT_EQ(readBytes(folder / "roofs.bin").size(), kBinaryHeader + 7 * 16);
     EXPECT_EQ(storedSizes(city).roofVertices, 5u);
     expectSameCity(city, readBakedCity(folder));
     expectSameCity(city, readBakedCity(written(city, TextureFileFormat::Exr), TextureFileFormat::Exr));
+}
+
+TEST(FormatsCompactStorage, ARoofPolygonIsStoredAsItsCorners) {
+    // polygonRoofCity: one polygon of 4 corners (a fan of 2 triangles) of one building: 1 + 4 words, one
+    // run (2 words), 4 corners (12 words) = 19 words in 5 texels; fan and top come back as they were.
+    const BakedCity city = polygonRoofCity();
+    const detail::StoredTextures stored = detail::storeTextures(city);
+    EXPECT_EQ(stored.storage.roofPolygons, 1u);
+    EXPECT_EQ(stored.storage.roofVertices, 4u);
+    ASSERT_GE(stored.roofs.texels.size(), 5u);
+    EXPECT_EQ(std::vector<uint32_t>(stored.roofs.texels.begin(), stored.roofs.texels.begin() + 5),
+              (std::vector<uint32_t>{4, 0, 1, 2, 3}));
+    EXPECT_EQ(stored.roofs.texels.size(), 5u * 4u);
+    const fs::path folder = written(city);
+    const BakedCity back = readBakedCity(folder);
+    expectSameCity(city, back);
+    EXPECT_EQ(readRoof(back.roofs, 0).fan, 1u);
+    EXPECT_EQ(readRoof(back.roofs, 1).fan, 0u);
+    EXPECT_EQ(readRoof(back.roofs, 1).top, 9.25f);
 }
 
 TEST(FormatsCompactStorage, StoredRoofsNoWriterMakesAreRefused) {
@@ -115,24 +136,37 @@ TEST(FormatsCompactStorage, StoredRoofsNoWriterMakesAreRefused) {
                     ExitCode::Input, message);
     };
     ASSERT_EQ(stored.storage.roofRuns, 2u);
+    ASSERT_EQ(stored.storage.roofPolygons, 2u);
+    // Words 0..7: the polygons (corner count, corners); 8..11 the runs; 12..26 the vertex table.
+    EXPECT_EQ(stored.roofs.texels[0], 3u);
+    EXPECT_EQ(stored.roofs.texels[4], 3u);
     Texture bad = stored.roofs;
-    bad.texels[3 + 1] = 5; // triangle 1, corner b
-    refused(bad, "roofs.bin: roof triangle 1 corner 1 names vertex 5, the table has 5");
+    bad.texels[4 + 2] = 5; // triangle 1, corner b
+    refused(bad, "roofs.bin: roof triangle 1 names vertex 5, the table has 5");
     bad = stored.roofs;
-    bad.texels[25] = 1; // the padding after 25 words
-    refused(bad, "roofs.bin: word 25 is past the 2 roof triangles, 2 building runs and 5 vertices but is not zero");
-    // The runs (building, triangles) at words 6..9 must cover the triangles exactly.
+    bad.texels[27] = 1; // the padding after 27 words
+    refused(bad, "roofs.bin: word 27 is past the 2 roof triangles, 2 building runs, 2 polygons and 5 vertices but is not zero");
     bad = stored.roofs;
-    bad.texels[7] = 0;
-    refused(bad, "roofs.bin: building run 0 holds 0 triangles, 2 are left of 2");
+    bad.texels[0] = 2;
+    refused(bad, "roofs.bin: roof polygon 0 has 2 corners (3 to 8), 2 of 2 triangles are left");
     bad = stored.roofs;
-    bad.texels[7] = 2;
-    refused(bad, "roofs.bin: building run 1 holds 1 triangles, 0 are left of 2");
+    bad.texels[0] = 4; // two triangles: none left for polygon 1
+    refused(bad, "roofs.bin: roof polygon 1 has");
+    bad = stored.roofs;
+    bad.texels[0] = 9;
+    refused(bad, "roofs.bin: roof polygon 0 has 9 corners (3 to 8)");
+    // The runs (building, triangles) at words 8..11 must cover the triangles exactly.
     bad = stored.roofs;
     bad.texels[9] = 0;
+    refused(bad, "roofs.bin: building run 0 holds 0 triangles, 2 are left of 2");
+    bad = stored.roofs;
+    bad.texels[9] = 2;
+    refused(bad, "roofs.bin: building run 1 holds 1 triangles, 0 are left of 2");
+    bad = stored.roofs;
+    bad.texels[11] = 0;
     refused(bad, "roofs.bin: building run 1 holds 0 triangles");
-    EXPECT_EQ(stored.roofs.texels[6], 1u); // building 1, then building 2
-    EXPECT_EQ(stored.roofs.texels[8], 2u);
+    EXPECT_EQ(stored.roofs.texels[8], 1u); // building 1, then building 2
+    EXPECT_EQ(stored.roofs.texels[10], 2u);
     expectSameCity(city, [&] {
         BakedCity back = city;
         back.roofs = detail::roofsFromStorage(stored.roofs, city.manifest, stored.storage, "roofs.bin");

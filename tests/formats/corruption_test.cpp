@@ -244,17 +244,17 @@ fs::path folderOfManifestVersion(const std::string& version) {
 } // namespace
 
 TEST(FormatsVersion, NewerManifestAsksForReBake) {
-    expectReadFails(folderOfManifestVersion("6, \"somethingNew\": {}"), TextureFileFormat::Binary,
-                    "file v6, this program supports v5: re-bake");
+    expectReadFails(folderOfManifestVersion("7, \"somethingNew\": {}"), TextureFileFormat::Binary,
+                    "file v7, this program supports v6: re-bake");
 }
 
 TEST(FormatsVersion, OlderFoldersAskForReBake) {
     // v1 had no terrain, v2 no roofs, v3 kept a count of 255 in the grid (v4 reads 255 as "the count is
-    // in the list"), v4 stored terrain and roofs as the GPU holds them: each is refused before any missing
-    // key or texture is reported.
-    for (const char* version : {"1", "2", "3", "4"})
+    // in the list"), v4 stored terrain and roofs as the GPU holds them, v5 had no roof polygons: each is
+    // refused before any missing key or texture is reported.
+    for (const char* version : {"1", "2", "3", "4", "5"})
         expectReadFails(folderOfManifestVersion(version), TextureFileFormat::Binary,
-                        std::string("file v") + version + ", this program supports v5: re-bake");
+                        std::string("file v") + version + ", this program supports v6: re-bake");
 }
 
 TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
@@ -262,7 +262,7 @@ TEST(FormatsVersion, NewerBinaryMajorAsksForReBake) {
     std::string bytes = readBytes(folder / "lists.bin");
     bytes[8] = char(CITY_FORMAT_VERSION + 1);
     writeBytes(folder / "lists.bin", bytes);
-    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v6, this program supports v5: re-bake");
+    expectReadFails(folder, TextureFileFormat::Binary, "lists.bin: file v7, this program supports v6: re-bake");
 }
 
 TEST(FormatsVersion, NewerExrAsksForReBake) {
@@ -271,7 +271,7 @@ TEST(FormatsVersion, NewerExrAsksForReBake) {
     ExrSpec spec;
     spec.version = CITY_FORMAT_VERSION + 1;
     writeHandMadeGridExr(folder / "grid.exr", computeBakeId(city), spec);
-    expectReadFails(folder, TextureFileFormat::Exr, "file v6, this program supports v5: re-bake");
+    expectReadFails(folder, TextureFileFormat::Exr, "file v7, this program supports v6: re-bake");
 }
 
 TEST(FormatsExr, HandMadeFileLikeOursIsReadThenCrcChecked) {

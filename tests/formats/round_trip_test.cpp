@@ -208,7 +208,7 @@ TEST(FormatsBinaryFile, HeaderLayoutIsPinned) {
         return v;
     };
     EXPECT_EQ(bytes.substr(0, 8), std::string("CITYTEX\0", 8));
-    EXPECT_EQ(u32(8), 5u); // major 5, minor 0
+    EXPECT_EQ(u32(8), 6u); // major 6, minor 0
     EXPECT_EQ(u32(12), 56u);
     EXPECT_EQ(u32(16), 3u);
     EXPECT_EQ(u32(20), 2u);

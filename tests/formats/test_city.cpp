@@ -10,7 +10,8 @@
 namespace city::test {
 
 BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
-                    const std::vector<std::vector<uint32_t>>& cellLists, const std::vector<RoofTriangle>& roofs) {
+                    const std::vector<std::vector<uint32_t>>& cellLists, std::vector<RoofTriangle> roofs) {
+    setRoofPolygonTops(roofs);
     BakedCity city;
     Manifest& m = city.manifest;
     m.origin = {412345.678901234567, 12.5, 5312345.987654321};
@@ -61,8 +62,9 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
             if (id < segments.size())
                 top = std::max(top, segments[id].ymax);
             else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size())
-                top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], m.grid, uint32_t(cell % cellsX),
-                                                  uint32_t(cell / cellsX)));
+                for (uint32_t r = id & ~CITY_LIST_ROOF_BIT; r <= (id & ~CITY_LIST_ROOF_BIT) + roofs[id & ~CITY_LIST_ROOF_BIT].fan &&
+                                                            r < roofs.size(); ++r)
+                    top = std::max(top, roofTopInCell(roofs[r], m.grid, uint32_t(cell % cellsX), uint32_t(cell / cellsX)));
         }
         // gpu_layout.h "grid": count << 24 | first entry; 255 and up: 255, and the count as the first entry.
         // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
@@ -128,6 +130,20 @@ BakedCity roofedCity() {
     const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u, r1 = CITY_LIST_ROOF_BIT | 1u;
     BakedCity city =
         buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r1}, {1}, {3, 2, r0}, {r1}, {1, 2}}, roofs);
+    addBuildingAttributes(city);
+    addTerrain(city);
+    return city;
+}
+
+BakedCity polygonRoofCity() {
+    // One convex roof polygon (v6) over the walls' rectangle: a fan of two triangles around (0, 0), the
+    // plane rising from 7 m at z = 0 to 9.25 m at z = 4.5, listed by its first triangle in every cell it covers.
+    std::vector<RoofTriangle> roofs(2);
+    roofs[0] = {0, 7, 0, 3, 7, 0, 3, 9.25f, 4.5f, 1, 1};
+    roofs[1] = {0, 7, 0, 3, 9.25f, 4.5f, 0, 9.25f, 4.5f, 1, 0};
+    const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u;
+    BakedCity city =
+        buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r0}, {1}, {3, 2, r0}, {r0}, {1, 2}}, roofs);
     addBuildingAttributes(city);
     addTerrain(city);
     return city;

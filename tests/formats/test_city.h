@@ -16,12 +16,14 @@ namespace city::test {
 // definitions in gpu_layout.h, independently of the code under test.
 BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>& segments,
                     const std::vector<std::vector<uint32_t>>& cellLists,
-                    const std::vector<RoofTriangle>& roofs = {});
+                    std::vector<RoofTriangle> roofs = {});
 
 // 3x2 cells, 4 segments (one a shop), one empty cell, UTM-sized origin, a 3x2-sample sloping terrain.
 BakedCity smallCity();
 // smallCity with two roof triangles (v3) listed in the cells they cover.
 BakedCity roofedCity();
+// One convex roof polygon (v6): a fan of two triangles, listed by its first.
+BakedCity polygonRoofCity();
 
 // A fresh empty folder under the build tree, named after the running test.
 std::filesystem::path freshFolder(const std::string& suffix = "");

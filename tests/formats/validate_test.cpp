@@ -168,10 +168,10 @@ TEST(FormatsValidate, TextureSizesFollowTheManifest) {
 
 TEST(FormatsValidate, ManifestValues) {
     BakedCity city = smallCity();
-    city.manifest.formatVersion = 6;
-    expectInvalid(city, "file v6, this program supports v5: re-bake");
+    city.manifest.formatVersion = 7;
+    expectInvalid(city, "file v7, this program supports v6: re-bake");
     city.manifest.formatVersion = 3; // v3 stored counts of 255 in the grid
-    expectInvalid(city, "file v3, this program supports v5: re-bake");
+    expectInvalid(city, "file v3, this program supports v6: re-bake");
     city = smallCity();
     city.manifest.origin[2] = std::numeric_limits<double>::infinity();
     expectInvalid(city, "origin[2] is not finite");
@@ -241,6 +241,7 @@ TEST(FormatsValidate, RoofRules) {
         BakedCity city = roofedCity();
         RoofTriangle r = readRoof(city.roofs, 0);
         change(r);
+        r.top = std::max({r.ay, r.by, r.cy}); // a lone triangle: its polygon's top is its own
         writeRoof(city.roofs, 0, r);
         return city;
     };
@@ -250,7 +251,6 @@ TEST(FormatsValidate, RoofRules) {
     expectInvalid(changed([](RoofTriangle& r) { r.ay = std::numeric_limits<float>::quiet_NaN(); }),
                   "roof triangle 0 has a corner that is not finite");
     expectInvalid(changed([](RoofTriangle& r) { r.ay = 13; }), "corner height 13.000000 above tallestWall 12.250000");
-    expectInvalid(changed([](RoofTriangle& r) { r.flags = 2; }), "roof triangle 0: unknown flags (2)");
     // Raising a corner the cell heights did not account for (within tallestWall) breaks cell (0,1).
     expectInvalid(changed([](RoofTriangle& r) {
                       r.ay = r.ay == 7 ? 12.2f : r.ay;
@@ -267,4 +267,46 @@ TEST(FormatsValidate, RoofRules) {
     city = roofedCity();
     city.manifest.roofCount = 1;
     expectInvalid(city, "roofs texture is 6x1x4, the manifest's counts need 3x1x4");
+}
+
+// Format v6 roof polygons (gpu_layout.h "roofs"): each rule broken alone.
+TEST(FormatsValidate, RoofPolygonRules) {
+    EXPECT_NO_THROW(validateBakedCity(polygonRoofCity(), "polygon"));
+    const auto changed = [](uint32_t id, const std::function<void(RoofTriangle&)>& change) {
+        BakedCity city = polygonRoofCity();
+        RoofTriangle r = readRoof(city.roofs, id);
+        change(r);
+        writeRoof(city.roofs, id, r);
+        return city;
+    };
+    expectInvalid(changed(0, [](RoofTriangle& r) { r.fan = 2; }),
+                  "roof polygon at triangle 0: fan of 2 more triangles (at most 5, and 1 follow)");
+    expectInvalid(changed(1, [](RoofTriangle& r) { r.fan = 1; }),
+                  "roof polygon at triangle 0, triangle 1: fan 1 inside another polygon's fan");
+    expectInvalid(changed(1, [](RoofTriangle& r) { r.building = 2; }),
+                  "roof polygon at triangle 0, triangle 1: building 2, the polygon's is 1");
+    expectInvalid(changed(1, [](RoofTriangle& r) { r.ax = 0.5f, r.ay = 7.0f; }),
+                  "triangle 1 is not the fan's next triangle");
+    expectInvalid(changed(1, [](RoofTriangle& r) { r.cy += 0.5f; }),
+                  "triangle 1: corner c 0.500000 m off the plane of the polygon's first triangle");
+    expectInvalid(changed(1, [](RoofTriangle& r) { r.top = 1; }),
+                  "roof triangle 1: top 1.000000, its polygon's highest corner is 9.250000 (texel 2 A)");
+    // A reflex corner between two counter-clockwise triangles: A(0,0) B(3,0) C(1,1) D(0,3).
+    BakedCity city = polygonRoofCity();
+    RoofTriangle head = readRoof(city.roofs, 0), next = readRoof(city.roofs, 1);
+    head.cx = next.bx = 1, head.cz = next.bz = 1, head.cy = next.by = 7.5f;
+    next.cx = 0, next.cz = 3, next.cy = 8.5f;
+    head.top = next.top = 8.5f;
+    writeRoof(city.roofs, 0, head);
+    writeRoof(city.roofs, 1, next);
+    expectInvalid(city, "roof polygon at triangle 0, triangle 1: the polygon is not convex at corner b");
+    // The lists name a polygon by its first triangle only.
+    city = polygonRoofCity();
+    city.lists.texels[10] = CITY_LIST_ROOF_BIT | 1u; // cell (1,1)'s one entry
+    expectInvalid(city, "cell (1,1): list entry 10 names roof triangle 1, which continues the polygon of triangle 0");
+    // A cell's height covers the whole polygon, not only its first triangle: in cell (0,1) the first
+    // triangle reaches 8.125 m, the second 8.875 m.
+    city = polygonRoofCity();
+    city.grid.texels[2 * 3 + 1] = floatBits(8.5f);
+    expectInvalid(city, "cell (0,1): height 8.500000 below its roof's top 8.875000");
 }

@@ -2,6 +2,7 @@
 #include "city/batch_bake.h"
 #include "city/error.h"
 
+#include <cmath>
 #include <cxxopts.hpp>
 
 #include <cstdlib>
@@ -96,6 +97,10 @@ int main(int argc, char** argv) {
         ("keep-inside-out", "do not flip closed buildings whose faces all point inwards")
         ("no-roofs", "walls only: leave out the input's roof faces (format v3 roof triangles); the player then "
                      "draws the thesis' flat lid at the top of each building's walls")
+        ("roof-tolerance", "metres: a building's roof triangles that share an edge join into one convex polygon "
+            "(up to 8 corners) where every corner lies within this of the polygon's plane, and move onto it; "
+            "fewer, larger roof pieces for the renderer to test. Negative: keep every triangle apart",
+            cxxopts::value<double>()->default_value("0.01"))
         ("keep-hidden-walls", "keep back-to-back walls that no viewer can see")
         ("tolerance-sweep", "also report walls and represented wall area for wall tolerances 0.05, 0.1, 0.25, 0.5, 1 "
             "and 2 m (summary and --report)")
@@ -148,6 +153,9 @@ int main(int argc, char** argv) {
             o.bake.terrain.maxSamples = std::max<uint64_t>(args["terrain-max-samples"].as<uint64_t>(), 4);
         o.bake.extract.fixInsideOut = args.count("keep-inside-out") == 0;
         o.bake.roofs = args.count("no-roofs") == 0;
+        o.bake.roofTolerance = args["roof-tolerance"].as<double>();
+        if (!std::isfinite(o.bake.roofTolerance))
+            throw city::Error(city::ExitCode::Usage, "--roof-tolerance must be a number of metres");
         o.bake.hidden.enabled = args.count("keep-hidden-walls") == 0;
         o.toleranceSweep = args.count("tolerance-sweep") > 0;
         if (!(o.bake.extract.wallTolerance > 0) || !(o.bake.extract.angleTolerance >= 0) ||

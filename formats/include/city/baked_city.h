@@ -48,13 +48,15 @@ struct Building {
 };
 
 // One piece of the input's roof as the renderer sees it (v3): a non-vertical triangle in local
-// coordinates, corners counter-clockwise seen from above (gpu_layout.h "roofs").
+// coordinates, corners counter-clockwise seen from above (gpu_layout.h "roofs"), and (v6) its place in a
+// convex roof polygon: a fan of consecutive triangles around the first one's corner a.
 struct RoofTriangle {
     float ax = 0, ay = 0, az = 0;
     float bx = 0, by = 0, bz = 0;
     float cx = 0, cy = 0, cz = 0;
     uint32_t building = 0;
-    uint32_t flags = 0; // none defined yet: 0
+    uint32_t fan = 0; // on a polygon's first triangle: how many of the following triangles belong to it
+    float top = 0;    // the polygon's highest corner (setRoofPolygonTops)
 };
 
 // A 2D texture of 32-bit unsigned texels with 1, 2 or 4 channels, row-major, row 0 first.
@@ -169,5 +171,14 @@ double roofWinding(const RoofTriangle& roof);
 float roofTopInRectangle(const RoofTriangle& roof, float x0, float z0, float x1, float z1);
 // The same over grid cell (i, j): what the cell's height (grid G) must cover.
 float roofTopInCell(const RoofTriangle& roof, const GridSpec& grid, uint32_t i, uint32_t j);
+// Vertical metres from (x, y, z) to the plane of roof triangle `plane` (counter-clockwise, so not vertical).
+double roofOffPlane(const RoofTriangle& plane, float x, float y, float z);
+// Metres a roof polygon's corner may lie off its first triangle's plane (v6): the renderer draws that
+// plane; the bake puts the corners on it, and float corners far from the origin (1 mm apart at 8 km)
+// tilt a small first triangle's plane by a few millimetres over a long polygon.
+constexpr double kRoofPlaneSlack = 0.02;
+// Sets every triangle's `top` to the highest corner of its polygon (the fans as their `fan` counts say;
+// a count past the end is cut there).
+void setRoofPolygonTops(std::vector<RoofTriangle>& roofs);
 
 } // namespace city

@@ -43,9 +43,16 @@
  *           upward-facing surface (a roof, flat or sloped), corners a, b, c in local metres:
  *           texel 0 = float bits of (a.x, a.z, b.x, b.z)
  *           texel 1 = float bits of (c.x, c.z, a.y, b.y)
- *           texel 2 = (float bits of c.y, building index, flags (0), 0)
+ *           texel 2 = (float bits of c.y, building index, fan, float bits of the polygon's top)
  *           Seen from above the corners run counter-clockwise in the XZ plane as the renderer walks it:
  *           (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x) > 0. The triangle is never vertical.
+ *           (v6) Triangles come in convex roof polygons, each a fan of consecutive triangles around its
+ *           first triangle's corner a: `fan` (at most CITY_MAX_ROOF_FAN) on a polygon's first triangle
+ *           counts the triangles after it that belong to it (0 on those, and on a lone triangle); each
+ *           of them shares corner a and takes its b from the previous one's c, so polygon r's corners
+ *           are a, b, c of r, then c of r + 1 ... r + fan, and it lies in the plane of triangle r. The
+ *           lists name a polygon by its first triangle only. `top` is the polygon's highest corner on
+ *           each of its triangles.
  */
 #ifndef CITY_GPU_LAYOUT_H
 #define CITY_GPU_LAYOUT_H
@@ -54,8 +61,10 @@
  * v3: adds the roofs texture, roof entries in the lists and counts.roofs.
  * v4: a cell may list more than 254 entries (CITY_CELL_COUNT_IN_LIST).
  * v5: the files store the terrain in 16-bit steps and the roofs as indexed triangles (FORMAT.md "Compact
- *     storage"); segments may have a sloped top (texel 2 A). */
-#define CITY_FORMAT_VERSION 5
+ *     storage"); segments may have a sloped top (texel 2 A).
+ * v6: roof triangles form convex polygons (fans, texel 2 B), listed once per cell; texel 2 A the
+ *     polygon's top; the files add the polygons' sizes to the roofs' stream. */
+#define CITY_FORMAT_VERSION 6
 
 #define CITY_CELL_OFFSET_BITS 24
 #define CITY_CELL_OFFSET_MASK 0xFFFFFFu
@@ -71,6 +80,8 @@
 #define CITY_ROOF_TEXELS 3
 #define CITY_ROW_ROOFS 4096
 #define CITY_MAX_ROOFS 16777216u
+/* The most triangles after a roof polygon's first (v6): polygons of at most 8 corners. */
+#define CITY_MAX_ROOF_FAN 5u
 /* A list entry with this bit names a roof triangle (its low CITY_CELL_OFFSET_BITS bits), else a segment. */
 #define CITY_LIST_ROOF_BIT 0x80000000u
 

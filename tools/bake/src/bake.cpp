@@ -2,6 +2,7 @@
 #include "city/baked_io.h"
 #include "city/error.h"
 #include "city/grid_rasterizer.h"
+#include "city/roof_merger.h"
 #include "city/roof_rasterizer.h"
 #include "city/texture_assignment.h"
 
@@ -148,8 +149,9 @@ void packCellHeights(const CellLists& lists, const GridSpec& grid, const std::ve
         for (uint32_t k = lists.first[c]; k < lists.first[c + 1]; ++k) {
             const uint32_t id = lists.ids[k];
             if (id & CITY_LIST_ROOF_BIT) {
-                top = std::max(top, roofTopInCell(roofs[id & ~CITY_LIST_ROOF_BIT], grid, uint32_t(c % grid.cellsX),
-                                                  uint32_t(c / grid.cellsX)));
+                const uint32_t first = id & ~CITY_LIST_ROOF_BIT; // a polygon: its fan's triangles
+                for (uint32_t r = first; r <= first + roofs[first].fan; ++r)
+                    top = std::max(top, roofTopInCell(roofs[r], grid, uint32_t(c % grid.cellsX), uint32_t(c / grid.cellsX)));
             } else {
                 top = std::max(top, segments[id].ymax);
             }
@@ -206,6 +208,11 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         report.roofPlanArea = extractedRoofs.planArea;
         report.roofSurfaceArea = extractedRoofs.surfaceArea;
         roofs = localRoofs(extractedRoofs.triangles, m.origin, report.roofsFlattenedByRounding);
+        RoofMergeStats merge;
+        roofs = mergeCoplanarRoofs(roofs, options.roofTolerance, merge);
+        report.roofPolygons = merge.polygons;
+        report.roofWorstSnap = merge.worstSnap;
+        report.roofTolerance = options.roofTolerance;
         if (roofs.size() > CITY_MAX_ROOFS)
             throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(roofs.size()) +
                                              " roof triangles, more than the format's " + std::to_string(CITY_MAX_ROOFS));

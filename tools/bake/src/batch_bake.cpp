@@ -242,8 +242,9 @@ std::string formatSummary(const BakeReport& r, const fs::path& destination) {
             t << " " << row.tolerance << ": " << row.walls << ", " << 100.0 * row.coverage.share() << "%, "
               << row.coverage.outsideArea << ";";
     }
-    t << "\n  roofs: " << r.roofTriangles << " triangles from " << r.roofFaces[size_t(RoofFaceFate::Roof)]
-      << " faces, " << r.roofPlanArea << " m2 in plan (" << r.roofSurfaceArea << " m2 sloped); not roofs: "
+    t << "\n  roofs: " << r.roofTriangles << " triangles in " << r.roofPolygons << " convex polygons (corners moved "
+      << r.roofWorstSnap * 1000 << " mm at most, --roof-tolerance " << r.roofTolerance << " m) from "
+      << r.roofFaces[size_t(RoofFaceFate::Roof)] << " faces, " << r.roofPlanArea << " m2 in plan (" << r.roofSurfaceArea << " m2 sloped); not roofs: "
       << r.roofFaces[size_t(RoofFaceFate::Downward)] << " downward, " << r.roofFaces[size_t(RoofFaceFate::Floor)]
       << " floors facing up, " << r.roofFaces[size_t(RoofFaceFate::Degenerate)]
       << " degenerate, " << r.roofFaces[size_t(RoofFaceFate::Untriangulated)] << " untriangulated faces";
@@ -289,6 +290,9 @@ std::string reportJson(const BakeReport& r) {
         roofFaces[roofFaceFateName(RoofFaceFate(k))] = r.roofFaces[k];
     const nlohmann::json roofs = {{"triangles", r.roofTriangles},
                                   {"list_entries", r.roofListEntries},
+                                  {"polygons", r.roofPolygons},
+                                  {"tolerance", r.roofTolerance},
+                                  {"worst_snap", r.roofWorstSnap},
                                   {"faces", roofFaces},
                                   {"flattened_by_rounding", r.roofsFlattenedByRounding},
                                   {"plan_area", r.roofPlanArea},

@@ -32,10 +32,15 @@ bool touches(const double (&x)[3], const double (&z)[3], double x0, double z0, d
 CellLists rasterizeRoofs(const std::vector<RoofTriangle>& roofs, const GridSpec& grid, double dilation) {
     const size_t cells = size_t(grid.cellsX) * grid.cellsZ;
     std::vector<uint32_t> counts(cells + 1, 0);
-    std::vector<std::pair<uint32_t, uint32_t>> hits; // (cell, roof), roofs ascending
+    std::vector<std::pair<uint32_t, uint32_t>> hits; // (cell, polygon's first triangle), polygons ascending
     const double size = grid.cellSize;
+    uint32_t head = 0, polygonEnd = 0;
     for (uint32_t r = 0; r < roofs.size(); ++r) {
         const RoofTriangle& t = roofs[r];
+        if (r == polygonEnd) {
+            head = r; // cells list a polygon by its first triangle (v6)
+            polygonEnd = r + 1 + t.fan;
+        }
         const double x[3] = {t.ax, t.bx, t.cx}, z[3] = {t.az, t.bz, t.cz};
         const auto range = [&](const double (&v)[3], float origin, uint32_t n, int64_t& lo, int64_t& hi) {
             lo = int64_t(std::floor((std::min({v[0], v[1], v[2]}) - dilation - origin) / size));
@@ -51,18 +56,22 @@ CellLists rasterizeRoofs(const std::vector<RoofTriangle>& roofs, const GridSpec&
                 const double cx0 = grid.originX + double(i) * size - dilation, cz0 = grid.originZ + double(j) * size - dilation;
                 if (touches(x, z, cx0, cz0, cx0 + size + 2 * dilation, cz0 + size + 2 * dilation)) {
                     const uint32_t cell = uint32_t(j) * grid.cellsX + uint32_t(i);
-                    hits.push_back({cell, r});
-                    ++counts[cell];
+                    hits.push_back({cell, head});
                 }
             }
     }
+    // A polygon's triangles touch some cells more than once; ids stay ascending within a cell.
+    std::sort(hits.begin(), hits.end());
+    hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+    for (const auto& hit : hits)
+        ++counts[hit.first];
     CellLists lists;
     lists.first.assign(cells + 1, 0);
     for (size_t c = 0; c < cells; ++c)
         lists.first[c + 1] = lists.first[c] + counts[c];
     lists.ids.resize(hits.size());
     std::vector<uint32_t> fill(lists.first.begin(), lists.first.end() - 1);
-    for (const auto& [cell, roof] : hits) // roofs in ascending order, so each cell's ids are ascending
+    for (const auto& [cell, roof] : hits) // sorted by cell, then ascending ids
         lists.ids[fill[cell]++] = roof;
     return lists;
 }

@@ -25,6 +25,8 @@ struct BakeOptions {
     TerrainOptions terrain;
     bool roofs = true;       // the input's upward faces become roof triangles (format v3); false: walls only,
                              // the renderer's flat lids stand in for every roof (the thesis' model)
+    double roofTolerance = 0.01; // metres a roof corner may move onto its polygon's plane when coplanar
+                                 // triangles join into one convex polygon (v6); negative: none join
     unsigned threads = 0;    // for rasterization (by rows); 0 = one per core. The result does not depend on it
     HiddenWallOptions hidden; // back-to-back walls removed after extraction
     // The format's limits (gpu_layout.h); a value above them is clamped. Tests lower them, because a scene
@@ -51,7 +53,10 @@ struct BakeReport {
     double terrainStorageStep = 0;  // metres: the stored terrain's 16-bit step (0: stored as floats)
     double terrainStorageSnap = 0;  // metres: the largest move of a sample onto those steps
     uint64_t roofTriangles = 0;     // kept (format v3 roofs texture)
-    uint64_t roofListEntries = 0;   // of listEntries, those naming roof triangles
+    uint64_t roofListEntries = 0;   // of listEntries, those naming roof polygons
+    uint64_t roofPolygons = 0;      // convex polygons the triangles form (v6)
+    double roofTolerance = 0;       // the option used
+    double roofWorstSnap = 0;       // metres: the most a corner moved onto its polygon's plane
     std::array<uint64_t, size_t(RoofFaceFate::Count)> roofFaces{}; // non-wall faces by what became of them
     uint64_t roofsFlattenedByRounding = 0; // triangles that float rounding turned over or flattened (dropped)
     double roofPlanArea = 0, roofSurfaceArea = 0; // square metres of the kept triangles

@@ -8,9 +8,9 @@
 
 namespace city {
 
-// Marks every cell whose closed square, grown by `dilation` metres on each side, the triangle's plan
-// (XZ) touches: exact overlap (separating axes of the square and the triangle), in double. Ids within a
-// cell are ascending.
+// Marks every cell whose closed square, grown by `dilation` metres on each side, the plan (XZ) of a roof
+// polygon's triangles touches (v6: the fans `fan` says), by the polygon's first triangle: exact overlap
+// (separating axes of the square and each triangle), in double. Ids within a cell are ascending.
 CellLists rasterizeRoofs(const std::vector<RoofTriangle>& roofs, const GridSpec& grid, double dilation = 1e-3);
 
 // Per cell, the segments' ids, then the roofs' ids with CITY_LIST_ROOF_BIT (gpu_layout.h "lists").
