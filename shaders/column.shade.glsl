@@ -191,7 +191,8 @@ const int kLook = 0; // classic
 uniform vec2 uLayoutOrigin;
 uniform float uLayoutTexel;
 uniform ivec2 uLayoutSize;
-uniform float uHazeDistance; // metres over which the air's colour takes 63 % of the view
+uniform float uHazeDistance; // metres of air at the lowest ground over which its colour takes 63 % of the view
+const float kHazeScaleHeight = 1500.0; // metres up over which the air's haze thins to 37 % (aerosols)
 
 const vec3 kSunColor = vec3(0.95, 0.90, 0.80);
 const vec3 kSkyLight = vec3(0.55, 0.60, 0.70);
@@ -213,7 +214,11 @@ vec3 lightSurface(vec3 albedo, vec3 p, vec3 n)
     float sun = max(dot(n, kSun), 0.0);
     float sky = 0.5 + 0.5 * n.y; // the part of the sky a surface faces: all of it facing up, half facing sideways
     vec3 lit = albedo * (kSunColor * sun + kSkyLight * sky);
-    float haze = 1.0 - exp(-length(p - uEye) / uHazeDistance);
+    // Haze thins with height: the optical depth of exp(-h / H) air along the straight path (a street
+    // view meets ground air all the way; from above the city a view crosses thinner air).
+    float a = (uEye.y - uGroundHeight) / kHazeScaleHeight, b = (p.y - uGroundHeight) / kHazeScaleHeight;
+    float density = abs(b - a) > 1e-4 ? (exp(-a) - exp(-b)) / (b - a) : exp(-a);
+    float haze = 1.0 - exp(-length(p - uEye) * density / uHazeDistance);
     return mix(lit, kHaze, haze);
 }
 

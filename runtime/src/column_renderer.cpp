@@ -31,7 +31,9 @@ constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;
 // The natural look's two extra texture units, after gpu_layout.h's (column.shade.glsl).
-constexpr float kHazeMetres = 2500.0f;
+// Metres of air at the ground over which haze takes 63 % of the view: a clear day (a visibility of about
+// 3.9 times this, 23 km); it thins with height (column.shade.glsl). 2.5 km hid the city from 700 m up.
+constexpr float kHazeMetres = 6000.0f;
 
 // Anisotropic filtering where the driver has it (GL 4.6 core or GL_EXT/ARB_texture_filter_anisotropic),
 // at most `limit` samples.

@@ -199,6 +199,29 @@ TEST_F(NaturalLookTest, SlopesAreLitByTheirNormal)
     EXPECT_GT(n[0] + n[1] + n[2], s[0] + s[1] + s[2] + 15) << "north slope " << n[1] << ", south slope " << s[1];
 }
 
+TEST_F(NaturalLookTest, HazeThinsWithHeight)
+{
+    // One wall face (x = 0, uniform texture) seen from 2121 m twice: level from 100 m up, and from 1,500 m
+    // higher at -45 degrees. The same surface at the same distance: the view from above crosses thinner
+    // air, so its colour stays farther from the haze's (the horizon's, sRGB 200, 225, 245). Before, haze
+    // depended on distance alone and a whole city seen from 700 m up vanished in it.
+    const BakedCity city = test::makeCity(test::boxWalls({{0, 0, 200, 200, 200}}), 8.0f);
+    ColumnRendererOptions options;
+    options.textures = uniformTextures();
+    ColumnRenderer renderer(city, options);
+    const int w = 320, h = 180;
+    const glm::vec3 point(0.0f, 100.0f, 100.0f);
+    const auto hazeDistance = [&](const CameraPose& p) {
+        const std::array<int, 2> px = pixelOf(p, point, w, h);
+        const std::array<int, 3> c = at(render(renderer, p, Shading::Textured, w, h), px[0], px[1]);
+        return std::abs(c[0] - 200) + std::abs(c[1] - 225) + std::abs(c[2] - 245);
+    };
+    const int level = hazeDistance(pose(-2121.32, 100, 100, 0, 0));
+    const int above = hazeDistance(pose(-1500, 1600, 100, 0, -45));
+    EXPECT_GT(above, level + 12) << "from above " << above << ", level " << level << " (sum of |colour - haze|)";
+    EXPECT_GT(level, 40) << "the wall still shows through 2 km of ground air";
+}
+
 TEST_F(NaturalLookTest, FilteringComesCloseToSupersampling)
 {
     // A street between long facades at eye height, as in the sample city: the natural look's frame
