@@ -298,10 +298,11 @@ void validateBakedCity(const BakedCity& city, const std::string& source) {
                         check.fail(cellName(x, z) + ": list entry " + n(k) + " names roof triangle " + n(first) +
                                    ", which continues the polygon of triangle " + n(polygonOf[first]) +
                                    " (lists name a polygon's first triangle)");
-                    float roofTop = -std::numeric_limits<float>::infinity();
-                    const RoofTriangle head = readRoof(city.roofs, first);
-                    for (uint32_t r = first; r <= first + head.fan && r < m.roofCount; ++r)
-                        roofTop = std::max(roofTop, roofTopInCell(readRoof(city.roofs, r), m.grid, x, z));
+                    RoofTriangle polygon[CITY_MAX_ROOF_FAN + 1]; // checkRoofPolygons: the fan fits
+                    polygon[0] = readRoof(city.roofs, first);
+                    for (uint32_t f = 1; f <= polygon[0].fan; ++f)
+                        polygon[f] = readRoof(city.roofs, first + f);
+                    const float roofTop = roofPolygonTopInCell(polygon, polygon[0].fan + 1, m.grid, x, z);
                     if (roofTop > top)
                         check.fail(cellName(x, z) + ": height " + std::to_string(top) + " below its roof's top " +
                                    std::to_string(roofTop));

@@ -189,12 +189,21 @@ float roofTopInCell(const RoofTriangle& r, const GridSpec& grid, uint32_t i, uin
     return roofTopInRectangle(r, x0, z0, x0 + grid.cellSize, z0 + grid.cellSize);
 }
 
-double roofOffPlane(const RoofTriangle& t, float x, float y, float z) {
+double roofPlaneHeight(const RoofTriangle& t, double x, double z) {
     const double ux = double(t.bx) - t.ax, uy = double(t.by) - t.ay, uz = double(t.bz) - t.az;
     const double vx = double(t.cx) - t.ax, vy = double(t.cy) - t.ay, vz = double(t.cz) - t.az;
     const double det = ux * vz - uz * vx;
     const double gx = (uy * vz - vy * uz) / det, gz = (ux * vy - vx * uy) / det;
-    return std::abs(double(y) - (t.ay + gx * (double(x) - t.ax) + gz * (double(z) - t.az)));
+    return t.ay + gx * (x - t.ax) + gz * (z - t.az);
+}
+
+double roofOffPlane(const RoofTriangle& t, float x, float y, float z) { return std::abs(double(y) - roofPlaneHeight(t, x, z)); }
+
+float roofPolygonTopInCell(const RoofTriangle* polygon, size_t triangles, const GridSpec& grid, uint32_t i, uint32_t j) {
+    float top = -std::numeric_limits<float>::infinity();
+    for (size_t k = 0; k < triangles; ++k)
+        top = std::max(top, roofTopInCell(polygon[k], grid, i, j));
+    return top;
 }
 
 void setRoofPolygonTops(std::vector<RoofTriangle>& roofs) {

@@ -148,7 +148,7 @@ int main(int argc, char** argv)
                       "the geometry shader emits each span as a 1-pixel-wide quad; gs only)",
              cxxopts::value<std::string>()->default_value("resolve"), "resolve|quads")
             ("anisotropy", "natural look: the most samples of anisotropic texture filtering, 1 (off) to 16; 0 = automatic: 8, "
-                           "or off on Mesa llvmpipe, whose shader compiler takes 15-20 s per program on it",
+                           "or off on Mesa llvmpipe, whose shader compiler then takes minutes",
              cxxopts::value<int>()->default_value("0"), "N")
             ("flat-roofs", "ignore the baked roof triangles: every roof is the thesis' flat lid at the top of its back wall "
                            "(for comparison; a bake without roofs draws that way anyway)")

@@ -131,40 +131,29 @@ TEST(FormatsCompactStorage, StoredRoofsNoWriterMakesAreRefused) {
     const BakedCity city = roofedCity();
     detail::StoredTextures stored = detail::storeTextures(city);
     ASSERT_EQ(stored.storage.roofVertices, 5u);
-    const auto refused = [&](const Texture& roofs, const std::string& message) {
-        expectError([&] { (void)detail::roofsFromStorage(roofs, city.manifest, stored.storage, "roofs.bin"); },
-                    ExitCode::Input, message);
-    };
     ASSERT_EQ(stored.storage.roofRuns, 2u);
     ASSERT_EQ(stored.storage.roofPolygons, 2u);
     // Words 0..7: the polygons (corner count, corners); 8..11 the runs; 12..26 the vertex table.
     EXPECT_EQ(stored.roofs.texels[0], 3u);
     EXPECT_EQ(stored.roofs.texels[4], 3u);
-    Texture bad = stored.roofs;
-    bad.texels[4 + 2] = 5; // triangle 1, corner b
-    refused(bad, "roofs.bin: roof triangle 1 names vertex 5, the table has 5");
-    bad = stored.roofs;
-    bad.texels[27] = 1; // the padding after 27 words
-    refused(bad, "roofs.bin: word 27 is past the 2 roof triangles, 2 building runs, 2 polygons and 5 vertices but is not zero");
-    bad = stored.roofs;
-    bad.texels[0] = 2;
-    refused(bad, "roofs.bin: roof polygon 0 has 2 corners (3 to 8), 2 of 2 triangles are left");
-    bad = stored.roofs;
-    bad.texels[0] = 4; // two triangles: none left for polygon 1
-    refused(bad, "roofs.bin: roof polygon 1 has");
-    bad = stored.roofs;
-    bad.texels[0] = 9;
-    refused(bad, "roofs.bin: roof polygon 0 has 9 corners (3 to 8)");
+    // One stored word changed at a time.
+    const auto refusedWith = [&](size_t word, uint32_t value, const std::string& message) {
+        Texture bad = stored.roofs;
+        bad.texels[word] = value;
+        expectError([&] { (void)detail::roofsFromStorage(bad, city.manifest, stored.storage, "roofs.bin"); },
+                    ExitCode::Input, message);
+    };
+    refusedWith(4 + 2, 5u, "roofs.bin: roof triangle 1 names vertex 5, the table has 5"); // triangle 1, corner b
+    // The padding after 27 words.
+    refusedWith(27, 1u, "roofs.bin: word 27 is past the 2 roof triangles, 2 building runs, 2 polygons and 5 vertices "
+                        "but is not zero");
+    refusedWith(0, 2u, "roofs.bin: roof polygon 0 has 2 corners (3 to 8), 2 of 2 triangles are left");
+    refusedWith(0, 4u, "roofs.bin: roof polygon 1 has"); // two triangles: none left for polygon 1
+    refusedWith(0, 9u, "roofs.bin: roof polygon 0 has 9 corners (3 to 8)");
     // The runs (building, triangles) at words 8..11 must cover the triangles exactly.
-    bad = stored.roofs;
-    bad.texels[9] = 0;
-    refused(bad, "roofs.bin: building run 0 holds 0 triangles, 2 are left of 2");
-    bad = stored.roofs;
-    bad.texels[9] = 2;
-    refused(bad, "roofs.bin: building run 1 holds 1 triangles, 0 are left of 2");
-    bad = stored.roofs;
-    bad.texels[11] = 0;
-    refused(bad, "roofs.bin: building run 1 holds 0 triangles");
+    refusedWith(9, 0u, "roofs.bin: building run 0 holds 0 triangles, 2 are left of 2");
+    refusedWith(9, 2u, "roofs.bin: building run 1 holds 1 triangles, 0 are left of 2");
+    refusedWith(11, 0u, "roofs.bin: building run 1 holds 0 triangles");
     EXPECT_EQ(stored.roofs.texels[8], 1u); // building 1, then building 2
     EXPECT_EQ(stored.roofs.texels[10], 2u);
     expectSameCity(city, [&] {

@@ -61,10 +61,11 @@ BakedCity buildCity(uint32_t cellsX, uint32_t cellsZ, const std::vector<Segment>
         for (const uint32_t id : list) {
             if (id < segments.size())
                 top = std::max(top, segments[id].ymax);
-            else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size())
-                for (uint32_t r = id & ~CITY_LIST_ROOF_BIT; r <= (id & ~CITY_LIST_ROOF_BIT) + roofs[id & ~CITY_LIST_ROOF_BIT].fan &&
-                                                            r < roofs.size(); ++r)
-                    top = std::max(top, roofTopInCell(roofs[r], m.grid, uint32_t(cell % cellsX), uint32_t(cell / cellsX)));
+            else if ((id & CITY_LIST_ROOF_BIT) && (id & ~CITY_LIST_ROOF_BIT) < roofs.size()) {
+                const size_t first = id & ~CITY_LIST_ROOF_BIT;
+                top = std::max(top, roofPolygonTopInCell(&roofs[first], std::min<size_t>(roofs[first].fan + 1, roofs.size() - first),
+                                                         m.grid, uint32_t(cell % cellsX), uint32_t(cell / cellsX)));
+            }
         }
         // gpu_layout.h "grid": count << 24 | first entry; 255 and up: 255, and the count as the first entry.
         // Empty cells point at entry 0: a running offset would reach 2^24 in a full list texture.
@@ -106,14 +107,17 @@ void addTerrain(BakedCity& city) {
     for (float h : {0.0f, 0.5f, 1.25f, 2.0f, 3.5f, 6.125f})
         city.terrain.texels.push_back(floatBits(h));
 }
-} // namespace
 
-BakedCity smallCity() {
-    BakedCity city = buildCity(3, 2, smallCitySegments(), {{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}});
+// The small city's walls, building table and terrain, with these cell lists and roofs.
+BakedCity smallCityWith(const std::vector<std::vector<uint32_t>>& cellLists, std::vector<RoofTriangle> roofs = {}) {
+    BakedCity city = buildCity(3, 2, smallCitySegments(), cellLists, std::move(roofs));
     addBuildingAttributes(city);
     addTerrain(city);
     return city;
 }
+} // namespace
+
+BakedCity smallCity() { return smallCityWith({{0, 3}, {0, 1}, {1}, {3, 2}, {}, {1, 2}}); }
 
 BakedCity roofedCity() {
     // Two roof triangles over the walls' rectangle (0..3 x 0..4.5): a shed from 7 m at x = 0 up to 12 m at
@@ -128,11 +132,7 @@ BakedCity roofedCity() {
             std::swap(r.bz, r.cz);
         }
     const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u, r1 = CITY_LIST_ROOF_BIT | 1u;
-    BakedCity city =
-        buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r1}, {1}, {3, 2, r0}, {r1}, {1, 2}}, roofs);
-    addBuildingAttributes(city);
-    addTerrain(city);
-    return city;
+    return smallCityWith({{0, 3, r0}, {0, 1, r1}, {1}, {3, 2, r0}, {r1}, {1, 2}}, roofs);
 }
 
 BakedCity polygonRoofCity() {
@@ -142,11 +142,7 @@ BakedCity polygonRoofCity() {
     roofs[0] = {0, 7, 0, 3, 7, 0, 3, 9.25f, 4.5f, 1, 1};
     roofs[1] = {0, 7, 0, 3, 9.25f, 4.5f, 0, 9.25f, 4.5f, 1, 0};
     const uint32_t r0 = CITY_LIST_ROOF_BIT | 0u;
-    BakedCity city =
-        buildCity(3, 2, smallCitySegments(), {{0, 3, r0}, {0, 1, r0}, {1}, {3, 2, r0}, {r0}, {1, 2}}, roofs);
-    addBuildingAttributes(city);
-    addTerrain(city);
-    return city;
+    return smallCityWith({{0, 3, r0}, {0, 1, r0}, {1}, {3, 2, r0}, {r0}, {1, 2}}, roofs);
 }
 
 std::filesystem::path freshFolder(const std::string& suffix) {

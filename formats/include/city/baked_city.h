@@ -171,8 +171,13 @@ double roofWinding(const RoofTriangle& roof);
 float roofTopInRectangle(const RoofTriangle& roof, float x0, float z0, float x1, float z1);
 // The same over grid cell (i, j): what the cell's height (grid G) must cover.
 float roofTopInCell(const RoofTriangle& roof, const GridSpec& grid, uint32_t i, uint32_t j);
-// Vertical metres from (x, y, z) to the plane of roof triangle `plane` (counter-clockwise, so not vertical).
+// The height at plan point (x, z) of the plane of roof triangle `plane` (counter-clockwise, so not
+// vertical), in double; and the vertical metres from (x, y, z) to it.
+double roofPlaneHeight(const RoofTriangle& plane, double x, double z);
 double roofOffPlane(const RoofTriangle& plane, float x, float y, float z);
+// The highest point over grid cell (i, j) of the roof polygon made of `triangles` consecutive triangles
+// from `polygon` on (v6): what the cell's height must cover where it lists the polygon.
+float roofPolygonTopInCell(const RoofTriangle* polygon, size_t triangles, const GridSpec& grid, uint32_t i, uint32_t j);
 // Metres a roof polygon's corner may lie off its first triangle's plane (v6): the renderer draws that
 // plane; the bake puts the corners on it, and float corners far from the origin (1 mm apart at 8 km)
 // tilt a small first triangle's plane by a few millimetres over a long polygon.

@@ -149,9 +149,9 @@ void packCellHeights(const CellLists& lists, const GridSpec& grid, const std::ve
         for (uint32_t k = lists.first[c]; k < lists.first[c + 1]; ++k) {
             const uint32_t id = lists.ids[k];
             if (id & CITY_LIST_ROOF_BIT) {
-                const uint32_t first = id & ~CITY_LIST_ROOF_BIT; // a polygon: its fan's triangles
-                for (uint32_t r = first; r <= first + roofs[first].fan; ++r)
-                    top = std::max(top, roofTopInCell(roofs[r], grid, uint32_t(c % grid.cellsX), uint32_t(c / grid.cellsX)));
+                const RoofTriangle& first = roofs[id & ~CITY_LIST_ROOF_BIT]; // a polygon: its fan's triangles
+                top = std::max(top, roofPolygonTopInCell(&first, first.fan + 1, grid, uint32_t(c % grid.cellsX),
+                                                         uint32_t(c / grid.cellsX)));
             } else {
                 top = std::max(top, segments[id].ymax);
             }

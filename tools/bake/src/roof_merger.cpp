@@ -14,21 +14,9 @@ struct Corner {
     double x, y, z;
 };
 
-// y = y0 + gx (x - x0) + gz (z - z0): the plane of a non-vertical triangle.
-struct Plane {
-    double x0 = 0, y0 = 0, z0 = 0, gx = 0, gz = 0;
-    double at(double x, double z) const { return y0 + gx * (x - x0) + gz * (z - z0); }
-};
-
-Plane planeOf(const Corner& a, const Corner& b, const Corner& c) {
-    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z, vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
-    const double det = ux * vz - uz * vx;
-    return {a.x, a.y, a.z, (uy * vz - vy * uz) / det, (ux * vy - vx * uy) / det};
-}
-
 struct Polygon {
     std::vector<uint32_t> corners; // counter-clockwise in plan
-    Plane plane;                   // the plane of its largest triangle
+    RoofTriangle plane;            // its largest input triangle, whose plane it lies in (roofPlaneHeight)
     double area = 0;               // of that triangle (plan): which plane wins a join
     bool joined = false;
     bool alive = true;
@@ -92,14 +80,13 @@ std::vector<Polygon> mergeBuilding(const std::vector<RoofTriangle>& triangles, c
         const RoofTriangle& t = triangles[id];
         Polygon p;
         p.corners = {corner(t.ax, t.ay, t.az), corner(t.bx, t.by, t.bz), corner(t.cx, t.cy, t.cz)};
-        const Corner &a = corners[p.corners[0]], &b = corners[p.corners[1]], &c = corners[p.corners[2]];
-        p.plane = planeOf(a, b, c);
-        p.area = 0.5 * ((b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x));
+        p.plane = t;
+        p.area = 0.5 * roofWinding(t);
         polygons.push_back(std::move(p));
     }
     const auto within = [&](const Polygon& on, const Polygon& other) {
         for (uint32_t k : other.corners)
-            if (!(std::abs(corners[k].y - on.plane.at(corners[k].x, corners[k].z)) <= tolerance))
+            if (!(std::abs(corners[k].y - roofPlaneHeight(on.plane, corners[k].x, corners[k].z)) <= tolerance))
                 return false;
         return true;
     };
@@ -198,7 +185,7 @@ std::vector<RoofTriangle> mergeCoplanarRoofs(const std::vector<RoofTriangle>& tr
             for (size_t k = 0; k < n; ++k) {
                 at[k] = corners[p.corners[(start + k) % n]];
                 if (p.joined) {
-                    const double y = p.plane.at(at[k].x, at[k].z);
+                    const double y = roofPlaneHeight(p.plane, at[k].x, at[k].z);
                     stats.worstSnap = std::max(stats.worstSnap, std::abs(y - at[k].y));
                     at[k].y = double(float(y));
                 }
@@ -220,7 +207,6 @@ std::vector<RoofTriangle> mergeCoplanarRoofs(const std::vector<RoofTriangle>& tr
                     for (size_t r = first; r < out.size(); ++r)
                         out[r].fan = 0;
                     stats.polygons += out.size() - first - 1;
-                    ++stats.split;
                     break;
                 }
         }

@@ -11,7 +11,6 @@ namespace city {
 
 struct RoofMergeStats {
     uint64_t polygons = 0;       // convex polygons written (lone triangles included)
-    uint64_t split = 0;          // joined polygons written as lone triangles after all (float's tilt)
     double worstSnap = 0;        // metres: the most a corner moved (vertically) onto its polygon's plane
 };
 
