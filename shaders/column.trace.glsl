@@ -241,11 +241,13 @@ bool canRise(float y, float tEnter, float tExit)
 // building through a party wall before entering its neighbour: its roof, then the taller neighbour's
 // wall above it) unless met at their very end (a convex corner), then lower walls (stacked parts of one
 // facade fill bottom-up), then the segment id.
-bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint key)
+bool intersectSegment(uint id, float tEnter, float tExit, out float t, out uint key, out bool low)
 {
+    low = false;
     vec2 heights = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).rg);
 #ifdef CITY_SKIP_SEGMENTS
     if (!canRise(heights.y, tEnter, tExit)) {
+        low = true;
         return false; // its top stays below what the column already shows
     }
 #endif
@@ -329,13 +331,15 @@ bool roofPiece(uint id, vec2 a, vec2 b, vec2 c, vec3 h, uint fan, float tEnter, 
 // it). The rows it would fill come out with it (near | top << 16, and tNear, the distance of its near
 // edge), so that drawing it reads nothing again: llvmpipe runs the roof's and the wall's drawing code for
 // every hit.
-bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear)
+bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear, out bool low)
 {
+    low = false;
     uvec4 t0 = texelFetch(uRoofs, roofTexel(id, 0), 0);
     uvec4 t1 = texelFetch(uRoofs, roofTexel(id, 1), 0);
     uvec4 t2 = texelFetch(uRoofs, roofTexel(id, 2), 0);
 #ifdef CITY_SKIP_SEGMENTS
     if (!canRise(uintBitsToFloat(t2.a), tEnter, tExit)) {
+        low = true;
         return false; // its highest corner stays below what the column already shows
     }
 #endif
@@ -363,21 +367,6 @@ bool intersectRoof(uint id, float tEnter, float tExit, out float t, out uint key
     return true;
 }
 #endif
-
-// A list entry (segment, or roof triangle with CITY_LIST_ROOF_BIT) against the ray.
-bool intersectEntry(uint entry, float tEnter, float tExit, out float t, out uint key, out uint rows, out float tNear)
-{
-    rows = 0u;
-    tNear = 0.0;
-    if ((entry & CITY_LIST_ROOF_BIT) != 0u) {
-#ifdef CITY_ROOFS
-        return intersectRoof(entry & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key, rows, tNear);
-#else
-        return false;
-#endif
-    }
-    return intersectSegment(entry, tEnter, tExit, t, key);
-}
 
 // Distances within a few ulps are ties: back-to-back walls are stored with swapped ends, and their hit
 // distances differ by rounding only.
@@ -482,34 +471,18 @@ void generateLines(uint id, float t, uint key, uint rows, float tNear)
     }
 }
 
-// The hits met in the cell being processed, near to far (processCell).
-float gHitT[kMaxHits];
-uint gHitKey[kMaxHits];
-uint gHitId[kMaxHits];
+// The hits met in the cell being processed (processCell): kept in the order met, then sorted near to
+// far; one slot more for the nearest hit that found them full.
+float gHitT[kMaxHits + 1];
+uint gHitKey[kMaxHits + 1];
+uint gHitId[kMaxHits + 1];
 #ifdef CITY_ROOFS
-uint gHitRows[kMaxHits]; // a roof's rows and the distance of its near edge (intersectRoof)
-float gHitNear[kMaxHits];
+uint gHitRows[kMaxHits + 1]; // a roof's rows and the distance of its near edge (intersectRoof)
+float gHitNear[kMaxHits + 1];
 #endif
 
-// Inserts hit n into the sorted hits (insertion sort, near to far); false when they are full.
-bool keepHit(int n, uint id, float t, uint key, uint rows, float tNear)
+void storeHit(int j, uint id, float t, uint key, uint rows, float tNear)
 {
-    if (n == kMaxHits) {
-        return false;
-    }
-    int j = n;
-    CITY_ITERATE;
-    while (j > 0 && before(t, key, gHitT[j - 1], gHitKey[j - 1])) {
-        CITY_ITERATE;
-        gHitT[j] = gHitT[j - 1];
-        gHitKey[j] = gHitKey[j - 1];
-        gHitId[j] = gHitId[j - 1];
-#ifdef CITY_ROOFS
-        gHitRows[j] = gHitRows[j - 1];
-        gHitNear[j] = gHitNear[j - 1];
-#endif
-        --j;
-    }
     gHitT[j] = t;
     gHitKey[j] = key;
     gHitId[j] = id;
@@ -517,68 +490,132 @@ bool keepHit(int n, uint id, float t, uint key, uint rows, float tNear)
     gHitRows[j] = rows;
     gHitNear[j] = tNear;
 #endif
-    return true;
 }
 
+// Keeps a hit in slot n; once kMaxHits are kept, only the nearest hit met after them (the spare, in slot
+// kMaxHits). Appending costs one store: an insertion sort here ran its loop for every entry tested.
+void keepHit(inout int n, inout bool spare, uint id, float t, uint key, uint rows, float tNear)
+{
+    bool nearer = n == kMaxHits && (!spare || before(t, key, gHitT[kMaxHits], gHitKey[kMaxHits]));
+    if (n < kMaxHits || nearer) {
+        storeHit(n, id, t, key, rows, tNear);
+    }
+    spare = spare || nearer;
+    n = min(n + 1, kMaxHits);
+}
+
+// Sorts the kept hits near to far (insertion sort). With a spare, every hit nearer than it is kept (the
+// ones not kept are at least as far), so the hits up to the spare are the next ones in order: the count
+// becomes the spare's place + 1.
+int sortHits(int n, bool spare)
+{
+    n += spare ? 1 : 0;
+    int at = 0;
+    CITY_ITERATE;
+    for (int a = 1; a < n; ++a) {
+        CITY_ITERATE;
+        float t = gHitT[a];
+        uint key = gHitKey[a], id = gHitId[a];
+#ifdef CITY_ROOFS
+        uint rows = gHitRows[a];
+        float tNear = gHitNear[a];
+#else
+        uint rows = 0u;
+        float tNear = 0.0;
+#endif
+        int j = a;
+        CITY_ITERATE;
+        while (j > 0 && before(t, key, gHitT[j - 1], gHitKey[j - 1])) {
+            CITY_ITERATE;
+            storeHit(j, gHitId[j - 1], gHitT[j - 1], gHitKey[j - 1],
+#ifdef CITY_ROOFS
+                     gHitRows[j - 1], gHitNear[j - 1]);
+#else
+                     0u, 0.0);
+#endif
+            --j;
+        }
+        storeHit(j, id, t, key, rows, tNear);
+        at = j;
+    }
+    return spare ? at + 1 : n;
+}
+
+// Has the cell list entries, and can any of them rise above lastPoint (thesis ch. 6)?
+bool cellCanDraw(uvec2 g, float tEnter, float tExit)
+{
+#ifdef CITY_SKIP_CELLS
+    return (g.r >> CITY_CELL_OFFSET_BITS) != 0u && canRise(uintBitsToFloat(g.g), tEnter, tExit);
+#else
+    return (g.r >> CITY_CELL_OFFSET_BITS) != 0u;
+#endif
+}
+
+// Tests and draws the entries of a cell that can draw (cellCanDraw).
 void processCell(uvec2 g, float tEnter, float tExit)
 {
     uint count = g.r >> CITY_CELL_OFFSET_BITS;
-    if (count == 0u) {
-        return;
-    }
-#ifdef CITY_SKIP_CELLS
-    // Thesis ch. 6: nothing in the cell can rise above lastPoint.
-    if (!canRise(uintBitsToFloat(g.g), tEnter, tExit)) {
-        return;
-    }
-#endif
     uint offset = g.r & CITY_CELL_OFFSET_MASK;
     if (count == CITY_CELL_COUNT_IN_LIST) { // a long list: its count comes first (gpu_layout.h "grid")
         count = listEntry(offset);
         ++offset;
     }
 
-    int n = 0;
-    bool overflow = false;
-    // The segments, then the roof triangles (the list's order), in two loops: llvmpipe runs both sides of
-    // a branch, so one loop over both kinds paid for a roof test on every segment and the reverse.
-    uint i = 0u;
+    // The hits in order, in batches: all of them at once when they fit in kMaxHits (nearly always), else
+    // the ones up to the nearest not kept, then the next batch from there. (A separate fallback for
+    // crowded cells, its own copy of the tests and of the drawing, cost every cell a fifth of the frame on
+    // llvmpipe, which runs a loop's body at least once, whichever lanes enter it.)
+    float drawnT = -kInf; // the last hit drawn by earlier batches
+    uint drawnKey = 0u;
+    bool more = true;
     CITY_ITERATE;
-    for (; i < count; ++i) {
+    for (uint batch = 0u; more && batch <= count && !columnDone(); ++batch) {
         CITY_ITERATE;
-        uint id = listEntry(offset + i);
-        float t;
-        uint key;
-        if ((id & CITY_LIST_ROOF_BIT) != 0u) {
-            break;
+        int n = 0;
+        bool spare = false;
+        // The segments, then the roof triangles (the list's order), in two loops: llvmpipe runs both sides
+        // of a branch, so one loop over both kinds paid for a roof test on every segment and the reverse.
+        // Segments come highest first, roofs lowest first and are read from the end (the renderer
+        // orders the lists so, runtime/list_order.h): each loop stops at the first entry too low to rise
+        // above lastPoint.
+        CITY_ITERATE;
+        for (uint i = 0u; i < count; ++i) {
+            CITY_ITERATE;
+            uint id = listEntry(offset + i);
+            float t;
+            uint key;
+            bool low;
+            if ((id & CITY_LIST_ROOF_BIT) != 0u) {
+                break;
+            }
+            if (intersectSegment(id, tEnter, tExit, t, key, low) && before(drawnT, drawnKey, t, key)) {
+                keepHit(n, spare, id, t, key, 0u, 0.0);
+            }
+            if (low) {
+                break;
+            }
         }
-        if (!intersectSegment(id, tEnter, tExit, t, key)) {
-            continue;
-        }
-        if (!keepHit(n, id, t, key, 0u, 0.0)) {
-            overflow = true;
-            break;
-        }
-        ++n;
-    }
 #ifdef CITY_ROOFS
-    CITY_ITERATE;
-    for (; i < count && !overflow; ++i) {
         CITY_ITERATE;
-        uint id = listEntry(offset + i);
-        float t, tNear;
-        uint key, rows;
-        if (!intersectRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key, rows, tNear)) {
-            continue;
+        for (uint r = count; r > 0u; --r) {
+            CITY_ITERATE;
+            uint id = listEntry(offset + r - 1u);
+            float t, tNear;
+            uint key, rows;
+            bool low;
+            if ((id & CITY_LIST_ROOF_BIT) == 0u) {
+                break;
+            }
+            if (intersectRoof(id & ~CITY_LIST_ROOF_BIT, tEnter, tExit, t, key, rows, tNear, low) && before(drawnT, drawnKey, t, key)) {
+                keepHit(n, spare, id, t, key, rows, tNear);
+            }
+            if (low) {
+                break;
+            }
         }
-        if (!keepHit(n, id, t, key, rows, tNear)) {
-            overflow = true;
-            break;
-        }
-        ++n;
-    }
 #endif
-    if (!overflow) {
+        n = sortHits(n, spare);
+        more = spare;
         CITY_ITERATE;
         for (int j = 0; j < n && !columnDone(); ++j) {
             CITY_ITERATE;
@@ -588,40 +625,8 @@ void processCell(uvec2 g, float tEnter, float tExit)
             generateLines(gHitId[j], gHitT[j], gHitKey[j], 0u, 0.0);
 #endif
         }
-        return;
-    }
-    // More hits than registers: select the next nearest hit repeatedly (order is the same).
-    float lastT = -kInf;
-    uint lastKey = 0u;
-    CITY_ITERATE;
-    for (uint round = 0u; round <= count && !columnDone(); ++round) {
-        CITY_ITERATE;
-        float bestT = kInf;
-        uint bestKey = 0xFFFFFFFFu, bestId = 0u, bestRows = 0u;
-        float bestNear = 0.0;
-        bool found = false;
-        CITY_ITERATE;
-        for (uint i = 0u; i < count; ++i) {
-            CITY_ITERATE;
-            uint id = listEntry(offset + i);
-            float t, tNear;
-            uint key, rows;
-            if (intersectEntry(id, tEnter, tExit, t, key, rows, tNear) && before(lastT, lastKey, t, key) &&
-                (!found || before(t, key, bestT, bestKey))) {
-                bestT = t;
-                bestKey = key;
-                bestId = id;
-                bestRows = rows;
-                bestNear = tNear;
-                found = true;
-            }
-        }
-        if (!found) {
-            break;
-        }
-        generateLines(bestId, bestT, bestKey, bestRows, bestNear);
-        lastT = bestT;
-        lastKey = bestKey;
+        drawnT = n > 0 ? gHitT[n - 1] : drawnT;
+        drawnKey = n > 0 ? gHitKey[n - 1] : drawnKey;
     }
 }
 
@@ -764,19 +769,56 @@ void terrainCursorAt(float t)
     }
 }
 
+#ifdef CITY_ROOFS
+// Ground that would rise past a waiting roof's near edge is not drawn by the march itself: the march
+// stops there and its caller draws it with span() (which draws the roof first), outside the march's loop.
+// span() is a loop (one store for up to three pieces): in the march's body llvmpipe ran it at every
+// sample line, a tenth of a frame from above.
+bool gGroundDue = false;
+int gGroundDueTop = 0;
+float gGroundDueHeight = 0.0;
+
+void drawGroundDue()
+{
+    if (gGroundDue) {
+        gGroundDue = false;
+        span(gGroundDueTop, uint(CITY_CLASS_GROUND), 0u, vec2(gGroundDueHeight, 0.0));
+    }
+}
+#endif
+
 // The ground rises to the terrain at distance t; false (and nothing drawn) once no terrain this far or
-// farther can rise above the filled rows any more.
+// farther can rise above the filled rows any more, or when the ground is due past a waiting roof.
 bool groundRisesAt(float t)
 {
     if (max(rowAt(t, uTallestWall), gHorizonRow) <= gLast) {
         return false;
     }
     float h = terrainAt(gEye + gDir * t);
-    span(rowAt(t, h), uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
+    int top = rowAt(t, h);
+#ifdef CITY_ROOFS
+    if (gRoofPending && min(top, uViewport.y) > gRoofNear) {
+        gGroundDue = true;
+        gGroundDueTop = top;
+        gGroundDueHeight = h;
+        return false;
+    }
+#endif
+    emitSpan(top, uint(CITY_CLASS_GROUND), 0u, vec2(h, 0.0));
     return true;
 }
 
+bool groundDue()
+{
+#ifdef CITY_ROOFS
+    return gGroundDue;
+#else
+    return false;
+#endif
+}
+
 // The ground up to tTo: every sample line the cursor meets before it (the cursor moves on), then tTo.
+// Stops early where the ground is due past a waiting roof (groundDue()); called again, it goes on.
 void marchTerrainTo(float tTo)
 {
     vec2 next = vec2(terrainLineT(0), terrainLineT(1));
@@ -790,7 +832,9 @@ void marchTerrainTo(float tTo)
             next[axis] = terrainLineT(axis);
         }
         if (!groundRisesAt(t)) {
-            terrainCursorAt(tTo); // the lines left before tTo cannot rise either
+            if (!groundDue()) {
+                terrainCursorAt(tTo); // the lines left before tTo cannot rise either
+            }
             break;
         }
         if (t >= tTo) {
@@ -808,21 +852,35 @@ void marchTerrain(float tFrom, float tTo)
         return;
     }
     vec2 stride = vec2(uTerrainCell) / max(abs(gDir), vec2(1e-30));
-    if ((tTo - tFrom) / min(stride.x, stride.y) > 512.0) {
-        float even = (tTo - tFrom) / 512.0;
-        float t = tFrom;
-        CITY_ITERATE;
-        for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
-            CITY_ITERATE;
-            t = min(t + even, tTo);
-            if (!groundRisesAt(t)) {
-                break;
-            }
-        }
-        return;
+    bool even = (tTo - tFrom) / min(stride.x, stride.y) > 512.0;
+    float step = (tTo - tFrom) / 512.0;
+    float t = tFrom;
+    if (!even) {
+        terrainCursorAt(tFrom);
     }
-    terrainCursorAt(tFrom);
-    marchTerrainTo(tTo);
+    CITY_ITERATE;
+    for (int round = 0; round < 514; ++round) { // more than one where the ground is due past a roof
+        CITY_ITERATE;
+        if (even) {
+            CITY_ITERATE;
+            for (int i = 0; i < 514 && t < tTo && !columnDone(); ++i) {
+                CITY_ITERATE;
+                t = min(t + step, tTo);
+                if (!groundRisesAt(t)) {
+                    t = groundDue() ? t : tTo;
+                    break;
+                }
+            }
+        } else {
+            marchTerrainTo(tTo);
+        }
+        if (!groundDue()) {
+            break;
+        }
+#ifdef CITY_ROOFS
+        drawGroundDue();
+#endif
+    }
 }
 
 // Beyond this distance the clamped height field no longer changes along the ray: the ray has left the
@@ -884,99 +942,140 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
     ivec2 failedPair = ivec2(-1); // the level-1 block that could rise when last tried
     int quiet = 0;                // cells walked in a row that drew nothing
 #endif
+    // Two loops, for llvmpipe, which runs a loop's whole body at every step for every lane, whichever
+    // branches they take: the inner one walks cells (the terrain, the steps, the skips) until a cell has
+    // list entries that can rise above lastPoint, the outer one tests and draws that cell's entries. A
+    // cell with nothing to draw then costs the walk alone, not the tests and the drawing too.
+    // A pause is saved after the loops, for the same reason.
+    RayState pause;
+    bool begun = false; // a cell is begun (g, tEnter, tExit and its start state below are its)
+    uvec2 g = uvec2(0u);
+    float tx = kInf, tz = kInf, tExit = tEnter;
+    int startLast = gLast, startCount = outputCount();
+    uint startClass = gLastClass;
+    float startT = tEnter;
     CITY_ITERATE;
-    for (int k = 0; k < maxSteps; ++k) {
+    for (int round = 0; round < 2 * maxSteps + 2; ++round) { // a drawn cell, or ground due past a roof, each
         CITY_ITERATE;
-        if (uIterationBudget > 0 && gIterations > uIterationBudget) {
-            saveRay(kPhaseWalk, cell, tEnter, gLast, gLastClass, outputCount(), outputNextBegin(false));
-            gPaused = true;
-            return;
+#if defined(CITY_ROOFS) && defined(CITY_TERRAIN)
+        if (gGroundDue) {
+            drawGroundDue();
+        } else
+#endif
+        if (begun) {
+            processCell(g, tEnter, tExit);
         }
-        // Where this cell starts: the resume point if the GS window fills inside it.
-        int startLast = gLast, startCount = outputCount();
-        uint startClass = gLastClass;
-        float startT = tEnter;
-#ifdef CITY_EARLY_EXIT
-        // Ray above the tallest wall and unable to rise in the column any more: stop (thesis ch. 6).
-        if (max(rowAt(tEnter, uTallestWall), gHorizonRow) <= gLast) {
-            return;
-        }
+        CITY_ITERATE;
+        for (int k = 0; k < maxSteps; ++k) {
+            CITY_ITERATE;
+            if (begun) { // the begun cell's end: its terrain, then the step to the next cell
+#ifdef CITY_TERRAIN
+                // Voxel Space: the ground rises to the terrain at every line of terrain samples the step
+                // crosses and at its end. Sampled at the step's end alone, a crest between (terrain samples
+                // finer than the cells: the Linz tile's 2 m under 5.5 m cells) was cut off: sky over a
+                // hillside's silhouette.
+                marchTerrainTo(tExit);
+                if (groundDue()) {
+                    break; // the outer loop draws it, then this loop goes on with the cell's terrain
+                }
 #endif
 #ifdef CITY_HEIGHT_PYRAMID
-        // Skip the largest block around the cell in which nothing can rise above the filled rows: every
-        // span the walk would generate in it stays below lastPoint, so skipping changes no pixel. After
-        // a skip the next block tried is one level coarser; after cells walked, the finest once two in a
-        // row drew nothing, else none (where cells keep drawing, as seen from above, blocks rarely skip
-        // and would only cost fetches).
-        ivec2 far;
-        if (level == 1 && cell >> 1 == failedPair) {
-            level = 0; // tried from a cell before; it can only succeed when the walk enters another
-        }
-        CITY_ITERATE;
-        while (level > 0 && blockCanRise(level, cell, stepDir, tEnter, t1, far)) {
-            CITY_ITERATE;
-            if (level == 1) {
-                failedPair = cell >> 1;
-            }
-            --level;
-        }
-        if (level > 0) {
-            jumpPast(cell, tEnter, stepDir, far, 1 << level);
-#ifdef CITY_TERRAIN
-            terrainCursorAt(tEnter); // the skipped block's terrain stays below the filled rows
+                quiet = gLast == startLast ? quiet + 1 : 0;
+                level = quiet >= 2 ? min(1, uPyramidTop) : 0;
 #endif
-            level = (cell[0] & ((2 << level) - 1)) == 0 || (cell[1] & ((2 << level) - 1)) == 0 ? min(level + 1, uPyramidTop) : level;
-            if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+                if (outputFull()) { // the next pass resumes at the start of this cell
+                    pause = RayState(cell, startT, startLast, startClass, startCount, outputNextBegin(true), kPhaseWalk);
+                    gPaused = true;
+                    break;
+                }
+                if (columnDone() || tExit >= t1) {
+                    return;
+                }
+                if (tx <= tz) { // ties (a grid corner) step x first, then z through a zero-length cell
+                    cell.x += stepDir.x;
+                } else {
+                    cell.y += stepDir.y;
+                }
+                if (any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+                    return;
+                }
+                tEnter = tExit;
+                begun = false;
+            }
+            if (uIterationBudget > 0 && gIterations > uIterationBudget) {
+                pause = RayState(cell, tEnter, gLast, gLastClass, outputCount(), outputNextBegin(false), kPhaseWalk);
+                gPaused = true;
+                break;
+            }
+            // Where this cell starts: the resume point if the GS window fills inside it.
+            startLast = gLast;
+            startCount = outputCount();
+            startClass = gLastClass;
+            startT = tEnter;
+#ifdef CITY_EARLY_EXIT
+            // Ray above the tallest wall and unable to rise in the column any more: stop (thesis ch. 6).
+            if (max(rowAt(tEnter, uTallestWall), gHorizonRow) <= gLast) {
                 return;
             }
-            continue;
-        }
 #endif
-        uvec2 g = texelFetch(uGrid, cell, 0).rg;
-        CITY_COUNT(gCountCells);
-#ifdef CITY_EMPTY_SPACE
-        if ((g.r >> CITY_CELL_OFFSET_BITS) == 0u) {
-            int d = int(texelFetch(uEmptyDistance, cell, 0).r);
-            if (d >= 2) {
-                jumpEmptySquare(cell, tEnter, stepDir, d);
+#ifdef CITY_HEIGHT_PYRAMID
+            // Skip the largest block around the cell in which nothing can rise above the filled rows:
+            // every span the walk would generate in it stays below lastPoint, so skipping changes no pixel.
+            // After a skip the next block tried is one level coarser; after cells walked, the finest once
+            // two in a row drew nothing, else none (where cells keep drawing, as seen from above, blocks
+            // rarely skip and would only cost fetches).
+            ivec2 far;
+            if (level == 1 && cell >> 1 == failedPair) {
+                level = 0; // tried from a cell before; it can only succeed when the walk enters another
+            }
+            CITY_ITERATE;
+            while (level > 0 && blockCanRise(level, cell, stepDir, tEnter, t1, far)) {
+                CITY_ITERATE;
+                if (level == 1) {
+                    failedPair = cell >> 1;
+                }
+                --level;
+            }
+            if (level > 0) {
+                jumpPast(cell, tEnter, stepDir, far, 1 << level);
+#ifdef CITY_TERRAIN
+                terrainCursorAt(tEnter); // the skipped block's terrain stays below the filled rows
+#endif
+                level = (cell[0] & ((2 << level) - 1)) == 0 || (cell[1] & ((2 << level) - 1)) == 0 ? min(level + 1, uPyramidTop) : level;
                 if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
                     return;
                 }
                 continue;
             }
-        }
 #endif
-        float tx = nextCrossing(0, cell, stepDir);
-        float tz = nextCrossing(1, cell, stepDir);
-        float tExit = max(tEnter, min(min(tx, tz), t1));
-        processCell(g, tEnter, tExit);
-#ifdef CITY_TERRAIN
-        // Voxel Space: the ground rises to the terrain at every line of terrain samples the step crosses
-        // and at its end. Sampled at the step's end alone, a crest between (terrain samples finer than the
-        // cells: the Linz tile's 2 m under 5.5 m cells) was cut off: sky over a hillside's silhouette.
-        marchTerrainTo(tExit);
+            g = texelFetch(uGrid, cell, 0).rg;
+            CITY_COUNT(gCountCells);
+#ifdef CITY_EMPTY_SPACE
+            if ((g.r >> CITY_CELL_OFFSET_BITS) == 0u) {
+                int d = int(texelFetch(uEmptyDistance, cell, 0).r);
+                if (d >= 2) {
+                    jumpEmptySquare(cell, tEnter, stepDir, d);
+                    if (tEnter >= t1 || any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
+                        return;
+                    }
+                    continue;
+                }
+            }
 #endif
-#ifdef CITY_HEIGHT_PYRAMID
-        quiet = gLast == startLast ? quiet + 1 : 0;
-        level = quiet >= 2 ? min(1, uPyramidTop) : 0;
-#endif
-        if (outputFull()) {
-            saveRay(kPhaseWalk, cell, startT, startLast, startClass, startCount, outputNextBegin(true));
-            gPaused = true;
-            return;
+            tx = nextCrossing(0, cell, stepDir);
+            tz = nextCrossing(1, cell, stepDir);
+            tExit = max(tEnter, min(min(tx, tz), t1));
+            begun = true;
+            if (cellCanDraw(g, tEnter, tExit)) {
+                break; // the outer loop tests and draws its entries, then this loop ends the cell
+            }
         }
-        if (columnDone() || tExit >= t1) {
-            return;
+        if (gPaused) {
+            break;
         }
-        if (tx <= tz) { // ties (a grid corner) step x first, then z through a zero-length cell
-            cell.x += stepDir.x;
-        } else {
-            cell.y += stepDir.y;
-        }
-        if (any(lessThan(cell, ivec2(0))) || any(greaterThanEqual(cell, uCells))) {
-            return;
-        }
-        tEnter = tExit;
+    }
+    if (gPaused) {
+        saveRay(pause.phase, pause.cell, pause.tEnter, pause.last, pause.lastClass, pause.count, pause.windowBegin);
     }
 }
 

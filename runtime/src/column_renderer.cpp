@@ -7,6 +7,7 @@
 #include "city/gpu_layout.h"
 #include "city/ground_layout.h"
 #include "city/height_pyramid.h"
+#include "city/list_order.h"
 #include "city/wedge_fan.h"
 #include "gl_debug.h"
 #include "shader_program.h"
@@ -307,7 +308,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     s.spansPerPass = options.spansPerPass > 0 ? std::min(options.spansPerPass, spanLimit) : spanLimit;
 
     s.grid = uploadIntegerTexture(city.grid, GL_RG32UI, GL_RG_INTEGER, "grid", maxTexture);
-    s.lists = uploadIntegerTexture(city.lists, GL_R32UI, GL_RED_INTEGER, "lists", maxTexture);
+    // Each cell in the order the trace reads it: its loops stop at the first entry too low to draw.
+    s.lists = uploadIntegerTexture(listsInTraceOrder(city), GL_R32UI, GL_RED_INTEGER, "lists", maxTexture);
     s.segments = uploadIntegerTexture(city.segments, GL_RGBA32UI, GL_RGBA_INTEGER, "segments", maxTexture);
     s.roofs = uploadIntegerTexture(city.roofs, GL_RGBA32UI, GL_RGBA_INTEGER, "roofs", maxTexture);
     s.hasRoofs = city.manifest.roofCount > 0 && options.roofs;

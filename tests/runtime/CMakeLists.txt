@@ -29,3 +29,5 @@ city_add_test(picking_test SOURCES picking_test.cpp LIBS city_runtime city_bake 
 # Issue 12, the picture: the ground layout from the walls (CPU), and the natural and classic looks (gl).
 city_add_test(ground_layout_test SOURCES ground_layout_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm)
 city_add_test(natural_look_test SOURCES natural_look_test.cpp scene_fixture.cpp LIBS city_runtime city_bake glm::glm LABELS gl)
+# The cell lists in the trace's order (GL-free), and a wall listed behind a lower one drawn (gl).
+city_add_test(list_order_test SOURCES list_order_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm LABELS gl)

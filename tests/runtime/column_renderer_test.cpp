@@ -253,7 +253,7 @@ TEST_F(ColumnRendererTest, BackToBackPartyWallsShowTheLowerRoof)
 // Many thin walls behind each other whose tops, seen from (0, 1, 0), rise by half a degree each (3 pixel
 // rows at 360 rows for 60 degrees): the centre columns need about one span per wall, more than one
 // geometry-shader invocation can emit. 8 m cells hold 16 walls, so a cell has more hits than the
-// shader sorts in registers and the selection fallback runs too.
+// shader keeps at once and it draws them in batches.
 BakedCity staircase(int walls)
 {
     std::vector<Box> boxes;
