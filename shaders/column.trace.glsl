@@ -85,6 +85,12 @@ const int kPhaseStart = 0;  // from the eye again (a GS window filled before the
 const int kPhaseWalk = 1;   // walk on from `cell`, entered at tEnter
 const int kPhaseFinish = 2; // the walk is over: ground to the horizon, then sky
 const int kPhaseDone = 3;   // count: the ray's output in all (spans recorded, or GS strip pairs)
+struct RoofWait { // a roof waiting for a span to rise past its near edge (span(), roofSpan())
+    vec2 hit;
+    int near, top;
+    uint id;
+    int pending; // 0 or 1
+};
 struct RayState {
     ivec2 cell;
     float tEnter;
@@ -93,6 +99,7 @@ struct RayState {
     int count;      // outputCount() at the resume point
     int windowBegin;
     int phase;
+    RoofWait roof;  // kept across passes, so that where a pass ends cannot change the image
 };
 layout(std430, binding = CITY_SSBO_RAY_STATES) buffer RayStates { RayState uRayState[]; };
 
@@ -157,12 +164,32 @@ void emitSpan(int top, uint cls, uint segment, vec2 hit)
 #ifdef CITY_ROOFS
 // A roof whose near edge projects above lastPoint (an eave overhanging its wall, a wall a few centimetres
 // behind the roof's outline, a carport): the rows below that edge show what lies beyond it, so the roof
-// waits there (rows [gRoofNear, gRoofTop)) until a later span rises past its edge. Not kept across passes.
+// waits there (rows [gRoofNear, gRoofTop)) until a later span rises past its edge. A paused ray keeps it.
 bool gRoofPending = false;
 int gRoofNear = 0, gRoofTop = 0;
 uint gRoofId = 0u;
 vec2 gRoofHit = vec2(0.0);
 #endif
+
+RoofWait roofWaitNow()
+{
+#ifdef CITY_ROOFS
+    return RoofWait(gRoofHit, gRoofNear, gRoofTop, gRoofId, gRoofPending ? 1 : 0);
+#else
+    return RoofWait(vec2(0.0), 0, 0, 0u, 0);
+#endif
+}
+
+void roofWaitRestore(RoofWait wait)
+{
+#ifdef CITY_ROOFS
+    gRoofPending = wait.pending != 0;
+    gRoofNear = wait.near;
+    gRoofTop = wait.top;
+    gRoofId = wait.id;
+    gRoofHit = wait.hit;
+#endif
+}
 
 // Fills rows [gLast, top) with one span, if top is above gLast (below a waiting roof's edge, then the roof).
 // One emitSpan in the code, in a loop of as many pieces as there are: llvmpipe runs every inlined copy
@@ -717,9 +744,9 @@ bool blockCanRise(int L, ivec2 cell, ivec2 stepDir, float tEnter, float t1, out 
 }
 #endif
 
-void saveRay(int phase, ivec2 cell, float tEnter, int last, uint lastClass, int count, int windowBegin)
+void saveRay(int phase, ivec2 cell, float tEnter, int last, uint lastClass, int count, int windowBegin, RoofWait roof)
 {
-    uRayState[gRay] = RayState(cell, tEnter, last, lastClass, count, windowBegin, phase);
+    uRayState[gRay] = RayState(cell, tEnter, last, lastClass, count, windowBegin, phase, roof);
     if (phase != kPhaseDone) {
         atomicAdd(uPending, 1u);
     }
@@ -755,17 +782,27 @@ bool gridInterval(out float t0, out float t1)
 // alone, so a march resumed anywhere (a grid step, a block skipped, a pass) meets it at the same distance.
 vec2 gTerrainLine = vec2(0.0); // next sample line crossed, per axis (index from the terrain's origin)
 
-float terrainLineT(int axis)
+float terrainLineAt(int axis, float line)
 {
-    return gDir[axis] == 0.0 ? kInf : (uTerrainOrigin[axis] + gTerrainLine[axis] * uTerrainCell - gEye[axis]) / gDir[axis];
+    return gDir[axis] == 0.0 ? kInf : (uTerrainOrigin[axis] + line * uTerrainCell - gEye[axis]) / gDir[axis];
 }
 
-// Points the cursor at the first sample lines at or beyond distance t, in the ray's direction.
+float terrainLineT(int axis) { return terrainLineAt(axis, gTerrainLine[axis]); }
+
+// Points the cursor at the first sample lines beyond distance t, in the ray's direction: by the lines'
+// own distances, the march's rule (it takes every line at or before its end), so that a march skipped
+// to t and one run to t leave the same cursor. The guess from the position at t can be a line off
+// either way by rounding (a line then sampled twice, or never).
 void terrainCursorAt(float t)
 {
     for (int axis = 0; axis < 2; ++axis) {
         float p = (gEye[axis] + gDir[axis] * t - uTerrainOrigin[axis]) / uTerrainCell;
-        gTerrainLine[axis] = gDir[axis] > 0.0 ? floor(p) + 1.0 : ceil(p) - 1.0;
+        float step = gDir[axis] > 0.0 ? 1.0 : -1.0;
+        float line = gDir[axis] > 0.0 ? floor(p) + 1.0 : ceil(p) - 1.0;
+        if (gDir[axis] != 0.0) {
+            line += terrainLineAt(axis, line) <= t ? step : (terrainLineAt(axis, line - step) > t ? -step : 0.0);
+        }
+        gTerrainLine[axis] = line;
     }
 }
 
@@ -914,7 +951,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
     if (!resume) {
         marchTerrain(0.0, t0); // an eye outside the grid: the ground up to it
         if (outputFull()) {
-            saveRay(kPhaseStart, ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, outputNextBegin(true));
+            saveRay(kPhaseStart, ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, outputNextBegin(true), roofWaitNow());
             gPaused = true;
             return;
         }
@@ -954,6 +991,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
     int startLast = gLast, startCount = outputCount();
     uint startClass = gLastClass;
     float startT = tEnter;
+    RoofWait startRoof = roofWaitNow();
     CITY_ITERATE;
     for (int round = 0; round < 2 * maxSteps + 2; ++round) { // a drawn cell, or ground due past a roof, each
         CITY_ITERATE;
@@ -974,7 +1012,17 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
                 // crosses and at its end. Sampled at the step's end alone, a crest between (terrain samples
                 // finer than the cells: the Linz tile's 2 m under 5.5 m cells) was cut off: sky over a
                 // hillside's silhouette.
+#ifdef CITY_HEIGHT_PYRAMID
+                // Terrain that cannot rise above the filled rows anywhere in the cell (level 0 of the pyramid
+                // bounds it) is not marched: the march is a third of a frame from above.
+                if (canRise(texelFetch(uHeightPyramid, cell, 0).r, tEnter, tExit)) {
+                    marchTerrainTo(tExit);
+                } else {
+                    terrainCursorAt(tExit);
+                }
+#else
                 marchTerrainTo(tExit);
+#endif
                 if (groundDue()) {
                     break; // the outer loop draws it, then this loop goes on with the cell's terrain
                 }
@@ -984,7 +1032,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
                 level = quiet >= 2 ? min(1, uPyramidTop) : 0;
 #endif
                 if (outputFull()) { // the next pass resumes at the start of this cell
-                    pause = RayState(cell, startT, startLast, startClass, startCount, outputNextBegin(true), kPhaseWalk);
+                    pause = RayState(cell, startT, startLast, startClass, startCount, outputNextBegin(true), kPhaseWalk, startRoof);
                     gPaused = true;
                     break;
                 }
@@ -1003,7 +1051,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
                 begun = false;
             }
             if (uIterationBudget > 0 && gIterations > uIterationBudget) {
-                pause = RayState(cell, tEnter, gLast, gLastClass, outputCount(), outputNextBegin(false), kPhaseWalk);
+                pause = RayState(cell, tEnter, gLast, gLastClass, outputCount(), outputNextBegin(false), kPhaseWalk, roofWaitNow());
                 gPaused = true;
                 break;
             }
@@ -1012,6 +1060,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
             startCount = outputCount();
             startClass = gLastClass;
             startT = tEnter;
+            startRoof = roofWaitNow();
 #ifdef CITY_EARLY_EXIT
             // Ray above the tallest wall and unable to rise in the column any more: stop (thesis ch. 6).
             if (max(rowAt(tEnter, uTallestWall), gHorizonRow) <= gLast) {
@@ -1075,7 +1124,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
         }
     }
     if (gPaused) {
-        saveRay(pause.phase, pause.cell, pause.tEnter, pause.last, pause.lastClass, pause.count, pause.windowBegin);
+        saveRay(pause.phase, pause.cell, pause.tEnter, pause.last, pause.lastClass, pause.count, pause.windowBegin, pause.roof);
     }
 }
 
@@ -1092,7 +1141,7 @@ void traceRay(int ray, vec2 dir)
     // h.w = dot(dir, forward) > 0 for every ray on screen while |pitch| < 90 degrees (the camera clamps it).
     gHorizonRow = h.w > 1e-6 ? ndcToRow(clamp(h.y / h.w, -kBig, kBig)) : uViewport.y;
 
-    RayState state = RayState(ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, 0, kPhaseStart);
+    RayState state = RayState(ivec2(0), 0.0, 0, uint(CITY_CLASS_GROUND), 0, 0, kPhaseStart, RoofWait(vec2(0.0), 0, 0, 0u, 0));
     if (uPass > 0) {
         state = uRayState[ray];
         if (state.phase == kPhaseDone) {
@@ -1101,6 +1150,7 @@ void traceRay(int ray, vec2 dir)
     }
     gLast = state.last;
     gLastClass = state.lastClass;
+    roofWaitRestore(state.roof);
     outputResume(state.count, state.windowBegin);
     if (state.phase <= kPhaseWalk) {
         traverse(state.phase == kPhaseWalk, state.cell, state.tEnter);
@@ -1110,6 +1160,7 @@ void traceRay(int ray, vec2 dir)
     }
     int finishLast = gLast, finishCount = outputCount();
     uint finishClass = gLastClass;
+    RoofWait finishRoof = roofWaitNow();
 #ifdef CITY_TERRAIN
     float t0, t1;
     marchTerrain(gridInterval(t0, t1) ? t1 : 0.0, terrainEnd()); // beyond the grid
@@ -1119,10 +1170,10 @@ void traceRay(int ray, vec2 dir)
         span(uViewport.y, uint(CITY_CLASS_SKY), 0u, gEye);
     }
     if (outputFull()) {
-        saveRay(kPhaseFinish, ivec2(0), 0.0, finishLast, finishClass, finishCount, outputNextBegin(true));
+        saveRay(kPhaseFinish, ivec2(0), 0.0, finishLast, finishClass, finishCount, outputNextBegin(true), finishRoof);
         return;
     }
-    saveRay(kPhaseDone, ivec2(0), 0.0, gLast, gLastClass, outputCount(), 0);
+    saveRay(kPhaseDone, ivec2(0), 0.0, gLast, gLastClass, outputCount(), 0, roofWaitNow());
     atomicMax(uMaxCount, uint(outputCount()));
     outputDone();
 }

@@ -166,6 +166,46 @@ TEST_F(GlTest, AnEaveSeenFromBelowPaintsNoRoofOverWhatLiesBeyondIt) {
     EXPECT_LE(p.roofs.interiorFraction(), 0.005) << describe(p.roofs);
 }
 
+// Eaved houses seen from above: each roof's near edge projects above the ground in front of it, so the
+// roof waits for the wall under its eave to rise past that edge. A walk paused between cells (a small
+// loop budget, a small GS window) must resume with the waiting roof: once it was not part of the saved
+// state, and a pause there drew the wall or the ground where the roof is.
+TEST_F(GlTest, AWaitingRoofSurvivesAPausedWalk) {
+    BakedInput s;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j)
+            addEavedBox(s.input, 14.0 * i, 40 + 14.0 * j, 14.0 * i + 8, 48 + 14.0 * j, 4.0 + 3.0 * ((i + j) % 3), 1.2);
+    BakeOptions bake;
+    bake.cellSize = 1.0f; // the eave and the wall under it in different cells
+    s.baked = bakeScene(s.input, bake, s.report);
+    const CameraPose pose{{25, 30, 10}, 90, -35};
+    for (const Pipeline pipeline : {Pipeline::Geometry, Pipeline::Compute}) {
+        ColumnRendererOptions whole;
+        whole.pipeline = pipeline;
+        whole.iterationBudget = -1;
+        ColumnRendererOptions paused = whole;
+        paused.iterationBudget = 24;
+        paused.spansPerPass = pipeline == Pipeline::Geometry ? 3 : 0;
+        ColumnRenderer a(s.baked, whole), b(s.baked, paused);
+        RenderTarget ta(kView.width, kView.height), tb(kView.width, kView.height);
+        ta.bind();
+        const FrameStats sa = a.render(pose, kView, Shading::Classes, false);
+        const ImageRGBA8 ia = ta.readColor();
+        tb.bind();
+        const FrameStats sb = b.render(pose, kView, Shading::Classes, false);
+        const ImageRGBA8 ib = tb.readColor();
+        const char* what = pipeline == Pipeline::Geometry ? "geometry" : "compute";
+        EXPECT_GT(sb.passes, sa.passes + 5) << what << ": the small budget must pause walks";
+        int roofPixels = 0;
+        for (int y = 0; y < kView.height; ++y)
+            for (int x = 0; x < kView.width; ++x)
+                roofPixels += ia.rgb(x, y) == CITY_COLOR_CEILING ? 1 : 0; // roofs and lids
+        EXPECT_GT(roofPixels, 2000) << what << ": the roofs are in view";
+        EXPECT_EQ(compareClassImages(ib, ia).differing, 0u) << what;
+        EXPECT_EQ(tb.readDepth(), ta.readDepth()) << what;
+    }
+}
+
 // A building open toward the eye, as the input has it (no wall on that side and no floor: a part whose
 // neighbour the input left out, like one of the Rotterdam sample's), seen from above: the rays entering
 // through the open side meet its back wall first. Its ceiling once ran from lastPoint, which painted roof

@@ -123,11 +123,11 @@
 #define CITY_SSBO_PASSES 0     /* uint pending rays, uint most output of any ray (CITY_PASS_WORDS) */
 #define CITY_SSBO_COUNTERS 1   /* CITY_COUNTER_WORDS uints: cells, segment tests, hits, spans, rays */
 #define CITY_SSBO_WEDGES 2     /* vec4 per wedge boundary: (t_k, 0, t of wedge k's middle line, 0) */
-#define CITY_SSBO_RAY_STATES 4 /* CITY_RAY_STATE_WORDS words per ray (column.rays.glsl RayState) */
+#define CITY_SSBO_RAY_STATES 4 /* CITY_RAY_STATE_WORDS words per ray (column.trace.glsl RayState) */
 #define CITY_SSBO_PICK 5       /* CITY_PICK_WORDS uints: found (0 none, 1 sky fill, 2 span), span info word */
 #define CITY_PASS_WORDS 2
 #define CITY_COUNTER_WORDS 5
-#define CITY_RAY_STATE_WORDS 8
+#define CITY_RAY_STATE_WORDS 14
 #define CITY_PICK_WORDS 2
 /* Hit sort key (column.trace.glsl intersectSegment): order class << 30 | whole metres above the ground
  * (8 bits) << CITY_SORT_ID_BITS | the segment id's low CITY_SORT_ID_BITS bits (ties only). */
