@@ -328,14 +328,19 @@ void clipToEdge(vec2 p, vec2 q, inout vec3 range)
     }
 }
 
-// The ray's distances over roof polygon `id` inside [tEnter, tExit] (range.xy, with the slack; range.z the
-// exact entry), and the roof's heights at range.x and range.y: the fan of its first triangle a, b, c
+// The ray's distances over roof polygon `id` from tEnter on (range.xy, with the slack; range.z the exact
+// entry), when the ray is over it by tExit, and the roof's heights at range.x and range.y: the piece from
+// the cell on to the polygon's far edge, so that a roof crossing many cells is one hit, in the first cell
+// where the ray is over it (a later cell that lists it again finds the rest of a piece already drawn, at
+// or below lastPoint: dropped). The price: something inside the polygon's outline beyond that cell that
+// rises above the roof (a dormer in a hole the bake covers) shows only above the roof's farthest rows.
+// It is the fan of its first triangle a, b, c
 // (plan; corner heights h) and `fan` more, each adding its corner c (gpu_layout.h "roofs", v6), clipped
 // edge by edge; the heights from the first triangle's plane, which the whole polygon lies in.
 bool roofPiece(uint id, vec2 a, vec2 b, vec2 c, vec3 h, uint fan, float tEnter, float tExit, out vec3 range,
                out float yLo, out float yHi)
 {
-    range = vec3(tEnter, tExit, tEnter);
+    range = vec3(tEnter, kInf, tEnter);
     clipToEdge(a, b, range);
     clipToEdge(b, c, range);
     vec2 last = c;
@@ -350,11 +355,11 @@ bool roofPiece(uint id, vec2 a, vec2 b, vec2 c, vec3 h, uint fan, float tEnter, 
     vec2 grad = vec2((h.y - h.x) * ac.y - (h.z - h.x) * ab.y, (h.z - h.x) * ab.x - (h.y - h.x) * ac.x) / det;
     yLo = h.x + dot(grad, gEye + gDir * range.x - a);
     yHi = h.x + dot(grad, gEye + gDir * range.y - a);
-    return range.y > range.x;
+    return range.y > range.x && range.z <= tExit + 2.0 * kHitSlack;
 }
 
-// Ray against roof polygon `id` (its first triangle) inside the cell: it counts from where the ray enters
-// it. Roofs sort after walls at the same distance (the wall under an eave comes first, then the roof above
+// Ray against roof polygon `id` (its first triangle) in the cell: it counts from where the ray enters it
+// (roofPiece). Roofs sort after walls at the same distance (the wall under an eave comes first, then the roof above
 // it). The rows it would fill come out with it (near | top << 16, and tNear, the distance of its near
 // edge), so that drawing it reads nothing again: llvmpipe runs the roof's and the wall's drawing code for
 // every hit.

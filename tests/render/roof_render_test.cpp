@@ -166,6 +166,36 @@ TEST_F(GlTest, AnEaveSeenFromBelowPaintsNoRoofOverWhatLiesBeyondIt) {
     EXPECT_LE(p.roofs.interiorFraction(), 0.005) << describe(p.roofs);
 }
 
+// A 40 m flat roof over 2 m cells, seen from above: a ray crosses it in some twenty cells, and it is one
+// hit, met in the first cell where the ray is over it and drawn to its far edge (once it was a piece in
+// every cell: twenty hits a ray). The picture is the mesh's.
+TEST_F(GlTest, ARoofOverManyCellsIsOneHitARay) {
+    BakedInput s;
+    addBox(s.input, 0, 0, 40, 40, 0, 12);
+    BakeOptions bake;
+    bake.cellSize = 2.0f;
+    s.baked = bakeScene(s.input, bake, s.report);
+    const CameraPose pose{{20, 60, -25}, 90, -50};
+    uint64_t hits[2] = {0, 0}, rays = 0;
+    for (bool roofs : {true, false}) {
+        ColumnRendererOptions options;
+        options.roofs = roofs;
+        options.gpuCounters = true;
+        ColumnRenderer renderer(s.baked, options);
+        RenderTarget target(kView.width, kView.height);
+        target.bind();
+        const FrameStats stats = renderer.render(pose, kView, Shading::Classes, true);
+        ASSERT_TRUE(stats.counters.valid);
+        hits[roofs ? 0 : 1] = stats.counters.hitsAccepted;
+        rays = stats.counters.rays;
+    }
+    std::printf("[ counters ] hits a ray: %.2f with the roof, %.2f with the flat lid\n", double(hits[0]) / double(rays),
+                double(hits[1]) / double(rays));
+    EXPECT_LE(double(hits[0]), double(hits[1]) + 1.5 * double(rays));
+    const Pair p = compare(s, pose, "roof_over_many_cells");
+    EXPECT_LE(p.roofs.interiorFraction(), 0.005) << describe(p.roofs);
+}
+
 // Eaved houses seen from above: each roof's near edge projects above the ground in front of it, so the
 // roof waits for the wall under its eave to rise past that edge. A walk paused between cells (a small
 // loop budget, a small GS window) must resume with the waiting roof: once it was not part of the saved
