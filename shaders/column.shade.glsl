@@ -2,9 +2,11 @@
 // geometry pipeline's fragment stage and the compute pipeline's copy pass. Texture coordinates and depth are computed per pixel from the
 // view ray, which makes ground and roof texturing perspective-correct (hard case 9) and writes true
 // depth so other geometry can share the frame.
-// The facades (layers [0, uFacadeLayers)) then the shop fronts (uShopLayers more), in one array: with two,
-// llvmpipe sampled both for every wall pixel (it runs both sides of a branch).
-layout(binding = CITY_TEX_WALLS) uniform sampler2DArray uWalls;
+// The facades (layers [0, uFacadeLayers)), the shop fronts (uShopLayers more) and, in the natural look,
+// the ground's and roofs' materials (CITY_MATERIAL_*, from layer uMaterialBase), all one size in one
+// array: with arrays of their own, llvmpipe sampled all of them for every pixel (it runs both sides of
+// a branch).
+layout(binding = CITY_TEX_SURFACES) uniform sampler2DArray uSurfaces;
 layout(binding = CITY_TEX_GROUND) uniform sampler2D uGroundTexture;
 layout(binding = CITY_TEX_SKY) uniform sampler2D uSkyTexture;
 
@@ -26,7 +28,7 @@ const bool kClassShading = false; // textured
 uniform int uFacadeLayers;
 uniform int uShopLayers;
 
-// The layer of uWalls a wall of class `cls` (wall or shop) with texture layer `layer` shows: the layer
+// The layer of uSurfaces a wall of class `cls` (wall or shop) with texture layer `layer` shows: the layer
 // modulo its set's size, in float (exact for these small numbers: llvmpipe divides integers by a uniform
 // lane by lane), shop fronts after the facades.
 float wallSlice(uint cls, uint layer)
@@ -125,7 +127,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
             float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
             float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
             vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            vec4 texel = texture(uWalls, vec3(s, t, wallSlice(cls, layer)));
+            vec4 texel = texture(uSurfaces, vec3(s, t, wallSlice(cls, layer)));
             color = texel.rgb * shade(normal);
         }
     } else if (cls == uint(CITY_CLASS_ROOF)) {
@@ -182,7 +184,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 // for every surface, linear light (textures are sRGB, decoded by the sampler; the output is encoded
 // here), texture gradients computed on the pixel's own surface. ----
 layout(binding = CITY_TEX_GROUND_LAYOUT) uniform usampler2D uGroundLayout; // ground_layout.h, RGBA8UI
-layout(binding = CITY_TEX_GROUND_MATERIALS) uniform sampler2DArray uGroundMaterials; // CITY_MATERIAL_*: ground, then roofs
+uniform int uMaterialBase; // the first layer of the materials in uSurfaces
 #ifdef CITY_LOOK_NATURAL
 const int kLook = 1; // natural
 #else
@@ -222,43 +224,48 @@ vec3 lightSurface(vec3 albedo, vec3 p, vec3 n)
     return mix(lit, kHaze, haze);
 }
 
-// The ground's normal: the gradient of the bilinear height field (flat beyond its samples).
-vec3 groundNormal(vec2 xz)
-{
 #ifdef CITY_TERRAIN
+// The bilinear height field at local xz and its gradient (zero across the clamped border), from one
+// set of four samples: terrainAt's height, exactly.
+float terrainWithSlope(vec2 xz, out vec2 slope)
+{
     vec2 g = (xz - uTerrainOrigin) / uTerrainCell;
     vec2 gc = clamp(g, vec2(0.0), vec2(uTerrainSamples - 1));
     ivec2 i = ivec2(floor(gc));
     vec2 f = gc - vec2(i);
     float h00 = terrainSample(i), h10 = terrainSample(i + ivec2(1, 0));
     float h01 = terrainSample(i + ivec2(0, 1)), h11 = terrainSample(i + ivec2(1, 1));
-    vec2 slope = vec2(mix(h10 - h00, h11 - h01, f.y), mix(h01 - h00, h11 - h10, f.x)) / uTerrainCell;
+    slope = vec2(mix(h10 - h00, h11 - h01, f.y), mix(h01 - h00, h11 - h10, f.x)) / uTerrainCell;
     slope *= vec2(g.x == gc.x ? 1.0 : 0.0, g.y == gc.y ? 1.0 : 0.0);
-    return normalize(vec3(-slope.x, 1.0, -slope.y));
-#else
-    return vec3(0.0, 1.0, 0.0);
-#endif
+    return mix(mix(h00, h10, f.x), mix(h01, h11, f.x), f.y);
 }
 
-#ifdef CITY_TERRAIN
 // Where the view ray r meets the height field, from the plane y = startY (the terrain height where the
-// span ends): Newton steps on f(t) = eye.y + r.y t - h(eye + r t) with the bilinear gradient. The classic
-// fixed point (y = h(x(y))) diverges where the ground is steeper than the ray, as seen from above a
-// hillside: neighbouring pixels then settle on different heights (the classic look's moire bands).
-vec3 onTerrain(vec3 r, float startY)
+// span ends), and the ground's normal there (the bilinear field's gradient): Newton steps on
+// f(t) = eye.y + r.y t - h(eye + r t). The classic fixed point (y = h(x(y))) diverges where the ground
+// is steeper than the ray, as seen from above a hillside: neighbouring pixels then settle on different
+// heights (the classic look's moire bands). The steps stop once they move the point less than 1e-5 of
+// its distance (llvmpipe leaves a loop when all the lanes of a block have).
+vec3 onTerrain(vec3 r, float startY, out vec3 normal)
 {
     vec3 p = planePoint(startY, r);
     float t = length(p - uEye);
+    vec2 slope;
     for (int i = 0; i < 6; ++i) {
-        vec3 n = groundNormal(p.xz);
-        float f = uEye.y + r.y * t - terrainAt(p.xz);
-        float df = r.y + dot(n.xz, r.xz) / n.y; // d/dt of f: the ground's slope is -n.xz / n.y
+        float f = uEye.y + r.y * t - terrainWithSlope(p.xz, slope);
+        float df = r.y - dot(slope, r.xz); // d/dt of f
         if (!(df < -1e-5)) {
             break;
         }
-        t = clamp(t - f / df, 0.0, uFarDistance);
+        float step = f / df;
+        t = clamp(t - step, 0.0, uFarDistance);
         p = uEye + r * t;
+        if (abs(step) <= 1e-5 * t) {
+            break;
+        }
     }
+    terrainWithSlope(p.xz, slope);
+    normal = normalize(vec3(-slope.x, 1.0, -slope.y));
     return p;
 }
 #endif
@@ -323,40 +330,15 @@ float dashes(float a, float w, float period, float duty)
     return clamp((fh - fl) / max(hi / period - lo / period, 1e-6), 0.0, 1.0);
 }
 
-// A box filter over the pixel, as the supersampled frame sees it: 2 x 2 taps a quarter pixel off the
-// centre, each filtered over its quarter (trilinear alone is a wider, blurrier kernel than the box); uv
-// and its gradients gx, gy (one pixel right and up) in repeats of the texture.
-vec3 boxFiltered(sampler2DArray tex, vec2 uv, float layer, vec2 gx, vec2 gy)
-{
-    vec3 sum = vec3(0.0);
-    for (int k = 0; k < 4; ++k) {
-        vec2 o = vec2(float(k & 1), float(k >> 1)) * 0.5 - 0.25;
-        sum += textureGrad(tex, vec3(uv + o.x * gx + o.y * gy, layer), 0.5 * gx, 0.5 * gy).rgb;
-    }
-    return 0.25 * sum;
-}
-
 // Metres of one repeat of the roof materials: 8 tiles of 0.25 m along the contour lines by 8 rows of
 // 0.35 m up the slope; gravel as the ground's materials.
 const vec2 kRoofTileRepeat = vec2(2.0, 2.8);
 const float kGravelRepeat = 4.0;
 
-// A roof's linear albedo at p on its plane of upward unit normal n, its neighbours on that plane px (one
-// pixel right) and py (up), for building `building`: clay tiles in rows along the contour lines (u along
-// the plane's horizontal direction, v up its slope, both from n, so every pitch and orientation tiles the
-// right way) where the roof slopes, gravel where it is flat (within 8 degrees: flat roofs and the lids);
-// each building its own shade of either.
-vec3 roofAlbedo(vec3 p, vec3 px, vec3 py, vec3 n, uint building)
+// Building `building`'s shade of its roof's linear albedo: brightness 0.85-1.1, and a quarter of the
+// tiled roofs grey-brown (concrete tiles).
+vec3 roofShade(vec3 albedo, bool level, uint building)
 {
-    bool level = n.y > 0.99;
-    vec3 along = level ? vec3(1.0, 0.0, 0.0) : normalize(vec3(n.z, 0.0, -n.x)); // along x up-slope = n: not mirrored
-    vec3 upSlope = level ? vec3(0.0, 0.0, 1.0) : normalize(vec3(0.0, 1.0, 0.0) - n * n.y);
-    vec2 repeat = level ? vec2(kGravelRepeat) : kRoofTileRepeat;
-    vec2 uv = vec2(dot(p, along), dot(p, upSlope)) / repeat;
-    vec2 gx = vec2(dot(px - p, along), dot(px - p, upSlope)) / repeat;
-    vec2 gy = vec2(dot(py - p, along), dot(py - p, upSlope)) / repeat;
-    vec3 albedo = boxFiltered(uGroundMaterials, uv, float(level ? CITY_MATERIAL_GRAVEL : CITY_MATERIAL_ROOF_TILES), gx, gy);
-    // The building's shade: brightness 0.85-1.1, and a quarter of the tiled roofs grey-brown (concrete tiles).
     uint h = building * 0x9E3779B1u;
     h = (h ^ (h >> 15)) * 0x2C1B3C6Du;
     h ^= h >> 12;
@@ -366,19 +348,20 @@ vec3 roofAlbedo(vec3 p, vec3 px, vec3 py, vec3 n, uint building)
     return mix(albedo, luma * vec3(1.05, 1.0, 0.95), grey) * bright;
 }
 
-// The ground's linear albedo at p, its neighbours on the ground plane px (one pixel right) and py (up):
-// the classes of classifyGround (ground_layout.cpp), each edge box-filtered over the pixel's footprint.
-vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
+// The ground's weights of pavement, roadway, earth and grass (the textured materials, CITY_MATERIAL_*
+// order) at p, and of the kerb and the centre line (plain colours): the classes of classifyGround
+// (ground_layout.cpp), each edge box-filtered over the pixel's footprint (dx, dy: one pixel right and
+// up on the ground). `along`: the nearest facade's direction (the slabs and the dashes follow it).
+vec4 groundWeights(vec3 p, vec2 dx, vec2 dy, out vec2 along, out vec2 kerbAndMark)
 {
     float angle;
     bool corner;
     vec4 l = groundLayoutAt(p.xz, angle, corner);
-    vec2 along = vec2(cos(angle), sin(angle)), across = vec2(-along.y, along.x);
-    vec2 dx = px.xz - p.xz, dy = py.xz - p.xz;
+    along = vec2(cos(angle), sin(angle));
+    vec2 across = vec2(-along.y, along.x);
     float wAcross = max(abs(dot(dx, across)) + abs(dot(dy, across)), 0.02);
     float wAlong = max(abs(dot(dx, along)) + abs(dot(dy, along)), 0.02);
     float d = l.y;
-    // Weights: pavement, kerb, roadway, marking, earth, grass.
     float pave, kerb = 0.0, road = 0.0, mark = 0.0, earth = 0.0, grass = 0.0;
     if (l.x > 0.5) {
         pave = 1.0 - beyond(2.5, d, wAcross);
@@ -397,81 +380,117 @@ vec3 groundAlbedo(vec3 p, vec3 px, vec3 py)
             road -= mark;
         }
     }
-    vec3 albedo = vec3(0.0);
-    if (pave > 0.0) {
-        // Slabs follow the nearest facade.
-        vec2 uv = vec2(dot(p.xz, along), dot(p.xz, across)) / 2.4;
-        vec2 gx = vec2(dot(dx, along), dot(dx, across)) / 2.4, gy = vec2(dot(dy, along), dot(dy, across)) / 2.4;
-        albedo += pave * textureGrad(uGroundMaterials, vec3(uv, float(CITY_MATERIAL_PAVEMENT)), gx, gy).rgb;
-    }
-    if (road > 0.0) {
-        albedo += road * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_ASPHALT)), dx / 4.0, dy / 4.0).rgb;
-    }
-    if (earth > 0.0) {
-        albedo += earth * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_EARTH)), dx / 4.0, dy / 4.0).rgb;
-    }
-    if (grass > 0.0) {
-        albedo += grass * textureGrad(uGroundMaterials, vec3(p.xz / 4.0, float(CITY_MATERIAL_GRASS)), dx / 4.0, dy / 4.0).rgb;
-    }
-    return albedo + kerb * vec3(0.42, 0.41, 0.39) + mark * vec3(0.75, 0.75, 0.70);
+    kerbAndMark = vec2(kerb, mark);
+    return vec4(pave, road, earth, grass);
 }
 
+// One tap of the surfaces array in the texture frame o, u, v (uv = (dot(q - o, u), dot(q - o, v))) at
+// the pixel's point p moved `shift` pixels along dx (one pixel right on the surface) and dy (one up),
+// filtered over `extent` pixels.
+vec3 surfaceTap(vec3 p, vec3 dx, vec3 dy, vec3 o, vec3 u, vec3 v, float layer, vec2 shift, float extent)
+{
+    vec3 q = p - o + shift.x * dx + shift.y * dy;
+    vec2 gx = extent * vec2(dot(dx, u), dot(dx, v)), gy = extent * vec2(dot(dy, u), dot(dy, v));
+    return textureGrad(uSurfaces, vec3(dot(q, u), dot(q, v), layer), gx, gy).rgb;
+}
+
+// The natural look. Every surface takes the same path: its class finds the point p seen through the
+// pixel, the normal n and how the surfaces array lies on it (a frame and layers for four taps); then
+// one set of four taps, the light and the depth. llvmpipe runs the code of every branch some lane of a
+// pixel block takes, so each class with taps of its own made every pixel pay for all of them (whole
+// Linz, street view: 161 ms textured against 69 ms for the class view).
 void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
 {
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
-    // Each branch finds the surface point, its normal and its albedo; the light and the depth follow once:
-    // llvmpipe runs the code of every branch some lane of a pixel block takes, so each copy costs.
-    vec3 p = vec3(0.0), n = vec3(0.0, 1.0, 0.0), albedo = vec3(0.0);
-    bool surface = true;
-    if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
+    bool wall = cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP);
+    bool roof = cls == uint(CITY_CLASS_ROOF) || cls == uint(CITY_CLASS_CEILING);
+    bool ground = cls == uint(CITY_CLASS_GROUND);
+    vec3 r = viewRay(fragCoord);
+    vec3 p = planePoint(uGroundHeight, r), n = vec3(0.0, 1.0, 0.0);
+    // Walls: the segment's ends, heights and texture repeats, its texture layer; roofs: the building.
+    vec4 ends = vec4(0.0), h = vec4(0.0);
+    uint layer = 0u, building = 0u;
+    if (wall) {
         p = wallPointOfRow(fragCoord, gHit);
-        vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
-        vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
-        uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
+        ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+        h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
+        layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
         vec2 along = ends.zw - ends.xy;
         n = normalize(vec3(-along.y, 0.0, along.x));
-        vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
-        vec2 uv = vec2(dot(gHit - ends.xy, along) * scale.x, (p.y - h.x) * scale.y);
-        // Gradients on the wall's own plane, one pixel right and up.
-        vec3 q = onPlane(fragCoord, p, n);
-        vec3 qx = onPlane(fragCoord + vec2(1.0, 0.0), p, n), qy = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        vec2 gx = vec2(dot(qx.xz - q.xz, along) * scale.x, (qx.y - q.y) * scale.y);
-        vec2 gy = vec2(dot(qy.xz - q.xz, along) * scale.x, (qy.y - q.y) * scale.y);
-        albedo = boxFiltered(uWalls, uv, wallSlice(cls, layer), gx, gy);
-    } else if (cls == uint(CITY_CLASS_ROOF) || cls == uint(CITY_CLASS_CEILING)) {
-        // The input's roof (format v3) on its own plane, or the thesis' flat lid at its back wall's top:
-        // tiles when sloped, gravel when flat, lit by its own normal.
-        uint building;
-        if (cls == uint(CITY_CLASS_ROOF)) {
-            p = roofPoint(fragCoord, id, n);
-            building = texelFetch(uRoofs, roofTexel(id, 2), 0).g;
-        } else {
-            p = planePoint(uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g), viewRay(fragCoord));
-            building = texelFetch(uSegments, segmentTexel(id, 2), 0).b;
-        }
-        vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        albedo = roofAlbedo(p, px, py, n, building);
-    } else if (cls == uint(CITY_CLASS_GROUND)) {
-        vec3 r = viewRay(fragCoord);
-        p = planePoint(uGroundHeight, r);
+    } else if (cls == uint(CITY_CLASS_ROOF)) {
+        // The input's roof (format v3) on its own plane.
+        p = roofPoint(fragCoord, id, n);
+        building = texelFetch(uRoofs, roofTexel(id, 2), 0).g;
+    } else if (cls == uint(CITY_CLASS_CEILING)) {
+        // The thesis' flat lid at its back wall's top.
+        p = planePoint(uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g), r);
+        building = texelFetch(uSegments, segmentTexel(id, 2), 0).b;
+    } else if (ground) {
 #ifdef CITY_TERRAIN
-        p = onTerrain(r, gHit.x);
+        p = onTerrain(r, gHit.x, n);
 #endif
-        n = groundNormal(p.xz);
-        vec3 px = onPlane(fragCoord + vec2(1.0, 0.0), p, n), py = onPlane(fragCoord + vec2(0.0, 1.0), p, n);
-        albedo = groundAlbedo(p, px, py);
-    } else {
-        surface = false;
-        vec3 ray = viewRay(fragCoord);
-        float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
-        float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-        color = textureLod(uSkyTexture, vec2(azimuth, elevation), 0.0).rgb; // smooth: no mip needed
     }
+    // The pixel's neighbours on its own surface, for texture gradients that do not depend on what the
+    // neighbouring pixels show; differences taken between points found the same way (onPlane), whose
+    // rounding errors then cancel.
+    vec3 q = onPlane(fragCoord, p, n);
+    vec3 dx = onPlane(fragCoord + vec2(1.0, 0.0), p, n) - q, dy = onPlane(fragCoord + vec2(0.0, 1.0), p, n) - q;
+
+    // The frame of the taps and their layers and weights. Walls and roofs: one layer, 2 x 2 taps a
+    // quarter pixel off the centre, each filtered over its quarter (a box filter over the pixel, as the
+    // supersampled frame sees it); the ground: one trilinear tap of each of its four materials.
+    vec3 o = vec3(0.0), u = vec3(0.25, 0.0, 0.0), v = vec3(0.0, 0.0, 0.25), u0 = u, v0 = v;
+    vec4 layers = vec4(uMaterialBase) + vec4(CITY_MATERIAL_PAVEMENT, CITY_MATERIAL_ASPHALT, CITY_MATERIAL_EARTH, CITY_MATERIAL_GRASS);
+    vec4 weights = vec4(0.25);
+    float extent = 0.5, shift = 0.25;
+    vec2 kerbAndMark = vec2(0.0);
+    bool level = n.y > 0.99;
+    if (wall) {
+        vec2 along = ends.zw - ends.xy;
+        vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
+        o = vec3(ends.x, h.x, ends.y);
+        u0 = vec3(along.x, 0.0, along.y) * scale.x;
+        v0 = vec3(0.0, scale.y, 0.0);
+        layers = vec4(wallSlice(cls, layer));
+    } else if (roof) {
+        // Clay tiles in rows along the contour lines (u along the plane's horizontal direction, v up its
+        // slope, both from n, so every pitch and orientation tiles the right way) where the roof slopes,
+        // gravel where it is flat (within 8 degrees: flat roofs and the lids).
+        vec3 along = level ? vec3(1.0, 0.0, 0.0) : normalize(vec3(n.z, 0.0, -n.x)); // along x up-slope = n: not mirrored
+        vec3 upSlope = level ? vec3(0.0, 0.0, 1.0) : normalize(vec3(0.0, 1.0, 0.0) - n * n.y);
+        vec2 repeat = level ? vec2(kGravelRepeat) : kRoofTileRepeat;
+        u0 = along / repeat.x;
+        v0 = upSlope / repeat.y;
+        layers = vec4(float(uMaterialBase + (level ? CITY_MATERIAL_GRAVEL : CITY_MATERIAL_ROOF_TILES)));
+    } else {
+        // Pavement slabs follow the nearest facade (2.4 m); the other materials repeat every 4 m.
+        vec2 along;
+        weights = groundWeights(p, dx.xz, dy.xz, along, kerbAndMark);
+        u0 = vec3(along.x, 0.0, along.y) / 2.4;
+        v0 = vec3(-along.y, 0.0, along.x) / 2.4;
+        extent = 1.0;
+        shift = 0.0;
+    }
+    if (!ground) {
+        u = u0;
+        v = v0;
+    }
+    vec3 albedo = weights.x * surfaceTap(p, dx, dy, o, u0, v0, layers.x, vec2(-shift, -shift), extent)
+                  + weights.y * surfaceTap(p, dx, dy, o, u, v, layers.y, vec2(shift, -shift), extent)
+                  + weights.z * surfaceTap(p, dx, dy, o, u, v, layers.z, vec2(-shift, shift), extent)
+                  + weights.w * surfaceTap(p, dx, dy, o, u, v, layers.w, vec2(shift, shift), extent);
+    albedo = roof ? roofShade(albedo, level, building) : albedo;
+    albedo += kerbAndMark.x * vec3(0.42, 0.41, 0.39) + kerbAndMark.y * vec3(0.75, 0.75, 0.70);
+
     depth = 1.0;
-    if (surface) {
+    if (wall || roof || ground) {
         depth = windowDepth(p);
         color = lightSurface(albedo, p, n);
+    } else {
+        float azimuth = atan(r.z, r.x) / 6.2831853 + 0.5;
+        float elevation = clamp(asin(clamp(r.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
+        color = textureLod(uSkyTexture, vec2(azimuth, elevation), 0.0).rgb; // smooth: no mip needed
     }
     color = linearToSrgb(color);
 }

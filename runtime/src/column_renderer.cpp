@@ -97,6 +97,22 @@ std::vector<uint8_t> bottomUp(const ImageRGBA8& image)
     return rows;
 }
 
+// Every layer at the largest width and the largest height among them (a texture array's are one size).
+std::vector<ImageRGBA8> resampledToLargest(std::vector<ImageRGBA8> layers)
+{
+    int width = 0, height = 0;
+    for (const ImageRGBA8& layer : layers) {
+        width = std::max(width, layer.width);
+        height = std::max(height, layer.height);
+    }
+    for (ImageRGBA8& layer : layers) {
+        if (layer.width != width || layer.height != height) {
+            layer = resampled(layer, width, height);
+        }
+    }
+    return layers;
+}
+
 GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers, GLenum internalFormat = GL_RGBA8)
 {
     const int width = layers.front().width, height = layers.front().height;
@@ -236,8 +252,9 @@ struct ColumnRenderer::Impl {
     int pyramidTop = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
-    GLuint walls = 0, ground = 0, sky = 0; // walls: the facades, then the shop fronts (CITY_TEX_WALLS)
-    GLuint groundLayout = 0, groundMaterials = 0; // Look::Natural
+    GLuint surfaces = 0, ground = 0, sky = 0; // surfaces: the facades, the shop fronts (CITY_TEX_SURFACES)
+    int materialBase = 0;                     // Look::Natural: the materials' first layer in `surfaces`
+    GLuint groundLayout = 0;                  // Look::Natural
     GroundLayout layout;                          // its placement (texels dropped after upload)
     int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
@@ -366,14 +383,22 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     // The natural look shades in linear light: its colour textures are sRGB, decoded by the sampler.
     const bool natural = options.look == Look::Natural;
     const GLenum colorFormat = natural ? GL_SRGB8_ALPHA8 : GL_RGBA8;
-    std::vector<ImageRGBA8> walls = textures.facades;
+    std::vector<ImageRGBA8> surfaces = textures.facades;
     for (const ImageRGBA8& shop : textures.shops) {
-        if (shop.width != walls.front().width || shop.height != walls.front().height) {
+        if (shop.width != surfaces.front().width || shop.height != surfaces.front().height) {
             throw Error(ExitCode::Usage, "shop textures must have the facade textures' size (one texture array holds both)");
         }
-        walls.push_back(shop);
+        surfaces.push_back(shop);
     }
-    s.walls = uploadColorArray(walls, colorFormat);
+    if (natural) {
+        // The materials join the walls' array (column.shade.glsl says why), all layers at the largest size.
+        s.materialBase = int(surfaces.size());
+        const std::vector<ImageRGBA8> materials =
+            textures.groundMaterials.empty() ? makeProceduralTextures().groundMaterials : textures.groundMaterials;
+        surfaces.insert(surfaces.end(), materials.begin(), materials.end());
+        surfaces = resampledToLargest(std::move(surfaces));
+    }
+    s.surfaces = uploadColorArray(surfaces, colorFormat);
     s.ground = uploadColor(textures.ground, true, colorFormat);
     s.sky = uploadColor(textures.sky, false, colorFormat);
     if (natural) {
@@ -382,13 +407,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
         const bool llvmpipe = rendererName != nullptr && std::string(rendererName).find("llvmpipe") != std::string::npos;
         const float anisotropy = options.anisotropy > 0 ? float(options.anisotropy) : llvmpipe ? 1.0f : 8.0f;
-        for (const GLuint t : {s.walls, s.ground}) {
+        for (const GLuint t : {s.surfaces, s.ground}) {
             setAnisotropy(t, anisotropy);
         }
-        const std::vector<ImageRGBA8> materials =
-            textures.groundMaterials.empty() ? makeProceduralTextures().groundMaterials : textures.groundMaterials;
-        s.groundMaterials = uploadColorArray(materials, GL_SRGB8_ALPHA8);
-        setAnisotropy(s.groundMaterials, anisotropy);
         s.layout = makeGroundLayout(city);
         glCreateTextures(GL_TEXTURE_2D, 1, &s.groundLayout);
         glTextureStorage2D(s.groundLayout, 1, GL_RGBA8UI, GLsizei(s.layout.width), GLsizei(s.layout.height));
@@ -463,9 +484,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
 ColumnRenderer::~ColumnRenderer()
 {
     Impl& s = *impl_;
-    const GLuint textures[] = {s.grid,    s.lists,         s.segments, s.roofs,         s.walls,
+    const GLuint textures[] = {s.grid,    s.lists,         s.segments, s.roofs,         s.surfaces,
                                s.ground,  s.sky,           s.emptyDistance, s.terrain, s.heightPyramid,
-                               s.groundLayout, s.groundMaterials};
+                               s.groundLayout};
     glDeleteTextures(GLsizei(std::size(textures)), textures);
     glDeleteBuffers(1, &s.passBuffer);
     glDeleteBuffers(1, &s.rayStateBuffer);
@@ -565,6 +586,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glProgramUniform1f(q, glGetUniformLocation(q, "uFarDistance"), kFarPlane * 0.99f);
         glProgramUniform1i(q, glGetUniformLocation(q, "uFacadeLayers"), s.facadeLayers);
         glProgramUniform1i(q, glGetUniformLocation(q, "uShopLayers"), s.shopLayers);
+        glProgramUniform1i(q, glGetUniformLocation(q, "uMaterialBase"), s.materialBase);
         glProgramUniform1i(q, glGetUniformLocation(q, "uSpansPerPass"), s.spansPerPass);
         glProgramUniform2f(q, glGetUniformLocation(q, "uLayoutOrigin"), s.layout.originX, s.layout.originZ);
         glProgramUniform1f(q, glGetUniformLocation(q, "uLayoutTexel"), s.layout.texel);
@@ -638,7 +660,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_LISTS] = s.lists;
     units[CITY_TEX_SEGMENTS] = s.segments;
     units[CITY_TEX_ROOFS] = s.roofs;
-    units[CITY_TEX_WALLS] = s.walls;
+    units[CITY_TEX_SURFACES] = s.surfaces;
     units[CITY_TEX_GROUND] = s.ground;
     units[CITY_TEX_SKY] = s.sky;
     units[CITY_TEX_EMPTY_DISTANCE] = s.emptyDistance;
@@ -646,7 +668,6 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     units[CITY_TEX_WEDGE_FIXED] = s.fixedTexture;
     units[CITY_TEX_HEIGHT_PYRAMID] = s.heightPyramid;
     units[CITY_TEX_GROUND_LAYOUT] = s.groundLayout;
-    units[CITY_TEX_GROUND_MATERIALS] = s.groundMaterials;
     glBindTextures(0, CITY_TEX_UNITS, units);
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_PASSES, s.passBuffer);
     if (size_t(rays) * kRayStateBytes > s.rayStateBytes) {

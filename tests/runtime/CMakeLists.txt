@@ -9,6 +9,9 @@ city_add_test(player_test
   LIBS city_runtime glm::glm
   LABELS unit)
 
+# Textures resampled to one size (the natural look's surfaces array).
+city_add_test(image_resample_test SOURCES image_resample_test.cpp LIBS city_runtime LABELS unit)
+
 # Recorded paths rendered offscreen (issue 12).
 city_add_test(record_test
   SOURCES record_test.cpp scene_fixture.cpp

@@ -31,11 +31,12 @@ namespace {
 using test::Box;
 using test::pose;
 
-ImageRGBA8 solid(int r, int g, int b)
+ImageRGBA8 solid(int r, int g, int b, int width = 4, int height = 4)
 {
     ImageRGBA8 image;
-    image.width = image.height = 4;
-    for (int i = 0; i < 16; ++i) {
+    image.width = width;
+    image.height = height;
+    for (int i = 0; i < width * height; ++i) {
         image.pixels.insert(image.pixels.end(), {uint8_t(r), uint8_t(g), uint8_t(b), 255});
     }
     return image;
@@ -107,7 +108,7 @@ TEST_F(NaturalLookTest, ClassicLookIsTheOldShading)
     EXPECT_NE(at(changed, 80, 30), wall);
 }
 
-// Facades and shop fronts share one texture array (CITY_TEX_WALLS), the shop fronts after the facades: a
+// Facades and shop fronts share one texture array (CITY_TEX_SURFACES), the shop fronts after the facades: a
 // shop wall shows the shop colour and a plain wall the facade colour, in both looks; shop fronts of
 // another size than the facades are refused.
 TEST_F(NaturalLookTest, ShopFrontsAndFacadesComeFromOneArray)
@@ -139,6 +140,35 @@ TEST_F(NaturalLookTest, ShopFrontsAndFacadesComeFromOneArray)
     options.textures = textures;
     options.textures->shops = {ImageRGBA8{8, 8, std::vector<uint8_t>(8 * 8 * 4, 255)}};
     EXPECT_THROW(ColumnRenderer(test::makeCity(test::boxWalls({{0, -60, 10, 60, 30}})), options), Error);
+}
+
+// The natural look's materials join the facades in one array, every layer at the largest size: facades
+// of a size that is no multiple of the materials' (3 x 5), or wider than them (512 x 4), show the colour
+// 4 x 4 ones show, and beside 3 x 5 facades (the materials keep their size) the ground is unchanged.
+TEST_F(NaturalLookTest, FacadesOfAnySizeShareOneArrayWithTheMaterials)
+{
+    const BakedCity city = test::makeCity(test::boxWalls({{0, -60, 10, 60, 30}}));
+    const auto frame = [&](int width, int height) {
+        ColumnRendererOptions options;
+        options.textures = uniformTextures();
+        options.textures->facades = {solid(200, 40, 40, width, height)};
+        options.textures->shops = {solid(40, 40, 200, width, height)};
+        ColumnRenderer renderer(city, options);
+        return render(renderer, pose(-20, 1.7, 0, 0), Shading::Textured);
+    };
+    const ImageRGBA8 square = frame(4, 4);
+    const std::array<int, 3> wall = at(square, 80, 30);
+    EXPECT_GT(wall[0], wall[2] + 50) << "the wall does not show the facade";
+    for (const auto& [width, height] : {std::pair{3, 5}, std::pair{512, 4}}) {
+        const ImageRGBA8 image = frame(width, height);
+        const std::array<int, 3> other = at(image, 80, 30);
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(other[size_t(c)], wall[size_t(c)], 1) << width << " x " << height << ", channel " << c;
+        }
+        if (width == 3) {
+            EXPECT_EQ(at(image, 80, 85), at(square, 80, 85)) << "the ground changed with the facades' size";
+        }
+    }
 }
 
 TEST_F(NaturalLookTest, ClassViewDoesNotDependOnTheLook)

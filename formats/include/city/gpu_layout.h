@@ -102,7 +102,7 @@
 #define CITY_TEX_GRID 0
 #define CITY_TEX_LISTS 1
 #define CITY_TEX_SEGMENTS 2
-#define CITY_TEX_WALLS 3          /* one texture array: the facades, then the shop fronts */
+#define CITY_TEX_SURFACES 3       /* one texture array: the facades, the shop fronts, then (natural look) the materials */
 /* 4: free (the shop fronts had a unit of their own) */
 #define CITY_TEX_GROUND 5
 #define CITY_TEX_SKY 6
@@ -113,7 +113,7 @@
 #define CITY_TEX_WEDGE_FIXED 11   /* R32F: wedge boundaries' fixed vertices */
 #define CITY_TEX_ROOFS 12
 #define CITY_TEX_GROUND_LAYOUT 13    /* RGBA8UI: the ground layout from the walls (runtime ground_layout.h) */
-#define CITY_TEX_GROUND_MATERIALS 14 /* the natural look's ground and roof materials (texture array) */
+/* 14: free (the natural look's materials had an array of their own) */
 #define CITY_TEX_UNITS 15
 /* Image units: */
 #define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
@@ -143,7 +143,7 @@
 /* Procedural texture set sizes (thesis 4.1.1: 20 facades, 20 shops). */
 #define CITY_FACADE_TEXTURES 20
 #define CITY_SHOP_TEXTURES 20
-/* Layers of the natural look's materials array (CITY_TEX_GROUND_MATERIALS): the ground's, then the roofs'. */
+/* The natural look's materials, layers of CITY_TEX_SURFACES after the shop fronts: the ground's, then the roofs'. */
 #define CITY_MATERIAL_PAVEMENT 0
 #define CITY_MATERIAL_ASPHALT 1
 #define CITY_MATERIAL_EARTH 2

@@ -18,4 +18,8 @@ struct ImageRGBA8 {
 void writePng(const ImageRGBA8& image, const std::filesystem::path& file);
 ImageRGBA8 readPng(const std::filesystem::path& file);
 
+// A repeating texture at width x height: by repeating each texel where that is a whole multiple of its
+// size (its mipmaps from that multiple down then equal the original's), else bilinear with wrap-around.
+ImageRGBA8 resampled(const ImageRGBA8& image, int width, int height);
+
 } // namespace city
