@@ -6,7 +6,6 @@
 
 layout(local_size_x = 64) in;
 
-uniform int uRayCount;
 
 void main()
 {

@@ -35,7 +35,6 @@ flat in int vColumn[];
 flat out uint gInfo; // class << 24 | segment id
 flat out vec2 gHit;  // XZ of the ray hit for wall, shop and ceiling spans
 
-uniform int uSpansPerPass;
 
 int gPairs = 0;      // strip pairs generated so far (emitted or not)
 bool gNeedBottom = false; // resumed one pair after the window's first: the next quad emits its bottom pair
@@ -43,8 +42,6 @@ int gWindowBegin, gWindowEnd; // pair indices this pass emits: [begin, end]
 float gX0, gX1;      // NDC x of the column's left and right pixel edges
 int gSplit = 1 << 30; // quads are split at multiples of this row count
 
-uniform float uVertexBias; // a quarter subpixel, so the rasterizer's snapping cannot round a vertex away
-uniform vec4 uPadding; // the widened viewport: margin x, y and its size (the screen sits at the margin)
 
 void emitPair(int row, uint info, vec2 hit)
 {

@@ -16,9 +16,6 @@ layout(binding = CITY_TEX_SPANS) uniform usampler2D uSpanTexture;
 
 layout(std430, binding = CITY_SSBO_PICK) buffer PickResult { uint pickWords[CITY_PICK_WORDS]; };
 
-uniform int uRayCount;
-uniform ivec2 uPickPixel;
-uniform vec2 uWedgeAngles; // wedge k spans the angles [-x + k y, -x + (k + 1) y] of tan^-1(t)
 
 // Where wedge boundary k crosses the middle of row `row` (its vertices at row and row + 1 are exact).
 float boundaryAtCentre(int k, int row) { return 0.5 * (boundaryX(k, row) + boundaryX(k, row + 1)); }

@@ -10,12 +10,6 @@ layout(binding = CITY_TEX_SURFACES) uniform sampler2DArray uSurfaces;
 layout(binding = CITY_TEX_GROUND) uniform sampler2D uGroundTexture;
 layout(binding = CITY_TEX_SKY) uniform sampler2D uSkyTexture;
 
-uniform vec3 uForward;
-uniform vec3 uRight;
-uniform vec3 uUp;
-uniform vec2 uTanHalf; // tan of half the horizontal and vertical field of view
-uniform float uGroundTile; // metres per repeat of the ground texture
-uniform float uFarDistance;
 // The shading and the look are fixed when the program is built (ColumnRenderer builds one program per
 // shading): llvmpipe runs both sides of a branch even when its condition is a uniform, so with the
 // textured code behind a uniform a class view paid for all of it (whole Linz, street view, CPU per
@@ -25,8 +19,6 @@ const bool kClassShading = true; // flat class colours (the class view)
 #else
 const bool kClassShading = false; // textured
 #endif
-uniform int uFacadeLayers;
-uniform int uShopLayers;
 
 // The layer of uSurfaces a wall of class `cls` (wall or shop) with texture layer `layer` shows: the layer
 // modulo its set's size, in float (exact for these small numbers: llvmpipe divides integers by a uniform
@@ -55,7 +47,7 @@ const vec3 kSun = vec3(0.42, 0.80, 0.43);
 vec3 viewRay(vec2 fragCoord)
 {
     vec2 ndc = fragCoord / vec2(uViewport) * 2.0 - 1.0;
-    return normalize(uForward + ndc.x * uTanHalf.x * uRight + ndc.y * uTanHalf.y * uUp);
+    return normalize(uForward.xyz + ndc.x * uTanHalf.x * uRight.xyz + ndc.y * uTanHalf.y * uUp.xyz);
 }
 
 float windowDepth(vec3 p)
@@ -74,7 +66,7 @@ vec3 planePoint(float planeY, vec3 ray)
     if (!(t > 0.0) || t > uFarDistance) {
         t = uFarDistance;
     }
-    return uEye + ray * t;
+    return uEye.xyz + ray * t;
 }
 
 float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
@@ -100,11 +92,11 @@ vec3 roofPoint(vec2 fragCoord, uint id, out vec3 normal)
     normal = normalize(cross(vec3(c.x, h.z, c.y) - pa, vec3(b.x, h.y, b.y) - pa)); // counter-clockwise seen from above: up
     vec3 r = viewRay(fragCoord);
     float den = dot(normal, r);
-    float t = abs(den) > 1e-9 ? dot(normal, pa - uEye) / den : -1.0;
+    float t = abs(den) > 1e-9 ? dot(normal, pa - uEye.xyz) / den : -1.0;
     if (!(t > 0.0) || t > uFarDistance) {
         t = uFarDistance;
     }
-    return uEye + r * t;
+    return uEye.xyz + r * t;
 }
 
 // The classic look (and the class view): the colour and depth of the pixel at fragCoord (window
@@ -184,16 +176,11 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
 // for every surface, linear light (textures are sRGB, decoded by the sampler; the output is encoded
 // here), texture gradients computed on the pixel's own surface. ----
 layout(binding = CITY_TEX_GROUND_LAYOUT) uniform usampler2D uGroundLayout; // ground_layout.h, RGBA8UI
-uniform int uMaterialBase; // the first layer of the materials in uSurfaces
 #ifdef CITY_LOOK_NATURAL
 const int kLook = 1; // natural
 #else
 const int kLook = 0; // classic
 #endif
-uniform vec2 uLayoutOrigin;
-uniform float uLayoutTexel;
-uniform ivec2 uLayoutSize;
-uniform float uHazeDistance; // metres of air at the lowest ground over which its colour takes 63 % of the view
 const float kHazeScaleHeight = 1500.0; // metres up over which the air's haze thins to 37 % (aerosols)
 
 const vec3 kSunColor = vec3(0.95, 0.90, 0.80);
@@ -220,7 +207,7 @@ vec3 lightSurface(vec3 albedo, vec3 p, vec3 n)
     // view meets ground air all the way; from above the city a view crosses thinner air).
     float a = (uEye.y - uGroundHeight) / kHazeScaleHeight, b = (p.y - uGroundHeight) / kHazeScaleHeight;
     float density = abs(b - a) > 1e-4 ? (exp(-a) - exp(-b)) / (b - a) : exp(-a);
-    float haze = 1.0 - exp(-length(p - uEye) * density / uHazeDistance);
+    float haze = 1.0 - exp(-length(p - uEye.xyz) * density / uHazeDistance);
     return mix(lit, kHaze, haze);
 }
 
@@ -249,7 +236,7 @@ float terrainWithSlope(vec2 xz, out vec2 slope)
 vec3 onTerrain(vec3 r, float startY, out vec3 normal)
 {
     vec3 p = planePoint(startY, r);
-    float t = length(p - uEye);
+    float t = length(p - uEye.xyz);
     vec2 slope;
     for (int i = 0; i < 6; ++i) {
         float f = uEye.y + r.y * t - terrainWithSlope(p.xz, slope);
@@ -259,7 +246,7 @@ vec3 onTerrain(vec3 r, float startY, out vec3 normal)
         }
         float step = f / df;
         t = clamp(t - step, 0.0, uFarDistance);
-        p = uEye + r * t;
+        p = uEye.xyz + r * t;
         if (abs(step) <= 1e-5 * t) {
             break;
         }
@@ -277,9 +264,9 @@ vec3 onPlane(vec2 fc, vec3 p, vec3 n)
 {
     vec3 r = viewRay(fc);
     float den = dot(r, n);
-    float t = abs(den) > 1e-7 ? dot(p - uEye, n) / den : uFarDistance;
+    float t = abs(den) > 1e-7 ? dot(p - uEye.xyz, n) / den : uFarDistance;
     t = t > 0.0 ? min(t, uFarDistance) : uFarDistance;
-    return uEye + r * t;
+    return uEye.xyz + r * t;
 }
 
 // The layout at local xz (ground_layout.h sampleGroundLayout): x = open (1) or street (0), y = distance

@@ -8,7 +8,6 @@
 // texel i + 1 = (class << 24 | segment, hit x bits, hit z bits, top row). Spans are stored bottom to top
 // and cover the rows from the previous span's top (that of the first: below every row the ray owns on
 // screen) to their own.
-uniform int uSpanCapacity; // texels per ray: the count and uSpanCapacity - 1 spans
 
 ivec2 linearTexel(int index) { return ivec2(index % CITY_LINEAR_ROW_TEXELS, index / CITY_LINEAR_ROW_TEXELS); }
 

@@ -63,13 +63,6 @@ uint gCountCells = 0u, gCountTests = 0u, gCountHits = 0u, gCountSpans = 0u;
 #define CITY_COUNT(counter)
 #endif
 
-uniform vec2 uGridOrigin;
-uniform float uCellSize;
-uniform ivec2 uCells;
-uniform int uListsOneRow; // 1: every list entry in one row; 0: CITY_ROW_TEXELS a row (gpu_layout.h)
-uniform vec2 uColumnBase; // horizontal ray of the centre column (never zero)
-uniform vec2 uColumnStep; // added per unit of NDC x
-uniform float uTallestWall; // with terrain: the higher of the tallest wall and the highest terrain sample
 
 
 const float kBig = 4.0;        // NDC beyond the screen: clamped projections of near / behind points
@@ -77,8 +70,6 @@ const float kInf = 1e30;
 const float kHitSlack = 1e-3;  // metres: segment ends and cell bounds, so no crack opens at corners
 const int kMaxHits = 16;       // hits sorted in registers; more fall back to repeated selection
 
-uniform int uPass;            // 0: every ray starts; later passes resume the rays that saved a state
-uniform int uIterationBudget; // loop iterations before the walk stops at a cell boundary (0: no limit)
 
 // A paused ray (std430: CITY_RAY_STATE_WORDS words). phase: what the ray does when resumed.
 const int kPhaseStart = 0;  // from the eye again (a GS window filled before the grid), output window as saved
@@ -734,7 +725,6 @@ void jumpEmptySquare(inout ivec2 cell, inout float tEnter, ivec2 stepDir, int d)
 // The height hierarchy (runtime/include/city/height_pyramid.h): level L, texel (i, j) is the highest
 // wall or terrain a ray can meet in the block of cells [i, i + 1) * 2^L x [j, j + 1) * 2^L.
 layout(binding = CITY_TEX_HEIGHT_PYRAMID) uniform sampler2D uHeightPyramid;
-uniform int uPyramidTop; // the coarsest level
 
 // Can anything in `cell`'s block of level L rise above lastPoint while the ray crosses it (from tEnter
 // to where it leaves the block, or the grid at t1)? `far`: the block's last cell along the ray.
@@ -1138,7 +1128,7 @@ void traverse(bool resume, ivec2 resumeCell, float resumeT)
 void traceRay(int ray, vec2 dir)
 {
     gRay = ray;
-    gEye = uEye.xz;
+    gEye = vec2(uEye.x, uEye.z); // not uEye.xz: llvmpipe (Mesa 22.3) reads that swizzle of a uniform block member wrongly
     gDir = normalize(dir);
 
     // Horizon: the vanishing row of horizontal directions along this ray.

@@ -6,9 +6,6 @@
 // wedge k lies between boundaries t_k and t_k+1 (uWedges[k].x), traced with the ray of its middle line
 // (uWedges[k].z), spaced by the renderer so that no wedge is wider than a pixel on screen.
 // Rows still index the spans: along a line through V, rows rise with the elevation seen from the eye.
-uniform vec4 uVanish;    // V.x, V.y (pixels), +1 when V is above the screen (pitch > 0), else -1
-uniform vec2 uWedgeBase; // 2D ray of the line t = 0 ...
-uniform vec2 uWedgeStep; // ... plus t times this
 
 layout(std430, binding = CITY_SSBO_WEDGES) readonly buffer Wedges { vec4 uWedges[]; };
 
@@ -16,9 +13,6 @@ float vanishDistance(float row) { return uVanish.z * (uVanish.y - row); }
 
 vec2 wedgeRay(int wedge) { return uWedgeBase + uWedgeStep * uWedges[wedge].z; }
 
-uniform int uWedgeMode;  // 1: wedges (exact projection), 0: columns
-uniform int uFixedRows;  // S, a power of two
-uniform float uOffscreenMargin; // pixels
 
 // Wedge boundaries are polylines with fixed vertices every S rows, rounded to a grid of S subpixels
 // (see column.geom.glsl for why). Fixed rows are counted from the screen edge nearest to V
@@ -26,9 +20,7 @@ uniform float uOffscreenMargin; // pixels
 // the lines' order flips. The fixed vertices are computed once per frame on the CPU (so neighbouring
 // wedges read the very same numbers): boundary k's vertex j, at row anchor -+ j * S, is
 // linear texel k * uFixedCount + j of uFixed (CITY_LINEAR_ROW_TEXELS wide).
-uniform int uFixedAnchor;
 layout(binding = CITY_TEX_WEDGE_FIXED) uniform sampler2D uFixed;
-uniform int uFixedCount;
 
 float fixedVertex(int index) { return texelFetch(uFixed, ivec2(index % CITY_LINEAR_ROW_TEXELS, index / CITY_LINEAR_ROW_TEXELS), 0).r; }
 

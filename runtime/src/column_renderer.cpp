@@ -4,6 +4,7 @@
 #include "city/column_renderer.h"
 
 #include "city/error.h"
+#include "city/frame_uniforms.h"
 #include "city/gpu_layout.h"
 #include "city/ground_layout.h"
 #include "city/height_pyramid.h"
@@ -271,7 +272,17 @@ struct ColumnRenderer::Impl {
     size_t wedgeBufferBytes = 0;
     int subpixelBits = 8;
 
-    GLint location(const char* name) const { return glGetUniformLocation(program, name); }
+    FrameUniforms uniforms;   // the Frame block's contents, in uniformBuffer (CITY_UBO_FRAME)
+    GLuint uniformBuffer = 0;
+
+    // Sets one member of the Frame block and uploads it alone (between passes of a frame).
+    template <class T>
+    void setUniform(T& member, const T& value)
+    {
+        member = value;
+        const auto offset = reinterpret_cast<const char*>(&member) - reinterpret_cast<const char*>(&uniforms);
+        glNamedBufferSubData(uniformBuffer, GLintptr(offset), sizeof(T), &member);
+    }
 
     void selectShading(Shading shading)
     {
@@ -288,8 +299,8 @@ struct ColumnRenderer::Impl {
                                       {GL_FRAGMENT_SHADER, "column.resolve.frag.glsl",
                                        {"column.common.glsl", "column.wedge.glsl", "column.spans.glsl", "column.shade.glsl"}}},
                                      defines);
-                glProgramUniform2i(built, glGetUniformLocation(built, "uPickPixel"), -1, -1);
             }
+            checkFrameBlock(built);
         }
         (quads ? program : resolveProgram) = built;
     }
@@ -452,6 +463,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
                                      defines);
         }
     }
+    if (s.program != 0) {
+        checkFrameBlock(s.program);
+    }
     s.selectShading(Shading::Textured);
     glCreateVertexArrays(1, &s.vao);
     glCreateBuffers(1, &s.passBuffer); // column.trace.glsl Passes: pending rays, most output of a ray
@@ -478,6 +492,37 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     if (s.hasStatistics) {
         glGenQueries(1, &s.statsQuery); // Mesa rejects this target in glCreateQueries
     }
+    // The city's part of the Frame block; render() sets the camera's.
+    FrameUniforms& u = s.uniforms;
+    u.uGridOrigin = {grid.originX, grid.originZ};
+    u.uCellSize = grid.cellSize;
+    u.uCells = {GLint(grid.cellsX), GLint(grid.cellsZ)};
+    u.uListsOneRow = s.listsOneRow ? 1 : 0;
+    u.uSegmentsOneRow = s.segmentsOneRow ? 1 : 0;
+    u.uRoofsOneRow = s.roofsOneRow ? 1 : 0;
+    u.uGroundHeight = s.manifest.groundHeight;
+    u.uTallestWall = std::max(s.manifest.tallestWall, s.terrainTop);
+    if (s.hasTerrain) {
+        const TerrainSpec& t = s.manifest.terrain;
+        u.uTerrainOrigin = {t.originX, t.originZ};
+        u.uTerrainCell = t.cellSize;
+        u.uTerrainSamples = {GLint(t.samplesX), GLint(t.samplesZ)};
+    }
+    u.uGroundTile = kGroundTileMetres;
+    u.uFarDistance = kFarPlane * 0.99f;
+    u.uFacadeLayers = s.facadeLayers;
+    u.uShopLayers = s.shopLayers;
+    u.uMaterialBase = s.materialBase;
+    u.uSpansPerPass = s.spansPerPass;
+    u.uLayoutOrigin = {s.layout.originX, s.layout.originZ};
+    u.uLayoutTexel = s.layout.texel;
+    u.uLayoutSize = {GLint(s.layout.width), GLint(s.layout.height)};
+    u.uHazeDistance = kHazeMetres;
+    u.uOffscreenMargin = kWedgeOffscreenMargin;
+    u.uIterationBudget = s.iterationBudget;
+    u.uPyramidTop = s.pyramidTop;
+    glCreateBuffers(1, &s.uniformBuffer);
+    glNamedBufferStorage(s.uniformBuffer, sizeof(FrameUniforms), &s.uniforms, GL_DYNAMIC_STORAGE_BIT);
     checkGl("column renderer set-up");
 }
 
@@ -497,6 +542,7 @@ ColumnRenderer::~ColumnRenderer()
         glDeleteBuffers(1, &s.counterBuffer);
     }
     glDeleteBuffers(1, &s.wedgeBuffer);
+    glDeleteBuffers(1, &s.uniformBuffer);
     glDeleteVertexArrays(1, &s.vao);
     if (!s.quads) {
         glDeleteProgram(s.program);
@@ -539,8 +585,9 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         }
         const uint32_t zeros[CITY_PICK_WORDS] = {};
         glNamedBufferSubData(s.pickBuffer, 0, sizeof zeros, zeros);
-        glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), px, py);
     }
+    FrameUniforms& u = s.uniforms;
+    u.uPickPixel = pickPixel ? glm::ivec2((*pickPixel)[0], (*pickPixel)[1]) : glm::ivec2(-1, -1);
     CameraPose clamped = pose;
     clamped.pitchDegrees = std::clamp(pose.pitchDegrees, -89.0, 89.0);
     const LocalCamera camera = makeLocalCamera(clamped, s.manifest.origin, viewport);
@@ -551,49 +598,18 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
     const float horizontal = std::max(std::sqrt(camera.forward.x * camera.forward.x + camera.forward.z * camera.forward.z), 1e-3f);
     const glm::vec2 columnBase = horizontal * glm::vec2(float(std::cos(yaw)), float(std::sin(yaw)));
     const glm::vec2 columnStep = tanX * glm::vec2(camera.right.x, camera.right.z);
-    const GridSpec& grid = s.manifest.grid;
 
     const GLuint p = s.program;
-    // The trace stage's uniforms, and the shading uniforms of the resolve pass.
-    for (const GLuint q : {s.program, s.resolveProgram}) {
-        if (q == 0) {
-            continue;
-        }
-        glProgramUniform2f(q, glGetUniformLocation(q, "uGridOrigin"), grid.originX, grid.originZ);
-        glProgramUniform1f(q, glGetUniformLocation(q, "uCellSize"), grid.cellSize);
-        glProgramUniform2i(q, glGetUniformLocation(q, "uCells"), GLint(grid.cellsX), GLint(grid.cellsZ));
-        glProgramUniform1i(q, glGetUniformLocation(q, "uListsOneRow"), s.listsOneRow ? 1 : 0);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uSegmentsOneRow"), s.segmentsOneRow ? 1 : 0);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uRoofsOneRow"), s.roofsOneRow ? 1 : 0);
-        glProgramUniformMatrix4fv(q, glGetUniformLocation(q, "uViewProj"), 1, GL_FALSE, glm::value_ptr(camera.viewProjection));
-        glProgramUniform3fv(q, glGetUniformLocation(q, "uEye"), 1, glm::value_ptr(camera.eye));
-        glProgramUniform3fv(q, glGetUniformLocation(q, "uForward"), 1, glm::value_ptr(camera.forward));
-        glProgramUniform3fv(q, glGetUniformLocation(q, "uRight"), 1, glm::value_ptr(camera.right));
-        glProgramUniform3fv(q, glGetUniformLocation(q, "uUp"), 1, glm::value_ptr(camera.up));
-        glProgramUniform2f(q, glGetUniformLocation(q, "uTanHalf"), tanX, tanY);
-        glProgramUniform2i(q, glGetUniformLocation(q, "uViewport"), viewport.width, viewport.height);
-        glProgramUniform2fv(q, glGetUniformLocation(q, "uColumnBase"), 1, glm::value_ptr(columnBase));
-        glProgramUniform2fv(q, glGetUniformLocation(q, "uColumnStep"), 1, glm::value_ptr(columnStep));
-        glProgramUniform1f(q, glGetUniformLocation(q, "uGroundHeight"), s.manifest.groundHeight);
-        glProgramUniform1f(q, glGetUniformLocation(q, "uTallestWall"), std::max(s.manifest.tallestWall, s.terrainTop));
-        if (s.hasTerrain) {
-            const TerrainSpec& t = s.manifest.terrain;
-            glProgramUniform2f(q, glGetUniformLocation(q, "uTerrainOrigin"), t.originX, t.originZ);
-            glProgramUniform1f(q, glGetUniformLocation(q, "uTerrainCell"), t.cellSize);
-            glProgramUniform2i(q, glGetUniformLocation(q, "uTerrainSamples"), GLint(t.samplesX), GLint(t.samplesZ));
-        }
-        glProgramUniform1f(q, glGetUniformLocation(q, "uGroundTile"), kGroundTileMetres);
-        glProgramUniform1f(q, glGetUniformLocation(q, "uFarDistance"), kFarPlane * 0.99f);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uFacadeLayers"), s.facadeLayers);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uShopLayers"), s.shopLayers);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uMaterialBase"), s.materialBase);
-        glProgramUniform1i(q, glGetUniformLocation(q, "uSpansPerPass"), s.spansPerPass);
-        glProgramUniform2f(q, glGetUniformLocation(q, "uLayoutOrigin"), s.layout.originX, s.layout.originZ);
-        glProgramUniform1f(q, glGetUniformLocation(q, "uLayoutTexel"), s.layout.texel);
-        glProgramUniform2i(q, glGetUniformLocation(q, "uLayoutSize"), GLint(s.layout.width), GLint(s.layout.height));
-        glProgramUniform1f(q, glGetUniformLocation(q, "uHazeDistance"), kHazeMetres);
-    }
-    const GLint passLocation = s.location("uPass");
+    // The camera's part of the Frame block (the city's was set at load).
+    u.uViewProj = camera.viewProjection;
+    u.uEye = glm::vec4(camera.eye, 1.0f);
+    u.uForward = glm::vec4(camera.forward, 0.0f);
+    u.uRight = glm::vec4(camera.right, 0.0f);
+    u.uUp = glm::vec4(camera.up, 0.0f);
+    u.uTanHalf = {tanX, tanY};
+    u.uViewport = {viewport.width, viewport.height};
+    u.uColumnBase = columnBase;
+    u.uColumnStep = columnStep;
 
     // Exact projection (hard case 8): wedges between screen lines through the vertical vanishing point.
     const WedgeFan fan = s.options.projection == Projection::Exact ? makeWedgeFan(clamped, viewport, s.options.wedgeWidth, s.subpixelBits) : WedgeFan{};
@@ -615,27 +631,18 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glTextureSubImage2D(s.fixedTexture, 0, 0, 0, CITY_LINEAR_ROW_TEXELS, rows, GL_RED, GL_FLOAT, fixed.data());
     }
     // The wedge geometry: the trace stage casts the wedges' rays, the resolve pass finds each pixel's wedge.
-    for (const GLuint q : {s.program, s.resolveProgram}) {
-        if (q == 0) {
-            continue;
-        }
-        const auto at = [q](const char* name) { return glGetUniformLocation(q, name); };
-        glProgramUniform1i(q, at("uWedgeMode"), fan.wedges > 0 ? 1 : 0);
-        glProgramUniform1i(q, at("uRayCount"), rays);
-        glProgramUniform1i(q, at("uSpanCapacity"), s.spanCapacity);
-        if (fan.wedges == 0) {
-            continue;
-        }
-        glProgramUniform1i(q, at("uFixedCount"), fan.fixedCount);
-        glProgramUniform4f(q, at("uVanish"), fan.vanishX, fan.vanishY, fan.side, 0.0f);
-        glProgramUniform2fv(q, at("uWedgeBase"), 1, glm::value_ptr(fan.rayBase));
-        glProgramUniform2fv(q, at("uWedgeStep"), 1, glm::value_ptr(fan.rayStep));
-        glProgramUniform1i(q, at("uFixedRows"), fan.fixedRows);
-        glProgramUniform1i(q, at("uFixedAnchor"), fan.fixedAnchor);
-        glProgramUniform1f(q, at("uFixedGrid"), fan.fixedGrid);
-        glProgramUniform1f(q, at("uVertexBias"), fan.vertexBias);
-        glProgramUniform1f(q, at("uOffscreenMargin"), kWedgeOffscreenMargin);
-        glProgramUniform2f(q, at("uWedgeAngles"), float(fan.phiMax), float(fan.dPhi));
+    u.uWedgeMode = fan.wedges > 0 ? 1 : 0;
+    u.uRayCount = rays;
+    u.uSpanCapacity = s.spanCapacity;
+    if (fan.wedges > 0) {
+        u.uFixedCount = fan.fixedCount;
+        u.uVanish = {fan.vanishX, fan.vanishY, fan.side, 0.0f};
+        u.uWedgeBase = fan.rayBase;
+        u.uWedgeStep = fan.rayStep;
+        u.uFixedRows = fan.fixedRows;
+        u.uFixedAnchor = fan.fixedAnchor;
+        u.uVertexBias = fan.vertexBias;
+        u.uWedgeAngles = {float(fan.phiMax), float(fan.dPhi)};
     }
     // Wedges reach beyond the screen's sides. Triangles crossing the clip volume would be clipped, and
     // clipping moves their vertices off the boundary lines (llvmpipe): so the viewport is widened by a
@@ -649,9 +656,10 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         const int padX = std::clamp((maxViewport[0] - viewport.width) / 2, 0, 4096);
         const int padY = std::clamp((maxViewport[1] - viewport.height) / 2, 0, 64);
         glViewport(savedViewport[0] - padX, savedViewport[1] - padY, viewport.width + 2 * padX, viewport.height + 2 * padY);
-        glProgramUniform4f(p, s.location("uPadding"), float(padX), float(padY), float(viewport.width + 2 * padX),
-                           float(viewport.height + 2 * padY));
+        u.uPadding = {float(padX), float(padY), float(viewport.width + 2 * padX), float(viewport.height + 2 * padY)};
     }
+    glNamedBufferSubData(s.uniformBuffer, 0, sizeof(FrameUniforms), &u);
+    glBindBufferBase(GL_UNIFORM_BUFFER, CITY_UBO_FRAME, s.uniformBuffer);
 
     glUseProgram(p);
     glBindVertexArray(s.vao);
@@ -675,8 +683,6 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
         glNamedBufferData(s.rayStateBuffer, GLsizeiptr(s.rayStateBytes), nullptr, GL_DYNAMIC_COPY);
     }
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_RAY_STATES, s.rayStateBuffer);
-    glProgramUniform1i(p, s.location("uIterationBudget"), s.iterationBudget);
-    glProgramUniform1i(p, s.location("uPyramidTop"), s.pyramidTop);
     if (s.counterBuffer != 0) {
         glBindBufferBase(GL_SHADER_STORAGE_BUFFER, CITY_SSBO_COUNTERS, s.counterBuffer);
     }
@@ -693,7 +699,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             if (pass == kMaxPasses) {
                 throw Error(ExitCode::Runtime, "column renderer: rays still pending after " + std::to_string(kMaxPasses) + " passes");
             }
-            glProgramUniform1i(p, passLocation, pass);
+            s.setUniform(u.uPass, pass);
             glNamedBufferSubData(s.passBuffer, 0, sizeof(uint32_t), zeros);
             drawPass();
             glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT | GL_SHADER_STORAGE_BARRIER_BIT);
@@ -742,9 +748,7 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             while (uint32_t(s.spanCapacity) <= needed) {
                 s.spanCapacity *= 2;
             }
-            for (const GLuint q : {s.program, s.resolveProgram}) {
-                glProgramUniform1i(q, glGetUniformLocation(q, "uSpanCapacity"), s.spanCapacity);
-            }
+            s.setUniform(u.uSpanCapacity, s.spanCapacity);
         }
         stats.maxColumnSpans = needed;
         glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT);
@@ -759,7 +763,6 @@ FrameStats ColumnRenderer::render(const CameraPose& pose, const Viewport& viewpo
             glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
             uint32_t words[CITY_PICK_WORDS] = {};
             glGetNamedBufferSubData(s.pickBuffer, 0, sizeof words, words);
-            glProgramUniform2i(s.resolveProgram, glGetUniformLocation(s.resolveProgram, "uPickPixel"), -1, -1);
             if (words[0] == 0) {
                 throw Error(ExitCode::Runtime, "column renderer: the resolve pass did not shade the pick pixel");
             }

@@ -9,6 +9,9 @@ city_add_test(player_test
   LIBS city_runtime glm::glm
   LABELS unit)
 
+# The Frame uniform block's contract against linked programs.
+city_add_test(frame_uniforms_test SOURCES frame_uniforms_test.cpp LIBS city_runtime glm::glm LABELS gl)
+
 # Textures resampled to one size (the natural look's surfaces array).
 city_add_test(image_resample_test SOURCES image_resample_test.cpp LIBS city_runtime LABELS unit)
 

@@ -119,6 +119,8 @@
 #define CITY_IMAGE_SPANS 0        /* RGBA32UI: the recorded spans, written by the trace stage */
 /* Linear texel arrays (spans, fixed vertices) wrap at this many texels a row. */
 #define CITY_LINEAR_ROW_TEXELS 4096
+/* Uniform buffers: */
+#define CITY_UBO_FRAME 0 /* the Frame block (column.common.glsl), mirrored by runtime city/frame_uniforms.h */
 /* Shader storage buffers: */
 #define CITY_SSBO_PASSES 0     /* uint pending rays, uint most output of any ray (CITY_PASS_WORDS) */
 #define CITY_SSBO_COUNTERS 1   /* CITY_COUNTER_WORDS uints: cells, segment tests, hits, spans, rays */
