@@ -12,6 +12,7 @@
 #include "city/wedge_fan.h"
 #include "gl_debug.h"
 #include "shader_program.h"
+#include "texture_upload.h"
 
 #include <epoxy/gl.h>
 #include <glm/gtc/type_ptr.hpp>
@@ -32,158 +33,13 @@ const std::vector<std::string> kTraceShaders = {"column.common.glsl", "column.we
 constexpr int kComponentsPerVertex = 8;
 
 constexpr float kGroundTileMetres = 8.0f;
-// The natural look's two extra texture units, after gpu_layout.h's (column.shade.glsl).
 // Metres of air at the ground over which haze takes 63 % of the view: a clear day (a visibility of about
 // 3.9 times this, 23 km); it thins with height (column.shade.glsl). 2.5 km hid the city from 700 m up.
 constexpr float kHazeMetres = 6000.0f;
 
-// Anisotropic filtering where the driver has it (GL 4.6 core or GL_EXT/ARB_texture_filter_anisotropic),
-// at most `limit` samples.
-void setAnisotropy(GLuint texture, float limit)
-{
-    if (limit <= 1.0f) {
-        return;
-    }
-    if (epoxy_gl_version() < 46 && !epoxy_has_gl_extension("GL_EXT_texture_filter_anisotropic") &&
-        !epoxy_has_gl_extension("GL_ARB_texture_filter_anisotropic")) {
-        return;
-    }
-    GLfloat most = 1.0f;
-    glGetFloatv(GL_MAX_TEXTURE_MAX_ANISOTROPY, &most);
-    glTextureParameterf(texture, GL_TEXTURE_MAX_ANISOTROPY, std::min(most, limit));
-}
-
-GLuint uploadIntegerTexture(const Texture& texture, GLenum internalFormat, GLenum format, const char* what, GLint maxSize)
-{
-    uint32_t width = texture.width, height = texture.height;
-    std::vector<uint32_t> empty;
-    const uint32_t* data = texture.texels.data();
-    if (width == 0 || height == 0) { // an empty scene still gets a valid 1x1 texture
-        width = height = 1;
-        empty.assign(texture.channels == 0 ? 4 : texture.channels, 0);
-        data = empty.data();
-    }
-    if (width > uint32_t(maxSize) || height > uint32_t(maxSize)) {
-        throw Error(ExitCode::Runtime, std::string("the ") + what + " texture is " + std::to_string(width) + "x" +
-                                           std::to_string(height) + " texels but this GPU allows at most " +
-                                           std::to_string(maxSize) + " per side (GL_MAX_TEXTURE_SIZE)");
-    }
-    GLuint name = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &name);
-    glTextureStorage2D(name, 1, internalFormat, GLsizei(width), GLsizei(height));
-    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTextureSubImage2D(name, 0, 0, 0, GLsizei(width), GLsizei(height), format, GL_UNSIGNED_INT, data);
-    return name;
-}
-
-int mipLevels(int width, int height)
-{
-    int levels = 1;
-    for (int size = std::max(width, height); size > 1; size /= 2) {
-        ++levels;
-    }
-    return levels;
-}
-
-// Image rows are stored top first; textures get the bottom row first so that t = 0 is the image bottom.
-std::vector<uint8_t> bottomUp(const ImageRGBA8& image)
-{
-    std::vector<uint8_t> rows(image.pixels.size());
-    const size_t row = size_t(image.width) * 4;
-    for (int y = 0; y < image.height; ++y) {
-        std::copy_n(image.pixels.data() + size_t(image.height - 1 - y) * row, row, rows.data() + size_t(y) * row);
-    }
-    return rows;
-}
-
-// Every layer at the largest width and the largest height among them (a texture array's are one size).
-std::vector<ImageRGBA8> resampledToLargest(std::vector<ImageRGBA8> layers)
-{
-    int width = 0, height = 0;
-    for (const ImageRGBA8& layer : layers) {
-        width = std::max(width, layer.width);
-        height = std::max(height, layer.height);
-    }
-    for (ImageRGBA8& layer : layers) {
-        if (layer.width != width || layer.height != height) {
-            layer = resampled(layer, width, height);
-        }
-    }
-    return layers;
-}
-
-GLuint uploadColorArray(const std::vector<ImageRGBA8>& layers, GLenum internalFormat = GL_RGBA8)
-{
-    const int width = layers.front().width, height = layers.front().height;
-    GLuint name = 0;
-    glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, &name);
-    glTextureStorage3D(name, mipLevels(width, height), internalFormat, width, height, GLsizei(layers.size()));
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    for (size_t i = 0; i < layers.size(); ++i) {
-        const std::vector<uint8_t> rows = bottomUp(layers[i]);
-        glTextureSubImage3D(name, 0, 0, 0, GLint(i), width, height, 1, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-    }
-    glGenerateTextureMipmap(name);
-    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(name, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTextureParameteri(name, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    return name;
-}
-
-GLuint uploadColor(const ImageRGBA8& image, bool repeat, GLenum internalFormat = GL_RGBA8)
-{
-    GLuint name = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &name);
-    glTextureStorage2D(name, mipLevels(image.width, image.height), internalFormat, image.width, image.height);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    const std::vector<uint8_t> rows = bottomUp(image);
-    glTextureSubImage2D(name, 0, 0, 0, image.width, image.height, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
-    glGenerateTextureMipmap(name);
-    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTextureParameteri(name, GL_TEXTURE_WRAP_S, repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE);
-    glTextureParameteri(name, GL_TEXTURE_WRAP_T, repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE);
-    return name;
-}
-
-GLuint uploadDistance(const std::vector<uint16_t>& distance, uint32_t width, uint32_t height)
-{
-    GLuint name = 0;
-    glCreateTextures(GL_TEXTURE_2D, 1, &name);
-    glTextureStorage2D(name, 1, GL_R16UI, GLsizei(width), GLsizei(height));
-    glTextureParameteri(name, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTextureParameteri(name, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 2);
-    glTextureSubImage2D(name, 0, 0, 0, GLsizei(width), GLsizei(height), GL_RED_INTEGER, GL_UNSIGNED_SHORT, distance.data());
-    return name;
-}
-
 constexpr size_t kRayStateBytes = CITY_RAY_STATE_WORDS * sizeof(uint32_t); // column.trace.glsl RayState (std430)
 constexpr int kInitialSpanCapacity = 32; // texels per ray (column.spans.glsl): the count and 31 spans
 
-// A linear array of `count` texels (CITY_LINEAR_ROW_TEXELS a row) as a 2D texture of at least that many;
-// `texture` is recreated when it is too small (`rows`: its height).
-void ensureLinearTexture(GLuint& texture, int& rows, size_t count, GLenum internalFormat, GLint maxSize)
-{
-    const size_t needed = std::max<size_t>(1, (count + CITY_LINEAR_ROW_TEXELS - 1) / CITY_LINEAR_ROW_TEXELS);
-    if (needed > size_t(maxSize)) {
-        throw Error(ExitCode::Runtime, "column renderer: " + std::to_string(count) + " texels do not fit a " +
-                                           std::to_string(CITY_LINEAR_ROW_TEXELS) + "-wide texture of at most " +
-                                           std::to_string(maxSize) + " rows (GL_MAX_TEXTURE_SIZE)");
-    }
-    if (texture == 0 || size_t(rows) < needed) {
-        glDeleteTextures(1, &texture);
-        rows = int(std::max(needed, size_t(rows) * 2));
-        rows = std::min(rows, maxSize);
-        glCreateTextures(GL_TEXTURE_2D, 1, &texture);
-        glTextureStorage2D(texture, 1, internalFormat, CITY_LINEAR_ROW_TEXELS, rows);
-        glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-        glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-    }
-}
 // Mesa llvmpipe ends every loop of a shader invocation after 65535 loop iterations in all, counted per
 // SIMD vector (LP_MAX_TGSI_LOOP_ITERATIONS). A vector spends far more than one lane counts: measured, a
 // lone long walk was cut after 13,000-20,000 of its own iterations, divergent fly-over walks after ~3,900
