@@ -373,11 +373,11 @@ vec4 groundWeights(vec3 p, vec2 dx, vec2 dy, out vec2 along, out vec2 kerbAndMar
 
 // One tap of the surfaces array in the texture frame o, u, v (uv = (dot(q - o, u), dot(q - o, v))) at
 // the pixel's point p moved `shift` pixels along dx (one pixel right on the surface) and dy (one up),
-// filtered over `extent` pixels.
-vec3 surfaceTap(vec3 p, vec3 dx, vec3 dy, vec3 o, vec3 u, vec3 v, float layer, vec2 shift, float extent)
+// filtered over extent.x pixels right and extent.y pixels up.
+vec3 surfaceTap(vec3 p, vec3 dx, vec3 dy, vec3 o, vec3 u, vec3 v, float layer, vec2 shift, vec2 extent)
 {
     vec3 q = p - o + shift.x * dx + shift.y * dy;
-    vec2 gx = extent * vec2(dot(dx, u), dot(dx, v)), gy = extent * vec2(dot(dy, u), dot(dy, v));
+    vec2 gx = extent.x * vec2(dot(dx, u), dot(dx, v)), gy = extent.y * vec2(dot(dy, u), dot(dy, v));
     return textureGrad(uSurfaces, vec3(dot(q, u), dot(q, v), layer), gx, gy).rgb;
 }
 
@@ -424,21 +424,25 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
     vec3 q = onPlane(fragCoord, p, n);
     vec3 dx = onPlane(fragCoord + vec2(1.0, 0.0), p, n) - q, dy = onPlane(fragCoord + vec2(0.0, 1.0), p, n) - q;
 
-    // The frame of the taps and their layers and weights. Walls and roofs: one layer, 2 x 2 taps a
-    // quarter pixel off the centre, each filtered over its quarter (a box filter over the pixel, as the
-    // supersampled frame sees it); the ground: one trilinear tap of each of its four materials.
+    // The frame of the taps, their layers, weights, offsets (pixels) and extents (pixels right and up).
+    // Walls and roofs: one layer, 2 x 2 taps a quarter pixel off the centre, each filtered over its
+    // quarter (a box filter over the pixel, as the supersampled frame sees it). The ground: its heaviest
+    // material in four taps along the pixel footprint's longer axis (a line of quarter pixels: the
+    // anisotropic filtering llvmpipe cannot afford to compile), or, where two materials meet, the two
+    // heaviest in two taps each.
     vec3 o = vec3(0.0), u = vec3(0.25, 0.0, 0.0), v = vec3(0.0, 0.0, 0.25), u0 = u, v0 = v;
-    vec4 layers = vec4(uMaterialBase) + vec4(CITY_MATERIAL_PAVEMENT, CITY_MATERIAL_ASPHALT, CITY_MATERIAL_EARTH, CITY_MATERIAL_GRASS);
-    vec4 weights = vec4(0.25);
-    float extent = 0.5, shift = 0.25;
+    vec4 layers = vec4(0.0), weights = vec4(0.25);
+    vec4 shiftX = vec4(-0.25, 0.25, -0.25, 0.25), shiftY = vec4(-0.25, -0.25, 0.25, 0.25);
+    vec2 extent = vec2(0.5);
+    bvec4 paving = bvec4(false); // taps in the pavement's frame (u0, v0): slabs along the facade
     vec2 kerbAndMark = vec2(0.0);
     bool level = n.y > 0.99;
     if (wall) {
         vec2 along = ends.zw - ends.xy;
         vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
         o = vec3(ends.x, h.x, ends.y);
-        u0 = vec3(along.x, 0.0, along.y) * scale.x;
-        v0 = vec3(0.0, scale.y, 0.0);
+        u = vec3(along.x, 0.0, along.y) * scale.x;
+        v = vec3(0.0, scale.y, 0.0);
         layers = vec4(wallSlice(cls, layer));
     } else if (roof) {
         // Clay tiles in rows along the contour lines (u along the plane's horizontal direction, v up its
@@ -447,26 +451,40 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec3 along = level ? vec3(1.0, 0.0, 0.0) : normalize(vec3(n.z, 0.0, -n.x)); // along x up-slope = n: not mirrored
         vec3 upSlope = level ? vec3(0.0, 0.0, 1.0) : normalize(vec3(0.0, 1.0, 0.0) - n * n.y);
         vec2 repeat = level ? vec2(kGravelRepeat) : kRoofTileRepeat;
-        u0 = along / repeat.x;
-        v0 = upSlope / repeat.y;
+        u = along / repeat.x;
+        v = upSlope / repeat.y;
         layers = vec4(float(uMaterialBase + (level ? CITY_MATERIAL_GRAVEL : CITY_MATERIAL_ROOF_TILES)));
     } else {
-        // Pavement slabs follow the nearest facade (2.4 m); the other materials repeat every 4 m.
+        // Pavement slabs follow the nearest facade (2.4 m); the other materials repeat every 4 m
+        // (CITY_MATERIAL_PAVEMENT .. CITY_MATERIAL_GRASS are layers 0-3 of the materials, as w's order).
         vec2 along;
-        weights = groundWeights(p, dx.xz, dy.xz, along, kerbAndMark);
+        vec4 w = groundWeights(p, dx.xz, dy.xz, along, kerbAndMark);
         u0 = vec3(along.x, 0.0, along.y) / 2.4;
         v0 = vec3(-along.y, 0.0, along.x) / 2.4;
-        extent = 1.0;
-        shift = 0.0;
+        const vec4 kinds = vec4(0.0, 1.0, 2.0, 3.0);
+        float wa = max(max(w.x, w.y), max(w.z, w.w));
+        float a = w.x == wa ? 0.0 : w.y == wa ? 1.0 : w.z == wa ? 2.0 : 3.0;
+        vec4 rest = mix(w, vec4(-1.0), equal(kinds, vec4(a)));
+        float wb = max(max(rest.x, rest.y), max(rest.z, rest.w));
+        float b = rest.x == wb ? 0.0 : rest.y == wb ? 1.0 : rest.z == wb ? 2.0 : 3.0;
+        float total = w.x + w.y + w.z + w.w;
+        bool single = wb <= 0.0;
+        vec4 kind = single ? vec4(a) : vec4(a, a, b, b);
+        layers = vec4(uMaterialBase) + kind;
+        paving = equal(kind, vec4(float(CITY_MATERIAL_PAVEMENT)));
+        weights = single ? vec4(0.25 * total) : 0.5 * total / max(wa + wb, 1e-6) * vec4(wa, wa, wb, wb);
+        vec4 line = single ? vec4(-0.375, -0.125, 0.125, 0.375) : vec4(-0.25, 0.25, -0.25, 0.25);
+        float part = single ? 0.25 : 0.5;
+        bool upright = dot(dy.xz, dy.xz) > dot(dx.xz, dx.xz); // the footprint is longer up the screen
+        shiftX = upright ? vec4(0.0) : line;
+        shiftY = upright ? line : vec4(0.0);
+        extent = upright ? vec2(1.0, part) : vec2(part, 1.0);
     }
-    if (!ground) {
-        u = u0;
-        v = v0;
+    vec3 albedo = vec3(0.0);
+    for (int k = 0; k < 4; ++k) { // unrolled by the compiler: constant indices
+        albedo += weights[k] * surfaceTap(p, dx, dy, o, paving[k] ? u0 : u, paving[k] ? v0 : v, layers[k],
+                                          vec2(shiftX[k], shiftY[k]), extent);
     }
-    vec3 albedo = weights.x * surfaceTap(p, dx, dy, o, u0, v0, layers.x, vec2(-shift, -shift), extent)
-                  + weights.y * surfaceTap(p, dx, dy, o, u, v, layers.y, vec2(shift, -shift), extent)
-                  + weights.z * surfaceTap(p, dx, dy, o, u, v, layers.z, vec2(-shift, shift), extent)
-                  + weights.w * surfaceTap(p, dx, dy, o, u, v, layers.w, vec2(shift, shift), extent);
     albedo = roof ? roofShade(albedo, level, building) : albedo;
     albedo += kerbAndMark.x * vec3(0.42, 0.41, 0.39) + kerbAndMark.y * vec3(0.75, 0.75, 0.70);
 

@@ -268,6 +268,18 @@ TEST_F(NaturalLookTest, FilteringComesCloseToSupersampling)
     EXPECT_GT(n, c) << "natural " << n << " dB, classic " << c << " dB";
 }
 
+// Grass seen at a grazing angle, far from the one building: its pixel footprints are long up the
+// screen, and the ground takes its taps along that axis (llvmpipe cannot afford anisotropic filtering),
+// so the frame comes closer to its own 4x4 supersampled frame than one isotropic trilinear tap did
+// (measured on llvmpipe: 37.9 dB that way, 38.6 dB along the footprint).
+TEST_F(NaturalLookTest, GrazingGroundIsFilteredAlongItsFootprint)
+{
+    const BakedCity city = test::makeCity(test::boxWalls({{380, 380, 390, 390, 10}}), 4.0f, GridSpec{0, 0, 4.0f, 100, 100});
+    ColumnRenderer renderer(city, ColumnRendererOptions{});
+    const double psnr = supersampledQuality(renderer, pose(20, 1.7, 20, 30, -8), {160, 90}).psnr;
+    EXPECT_GT(psnr, 38.3) << psnr << " dB";
+}
+
 // A house with a one-sided (shed) roof: footprint 2 hw by 2 hd about `centre` (plan x, z), turned by
 // `turn` radians, eaves at `eave` on the side toward -b and `eave + rise` on the side toward +b, where
 // b = (-sin turn, cos turn) (rise 0: a flat roof). Faces wound as the OBJ reader wants them (outward).
