@@ -15,7 +15,6 @@
 #include "texture_upload.h"
 
 #include <epoxy/gl.h>
-#include <glm/gtc/type_ptr.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -103,17 +102,13 @@ struct ColumnRenderer::Impl {
     int spanRows = 0, fixedRows = 0;
     int spanCapacity = kInitialSpanCapacity; // texels per ray in spanTexture; grows when a ray needs more
     GLint maxTextureSize = 0;
-    int iterationBudget = 0;
     GLuint grid = 0, lists = 0, segments = 0, roofs = 0, emptyDistance = 0, terrain = 0, heightPyramid = 0;
     bool hasRoofs = false;
-    int pyramidTop = 0;
     bool hasTerrain = false;
     float terrainTop = 0;
-    GLuint surfaces = 0, ground = 0, sky = 0; // surfaces: the facades, the shop fronts (CITY_TEX_SURFACES)
-    int materialBase = 0;                     // Look::Natural: the materials' first layer in `surfaces`
+    GLuint surfaces = 0, ground = 0, sky = 0; // surfaces: the facades, the shop fronts, the materials (CITY_TEX_SURFACES)
     GLuint groundLayout = 0;                  // Look::Natural
     GroundLayout layout;                          // its placement (texels dropped after upload)
-    int facadeLayers = 1, shopLayers = 1;
     GLuint timerQuery = 0, statsQuery = 0;
     bool hasStatistics = false;
     GLuint wedgeBuffer = 0;
@@ -128,7 +123,7 @@ struct ColumnRenderer::Impl {
     size_t wedgeBufferBytes = 0;
     int subpixelBits = 8;
 
-    FrameUniforms uniforms;   // the Frame block's contents, in uniformBuffer (CITY_UBO_FRAME)
+    FrameUniforms uniforms;   // the Frame block's contents, in uniformBuffer (CITY_UBO_FRAME): set where known
     GLuint uniformBuffer = 0;
 
     // Sets one member of the Frame block and uploads it alone (between passes of a frame).
@@ -231,7 +226,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
             }
             glTextureParameteri(s.heightPyramid, GL_TEXTURE_MIN_FILTER, GL_NEAREST_MIPMAP_NEAREST);
             glTextureParameteri(s.heightPyramid, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-            s.pyramidTop = pyramid.levels - 1;
+            s.uniforms.uPyramidTop = pyramid.levels - 1;
         }
     }
     // The shaders address lists and segments with shifts: one row, or rows of exactly the format's width.
@@ -244,6 +239,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
         throw Error(ExitCode::Input, "baked city: list, segment or roof texture rows are not the format's width (gpu_layout.h)");
     }
 
+    const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const bool llvmpipe = rendererName != nullptr && std::string(rendererName).find("llvmpipe") != std::string::npos;
     const TextureSet textures = options.textures ? std::move(*options.textures) : makeProceduralTextures();
     options.textures.reset();
     s.options = options;
@@ -259,7 +256,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     }
     if (natural) {
         // The materials join the walls' array (column.shade.glsl says why), all layers at the largest size.
-        s.materialBase = int(surfaces.size());
+        s.uniforms.uMaterialBase = int(surfaces.size());
         const std::vector<ImageRGBA8> materials =
             textures.groundMaterials.empty() ? makeProceduralTextures().groundMaterials : textures.groundMaterials;
         surfaces.insert(surfaces.end(), materials.begin(), materials.end());
@@ -271,8 +268,6 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     if (natural) {
         // Automatic: 8 samples, none on llvmpipe, whose anisotropic sampling code takes its shader
         // compiler 15-20 s per shader variant here (the first frame of every program; measured).
-        const auto* rendererName = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-        const bool llvmpipe = rendererName != nullptr && std::string(rendererName).find("llvmpipe") != std::string::npos;
         const float anisotropy = options.anisotropy > 0 ? float(options.anisotropy) : llvmpipe ? 1.0f : 8.0f;
         for (const GLuint t : {s.surfaces, s.ground}) {
             setAnisotropy(t, anisotropy);
@@ -287,8 +282,8 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
                             GL_UNSIGNED_BYTE, s.layout.rgba.data());
         s.layout.rgba = {};
     }
-    s.facadeLayers = int(textures.facades.size());
-    s.shopLayers = int(textures.shops.size());
+    s.uniforms.uFacadeLayers = int(textures.facades.size());
+    s.uniforms.uShopLayers = int(textures.shops.size());
 
     std::string defines = "#define CITY_GS_MAX_VERTICES " + std::to_string(2 * s.spansPerPass + 2) + "\n";
     const std::pair<bool, const char*> flags[] = {
@@ -331,10 +326,9 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     glNamedBufferStorage(s.pickBuffer, CITY_PICK_WORDS * sizeof(uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     s.maxTextureSize = maxTexture;
     if (options.iterationBudget > 0) {
-        s.iterationBudget = options.iterationBudget;
+        s.uniforms.uIterationBudget = options.iterationBudget;
     } else if (options.iterationBudget == 0) {
-        const auto* name = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-        s.iterationBudget = name != nullptr && std::string(name).find("llvmpipe") != std::string::npos ? kLlvmpipeIterationBudget : 0;
+        s.uniforms.uIterationBudget = llvmpipe ? kLlvmpipeIterationBudget : 0;
     }
     if (options.gpuCounters) {
         glCreateBuffers(1, &s.counterBuffer);
@@ -348,7 +342,7 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     if (s.hasStatistics) {
         glGenQueries(1, &s.statsQuery); // Mesa rejects this target in glCreateQueries
     }
-    // The city's part of the Frame block; render() sets the camera's.
+    // The rest of the city's part of the Frame block; render() sets the camera's.
     FrameUniforms& u = s.uniforms;
     u.uGridOrigin = {grid.originX, grid.originZ};
     u.uCellSize = grid.cellSize;
@@ -366,17 +360,12 @@ ColumnRenderer::ColumnRenderer(const BakedCity& city, ColumnRendererOptions opti
     }
     u.uGroundTile = kGroundTileMetres;
     u.uFarDistance = kFarPlane * 0.99f;
-    u.uFacadeLayers = s.facadeLayers;
-    u.uShopLayers = s.shopLayers;
-    u.uMaterialBase = s.materialBase;
     u.uSpansPerPass = s.spansPerPass;
     u.uLayoutOrigin = {s.layout.originX, s.layout.originZ};
     u.uLayoutTexel = s.layout.texel;
     u.uLayoutSize = {GLint(s.layout.width), GLint(s.layout.height)};
     u.uHazeDistance = kHazeMetres;
     u.uOffscreenMargin = kWedgeOffscreenMargin;
-    u.uIterationBudget = s.iterationBudget;
-    u.uPyramidTop = s.pyramidTop;
     glCreateBuffers(1, &s.uniformBuffer);
     glNamedBufferStorage(s.uniformBuffer, sizeof(FrameUniforms), &s.uniforms, GL_DYNAMIC_STORAGE_BIT);
     checkGl("column renderer set-up");
