@@ -395,16 +395,31 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
     bool ground = cls == uint(CITY_CLASS_GROUND);
     vec3 r = viewRay(fragCoord);
     vec3 p = planePoint(uGroundHeight, r), n = vec3(0.0, 1.0, 0.0);
-    // Walls: the segment's ends, heights and texture repeats, its texture layer; roofs: the building.
-    vec4 ends = vec4(0.0), h = vec4(0.0);
-    uint layer = 0u, building = 0u;
+    // The frame of the taps, their layers, weights, offsets (pixels) and extents (pixels right and up).
+    // Walls and roofs: one layer, 2 x 2 taps a quarter pixel off the centre, each filtered over its
+    // quarter (a box filter over the pixel, as the supersampled frame sees it). The ground: its heaviest
+    // material in four taps along the pixel footprint's longer axis (a line of quarter pixels: the
+    // anisotropic filtering llvmpipe cannot afford to compile), or, where two materials meet, the two
+    // heaviest in two taps each.
+    vec3 o = vec3(0.0), u = vec3(0.25, 0.0, 0.0), v = vec3(0.0, 0.0, 0.25), u0 = u, v0 = v;
+    vec4 layers = vec4(0.0), weights = vec4(0.25);
+    vec4 shiftX = vec4(-0.25, 0.25, -0.25, 0.25), shiftY = vec4(-0.25, -0.25, 0.25, 0.25);
+    vec2 extent = vec2(0.5);
+    bvec4 paving = bvec4(false); // taps in the pavement's frame (u0, v0): slabs along the facade
+    vec2 kerbAndMark = vec2(0.0);
+    uint building = 0u; // roofs: each building its own shade
     if (wall) {
         p = wallPointOfRow(fragCoord, gHit);
-        ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
-        h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
-        layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
+        vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+        vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
+        uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
         vec2 along = ends.zw - ends.xy;
         n = normalize(vec3(-along.y, 0.0, along.x));
+        vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
+        o = vec3(ends.x, h.x, ends.y);
+        u = vec3(along.x, 0.0, along.y) * scale.x;
+        v = vec3(0.0, scale.y, 0.0);
+        layers = vec4(wallSlice(cls, layer));
     } else if (cls == uint(CITY_CLASS_ROOF)) {
         // The input's roof (format v3) on its own plane.
         p = roofPoint(fragCoord, id, n);
@@ -418,33 +433,8 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         p = onTerrain(r, gHit.x, n);
 #endif
     }
-    // The pixel's neighbours on its own surface, for texture gradients that do not depend on what the
-    // neighbouring pixels show; differences taken between points found the same way (onPlane), whose
-    // rounding errors then cancel.
-    vec3 q = onPlane(fragCoord, p, n);
-    vec3 dx = onPlane(fragCoord + vec2(1.0, 0.0), p, n) - q, dy = onPlane(fragCoord + vec2(0.0, 1.0), p, n) - q;
-
-    // The frame of the taps, their layers, weights, offsets (pixels) and extents (pixels right and up).
-    // Walls and roofs: one layer, 2 x 2 taps a quarter pixel off the centre, each filtered over its
-    // quarter (a box filter over the pixel, as the supersampled frame sees it). The ground: its heaviest
-    // material in four taps along the pixel footprint's longer axis (a line of quarter pixels: the
-    // anisotropic filtering llvmpipe cannot afford to compile), or, where two materials meet, the two
-    // heaviest in two taps each.
-    vec3 o = vec3(0.0), u = vec3(0.25, 0.0, 0.0), v = vec3(0.0, 0.0, 0.25), u0 = u, v0 = v;
-    vec4 layers = vec4(0.0), weights = vec4(0.25);
-    vec4 shiftX = vec4(-0.25, 0.25, -0.25, 0.25), shiftY = vec4(-0.25, -0.25, 0.25, 0.25);
-    vec2 extent = vec2(0.5);
-    bvec4 paving = bvec4(false); // taps in the pavement's frame (u0, v0): slabs along the facade
-    vec2 kerbAndMark = vec2(0.0);
     bool level = n.y > 0.99;
-    if (wall) {
-        vec2 along = ends.zw - ends.xy;
-        vec2 scale = vec2(h.z / max(dot(along, along), 1e-12), h.w / max(h.y - h.x, 1e-6));
-        o = vec3(ends.x, h.x, ends.y);
-        u = vec3(along.x, 0.0, along.y) * scale.x;
-        v = vec3(0.0, scale.y, 0.0);
-        layers = vec4(wallSlice(cls, layer));
-    } else if (roof) {
+    if (roof) {
         // Clay tiles in rows along the contour lines (u along the plane's horizontal direction, v up its
         // slope, both from n, so every pitch and orientation tiles the right way) where the roof slopes,
         // gravel where it is flat (within 8 degrees: flat roofs and the lids).
@@ -454,9 +444,16 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         u = along / repeat.x;
         v = upSlope / repeat.y;
         layers = vec4(float(uMaterialBase + (level ? CITY_MATERIAL_GRAVEL : CITY_MATERIAL_ROOF_TILES)));
-    } else {
-        // Pavement slabs follow the nearest facade (2.4 m); the other materials repeat every 4 m
-        // (CITY_MATERIAL_PAVEMENT .. CITY_MATERIAL_GRASS are layers 0-3 of the materials, as w's order).
+    }
+    // The pixel's neighbours on its own surface, for texture gradients that do not depend on what the
+    // neighbouring pixels show; differences taken between points found the same way (onPlane), whose
+    // rounding errors then cancel.
+    vec3 q = onPlane(fragCoord, p, n);
+    vec3 dx = onPlane(fragCoord + vec2(1.0, 0.0), p, n) - q, dy = onPlane(fragCoord + vec2(0.0, 1.0), p, n) - q;
+    if (ground) {
+        // The ground's classes need the footprint. Pavement slabs follow the nearest facade (2.4 m); the
+        // other materials repeat every 4 m (CITY_MATERIAL_PAVEMENT .. CITY_MATERIAL_GRASS are layers 0-3
+        // of the materials, as w's order).
         vec2 along;
         vec4 w = groundWeights(p, dx.xz, dy.xz, along, kerbAndMark);
         u0 = vec3(along.x, 0.0, along.y) / 2.4;
