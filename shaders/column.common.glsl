@@ -94,15 +94,23 @@ layout(binding = CITY_TEX_TERRAIN) uniform usampler2D uTerrain; // R32UI float b
 
 float terrainSample(ivec2 ij) { return uintBitsToFloat(texelFetch(uTerrain, clamp(ij, ivec2(0), uTerrainSamples - 1), 0).r); }
 
+// The four samples around local xz (h00, h10, h01, h11), clamped outside (gpu_layout.h), and where xz
+// lies between them (f); g: its unclamped sample coordinates.
+vec4 terrainCorners(vec2 xz, out vec2 f, out vec2 g)
+{
+    g = (xz - uTerrainOrigin) / uTerrainCell;
+    vec2 gc = clamp(g, vec2(0.0), vec2(uTerrainSamples - 1));
+    ivec2 i = ivec2(floor(gc));
+    f = gc - vec2(i);
+    return vec4(terrainSample(i), terrainSample(i + ivec2(1, 0)), terrainSample(i + ivec2(0, 1)), terrainSample(i + ivec2(1, 1)));
+}
+
 // Bilinear between samples, clamped outside (gpu_layout.h).
 float terrainAt(vec2 xz)
 {
-    vec2 g = clamp((xz - uTerrainOrigin) / uTerrainCell, vec2(0.0), vec2(uTerrainSamples - 1));
-    ivec2 i = ivec2(floor(g));
-    vec2 f = g - vec2(i);
-    float a = mix(terrainSample(i), terrainSample(i + ivec2(1, 0)), f.x);
-    float b = mix(terrainSample(i + ivec2(0, 1)), terrainSample(i + ivec2(1, 1)), f.x);
-    return mix(a, b, f.y);
+    vec2 f, g;
+    vec4 h = terrainCorners(xz, f, g);
+    return mix(mix(h.x, h.y, f.x), mix(h.z, h.w, f.x), f.y);
 }
 #else
 float terrainAt(vec2 xz) { return uGroundHeight; }

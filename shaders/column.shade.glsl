@@ -216,15 +216,11 @@ vec3 lightSurface(vec3 albedo, vec3 p, vec3 n)
 // set of four samples: terrainAt's height, exactly.
 float terrainWithSlope(vec2 xz, out vec2 slope)
 {
-    vec2 g = (xz - uTerrainOrigin) / uTerrainCell;
-    vec2 gc = clamp(g, vec2(0.0), vec2(uTerrainSamples - 1));
-    ivec2 i = ivec2(floor(gc));
-    vec2 f = gc - vec2(i);
-    float h00 = terrainSample(i), h10 = terrainSample(i + ivec2(1, 0));
-    float h01 = terrainSample(i + ivec2(0, 1)), h11 = terrainSample(i + ivec2(1, 1));
-    slope = vec2(mix(h10 - h00, h11 - h01, f.y), mix(h01 - h00, h11 - h10, f.x)) / uTerrainCell;
-    slope *= vec2(g.x == gc.x ? 1.0 : 0.0, g.y == gc.y ? 1.0 : 0.0);
-    return mix(mix(h00, h10, f.x), mix(h01, h11, f.x), f.y);
+    vec2 f, g;
+    vec4 h = terrainCorners(xz, f, g);
+    slope = vec2(mix(h.y - h.x, h.w - h.z, f.y), mix(h.z - h.x, h.w - h.y, f.x)) / uTerrainCell;
+    slope *= vec2(equal(g, clamp(g, vec2(0.0), vec2(uTerrainSamples - 1))));
+    return mix(mix(h.x, h.y, f.x), mix(h.z, h.w, f.x), f.y);
 }
 
 // Where the view ray r meets the height field, from the plane y = startY (the terrain height where the
