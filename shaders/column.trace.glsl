@@ -810,12 +810,11 @@ bool gGroundDue = false;
 int gGroundDueTop = 0;
 float gGroundDueHeight = 0.0;
 
+// Called where the ground is due (its callers test gGroundDue).
 void drawGroundDue()
 {
-    if (gGroundDue) {
-        gGroundDue = false;
-        span(gGroundDueTop, uint(CITY_CLASS_GROUND), 0u, vec2(gGroundDueHeight, 0.0));
-    }
+    gGroundDue = false;
+    span(gGroundDueTop, uint(CITY_CLASS_GROUND), 0u, vec2(gGroundDueHeight, 0.0));
 }
 #endif
 
