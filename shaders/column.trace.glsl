@@ -325,9 +325,9 @@ void clipToEdge(vec2 p, vec2 q, inout vec3 range)
 // where the ray is over it (a later cell that lists it again finds the rest of a piece already drawn, at
 // or below lastPoint: dropped). The price: something inside the polygon's outline beyond that cell that
 // rises above the roof (a dormer in a hole the bake covers) shows only above the roof's farthest rows.
-// It is the fan of its first triangle a, b, c
-// (plan; corner heights h) and `fan` more, each adding its corner c (gpu_layout.h "roofs", v6), clipped
-// edge by edge; the heights from the first triangle's plane, which the whole polygon lies in.
+// The polygon is the fan of its first triangle a, b, c (plan; corner heights h) and `fan` more, each
+// adding its corner c (gpu_layout.h "roofs", v6), clipped edge by edge; the heights come from the first
+// triangle's plane, which the whole polygon lies in.
 bool roofPiece(uint id, vec2 a, vec2 b, vec2 c, vec3 h, uint fan, float tEnter, float tExit, out vec3 range,
                out float yLo, out float yHi)
 {
