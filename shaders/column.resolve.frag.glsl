@@ -17,10 +17,27 @@ layout(binding = CITY_TEX_SPANS) uniform usampler2D uSpanTexture;
 layout(std430, binding = CITY_SSBO_PICK) buffer PickResult { uint pickWords[CITY_PICK_WORDS]; };
 
 
-// Where wedge boundary k crosses the middle of row `row` (its vertices at row and row + 1 are exact).
-float boundaryAtCentre(int k, int row) { return 0.5 * (boundaryX(k, row) + boundaryX(k, row + 1)); }
+// Where wedge boundary k crosses the middle of row `row`: the mean of its whole-row points at row and
+// row + 1 (boundaryX), both taken from the one polyline segment that holds the two rows, so two fetches
+// instead of four. The same numbers: where row or row + 1 is a fixed vertex, the segment's end gives
+// that vertex exactly (all multiples of 2^-8, S a power of two).
+float boundaryAtCentre(int k, int row)
+{
+    int side = uVanish.z > 0.0 ? 1 : -1;
+    int u = side * (uFixedAnchor - row);
+    int j = clamp(min(u, u - side) / uFixedRows, 0, uFixedCount - 2);
+    int u0 = j * uFixedRows;
+    float f0 = fixedVertex(k * uFixedCount + j);
+    float f1 = fixedVertex(k * uFixedCount + j + 1);
+    float d = (f1 - f0) / float(uFixedRows);
+    precise float a = f0 + float(u - u0) * d;
+    precise float b = f0 + float(u - side - u0) * d;
+    return 0.5 * (a + b);
+}
 
 // The ray owning pixel p, or -1. A wedge owns the centres in [left boundary, right boundary).
+// The guess from the pixel's angle seen from V is nearly always right or one off; the walk from it
+// reads one boundary a step (llvmpipe runs a loop's body at least once, so one loop, not two).
 int rayOfPixel(ivec2 p)
 {
     if (uWedgeMode == 0) {
@@ -29,14 +46,21 @@ int rayOfPixel(ivec2 p)
     float x = float(p.x) + 0.5;
     float t = (x - uVanish.x) / vanishDistance(float(p.y) + 0.5);
     int k = clamp(int(floor((atan(t) + uWedgeAngles.x) / uWedgeAngles.y)), 0, uRayCount - 1);
-    // The fixed vertices are rounded to a subpixel grid: correct the guess by the exact boundaries.
-    for (int i = 0; i < 16 && k > 0 && x < boundaryAtCentre(k, p.y); ++i) {
-        --k;
+    float left = boundaryAtCentre(k, p.y);
+    float right = boundaryAtCentre(k + 1, p.y);
+    for (int i = 0; i < 32; ++i) {
+        bool down = x < left && k > 0;
+        bool up = x >= right && k < uRayCount - 1;
+        if (!down && !up) {
+            break;
+        }
+        k += down ? -1 : 1;
+        float next = boundaryAtCentre(down ? k : k + 1, p.y);
+        float shifted = down ? left : right; // the boundary k and the walk share
+        left = down ? next : shifted;
+        right = down ? shifted : next;
     }
-    for (int i = 0; i < 16 && k < uRayCount - 1 && x >= boundaryAtCentre(k + 1, p.y); ++i) {
-        ++k;
-    }
-    return x >= boundaryAtCentre(k, p.y) && x < boundaryAtCentre(k + 1, p.y) ? k : -1;
+    return x >= left && x < right ? k : -1;
 }
 
 void main()
