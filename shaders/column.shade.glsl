@@ -82,15 +82,15 @@ vec3 wallPointOfRow(vec2 fragCoord, vec2 gHit)
     return vec3(gHit.x, y, gHit.y);
 }
 
-// The point of roof triangle `id`'s plane seen through this pixel, and the plane's upward unit normal.
-vec3 roofPoint(vec2 fragCoord, uint id, out vec3 normal)
+// The point of roof triangle `id`'s plane seen along the pixel's view ray r, and the plane's upward unit
+// normal.
+vec3 roofPoint(vec3 r, uint id, out vec3 normal)
 {
     vec2 a, b, c;
     vec3 h;
     roofCorners(id, a, b, c, h);
     vec3 pa = vec3(a.x, h.x, a.y);
     normal = normalize(cross(vec3(c.x, h.z, c.y) - pa, vec3(b.x, h.y, b.y) - pa)); // counter-clockwise seen from above: up
-    vec3 r = viewRay(fragCoord);
     float den = dot(normal, r);
     float t = abs(den) > 1e-9 ? dot(normal, pa - uEye.xyz) / den : -1.0;
     if (!(t > 0.0) || t > uFarDistance) {
@@ -101,47 +101,27 @@ vec3 roofPoint(vec2 fragCoord, uint id, out vec3 normal)
 
 // The classic look (and the class view): the colour and depth of the pixel at fragCoord (window
 // coordinates) in a span of class and segment `info` (class << 24 | id) with attribute `hit`.
+// Each class finds its point, one depth follows (llvmpipe runs every branch: one projection, not four).
 void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out float depth)
 {
     uint cls = info >> 24;
     uint id = info & 0xFFFFFFu;
-    if (cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP)) {
-        vec3 p = wallPointOfRow(fragCoord, gHit);
-        float y = p.y;
-        depth = windowDepth(p);
-        if (kClassShading) {
-            color = classColor(cls);
-        } else {
-            vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
-            vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
-            uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
-            vec2 along = ends.zw - ends.xy;
-            float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
-            float t = (y - h.x) / max(h.y - h.x, 1e-6) * h.w;
-            vec3 normal = normalize(vec3(-along.y, 0.0, along.x));
-            vec4 texel = texture(uSurfaces, vec3(s, t, wallSlice(cls, layer)));
-            color = texel.rgb * shade(normal);
-        }
-    } else if (cls == uint(CITY_CLASS_ROOF)) {
-        vec3 normal;
-        vec3 p = roofPoint(fragCoord, id, normal);
-        depth = windowDepth(p);
-        if (kClassShading) {
-            color = classColor(cls);
-        } else {
-            vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
-            // Flat roofs as the lids always were (grey, gravel-like); sloped ones tiled red-brown.
-            vec3 tone = normal.y > 0.99 ? vec3(0.45, 0.42, 0.40) : vec3(0.55, 0.30, 0.24);
-            color = mix(tone, ground, normal.y > 0.99 ? 0.35 : 0.25) * shade(normal);
-        }
-    } else if (cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING)) {
+    bool wall = cls == uint(CITY_CLASS_WALL) || cls == uint(CITY_CLASS_SHOP);
+    bool roof = cls == uint(CITY_CLASS_ROOF);
+    bool plane = cls == uint(CITY_CLASS_GROUND) || cls == uint(CITY_CLASS_CEILING);
+    vec3 r = viewRay(fragCoord);
+    vec3 p = uEye.xyz, normal = vec3(0.0, 1.0, 0.0);
+    if (wall) {
+        p = wallPointOfRow(fragCoord, gHit);
+    } else if (roof) {
+        p = roofPoint(r, id, normal);
+    } else if (plane) {
         float planeY = uGroundHeight;
 #ifdef CITY_TERRAIN
         if (cls == uint(CITY_CLASS_GROUND)) {
             // Start from the terrain height where the span ends and settle on the height field seen
             // through this pixel (a few fixed-point steps: the terrain is smooth and coarse).
             planeY = gHit.x;
-            vec3 r = viewRay(fragCoord);
             for (int i = 0; i < 3; ++i) {
                 planeY = terrainAt(planePoint(planeY, r).xz);
             }
@@ -150,25 +130,36 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         if (cls == uint(CITY_CLASS_CEILING)) {
             planeY = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0).g);
         }
-        vec3 p = planePoint(planeY, viewRay(fragCoord));
-        depth = windowDepth(p);
-        if (kClassShading) {
-            color = classColor(cls);
-        } else {
-            vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
-            color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
-                                                   : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
-        }
+        p = planePoint(planeY, r);
+    }
+    depth = wall || roof || plane ? windowDepth(p) : 1.0;
+    if (kClassShading) {
+        color = classColor(cls);
+        return;
+    }
+    if (wall) {
+        vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
+        vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
+        uint layer = texelFetch(uSegments, segmentTexel(id, 2), 0).r;
+        vec2 along = ends.zw - ends.xy;
+        float s = dot(gHit - ends.xy, along) / max(dot(along, along), 1e-12) * h.z;
+        float t = (p.y - h.x) / max(h.y - h.x, 1e-6) * h.w;
+        vec3 wallNormal = normalize(vec3(-along.y, 0.0, along.x));
+        vec4 texel = texture(uSurfaces, vec3(s, t, wallSlice(cls, layer)));
+        color = texel.rgb * shade(wallNormal);
+    } else if (roof) {
+        vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
+        // Flat roofs as the lids always were (grey, gravel-like); sloped ones tiled red-brown.
+        vec3 tone = normal.y > 0.99 ? vec3(0.45, 0.42, 0.40) : vec3(0.55, 0.30, 0.24);
+        color = mix(tone, ground, normal.y > 0.99 ? 0.35 : 0.25) * shade(normal);
+    } else if (plane) {
+        vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
+        color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
+                                               : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
     } else {
-        depth = 1.0;
-        if (kClassShading) {
-            color = classColor(uint(CITY_CLASS_SKY));
-        } else {
-            vec3 ray = viewRay(fragCoord);
-            float azimuth = atan(ray.z, ray.x) / 6.2831853 + 0.5;
-            float elevation = clamp(asin(clamp(ray.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-            color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
-        }
+        float azimuth = atan(r.z, r.x) / 6.2831853 + 0.5;
+        float elevation = clamp(asin(clamp(r.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
+        color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
     }
 }
 
@@ -418,7 +409,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         layers = vec4(wallSlice(cls, layer));
     } else if (cls == uint(CITY_CLASS_ROOF)) {
         // The input's roof (format v3) on its own plane.
-        p = roofPoint(fragCoord, id, n);
+        p = roofPoint(r, id, n);
         building = texelFetch(uRoofs, roofTexel(id, 2), 0).g;
     } else if (cls == uint(CITY_CLASS_CEILING)) {
         // The thesis' flat lid at its back wall's top.
