@@ -101,9 +101,22 @@ float WedgeFan::boundaryX(int k, int row) const {
     return f0 + float(u - u0) * ((f1 - f0) / float(fixedRows));
 }
 
+float WedgeFan::boundaryAtCentre(int k, int row) const {
+    const int sideSign = side > 0.0f ? 1 : -1;
+    const int u = sideSign * (fixedAnchor - row);
+    const int j = std::clamp(std::min(u, u - sideSign) / fixedRows, 0, fixedCount - 2);
+    const int u0 = j * fixedRows;
+    const float f0 = fixed[size_t(k) * size_t(fixedCount) + size_t(j)];
+    const float f1 = fixed[size_t(k) * size_t(fixedCount) + size_t(j) + 1];
+    const float d = (f1 - f0) / float(fixedRows);
+    const float a = f0 + float(u - u0) * d;
+    const float b = f0 + float(u - sideSign - u0) * d;
+    return 0.5f * (a + b);
+}
+
 std::pair<int, int> WedgeFan::ownedPixels(int wedge, int row, int width) const {
-    const float left = 0.5f * (boundaryX(wedge, row) + boundaryX(wedge, row + 1));
-    const float right = 0.5f * (boundaryX(wedge + 1, row) + boundaryX(wedge + 1, row + 1));
+    const float left = boundaryAtCentre(wedge, row);
+    const float right = boundaryAtCentre(wedge + 1, row);
     const int x0 = int(std::clamp(std::ceil(left - 0.5f), 0.0f, float(width)));
     const int x1 = int(std::clamp(std::ceil(right - 0.5f), 0.0f, float(width)));
     return {x0, x1};

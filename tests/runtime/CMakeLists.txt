@@ -14,6 +14,7 @@ city_add_test(frame_uniforms_test SOURCES frame_uniforms_test.cpp LIBS city_runt
 
 # Textures resampled to one size (the natural look's surfaces array).
 city_add_test(image_resample_test SOURCES image_resample_test.cpp LIBS city_runtime LABELS unit)
+city_add_test(wedge_fan_test SOURCES wedge_fan_test.cpp LIBS city_runtime LABELS unit)
 
 # Recorded paths rendered offscreen (issue 12).
 city_add_test(record_test

@@ -33,6 +33,10 @@ struct WedgeFan {
     double exactMiddleT(int wedge) const;
     // Boundary k at a whole row, as the shaders compute it (column.wedge.glsl boundaryX).
     float boundaryX(int k, int row) const;
+    // Where boundary k crosses the middle of `row`: the mean of boundaryX at row and row + 1, both taken
+    // from the one polyline segment that holds the two rows (as column.resolve.frag.glsl computes it,
+    // with two vertex fetches instead of four); the same number exactly.
+    float boundaryAtCentre(int k, int row) const;
     // Pixels [x0, x1) of `row` that wedge `wedge` owns: centres in [left boundary, right boundary).
     std::pair<int, int> ownedPixels(int wedge, int row, int width) const;
     // The rows [lo, hi) the wedge draws (column.trace.glsl traceWedge).
