@@ -477,6 +477,34 @@ TEST(Bake, AVeryLongCellListRefinesAnAutomaticGridAndSaysSo) {
     EXPECT_NE(report.notes[0].find("more than 1024"), std::string::npos) << report.notes[0];
 }
 
+// An automatic grid whose lists outgrow the format's entries (the 10,000-block city with its roofs: 17.0M
+// of 16.8M) takes larger cells until they fit, and says so; an explicit --cell-size stays an error.
+TEST(Bake, AnAutomaticGridGrowsItsCellsUntilItsListsFitTheFormat) {
+    InputScene s;
+    s.sourceName = "street";
+    for (int k = 0; k < 40; ++k) // 40 houses of 6 x 6 m along a street, 4 m apart
+        addBox(s, 10.0 * k, 0, 10.0 * k + 6, 6, 0, 8 + k % 5);
+    BakeOptions options;
+    BakeReport free;
+    const BakedCity unlimited = bakeScene(s, options, free);
+    ASSERT_TRUE(free.notes.empty()) << free.notes[0];
+    const uint64_t entries = free.listEntries;
+    ASSERT_GT(entries, 200u);
+
+    options.maxListEntries = entries * 3 / 4;
+    BakeReport report;
+    const BakedCity city = bakeScene(s, options, report);
+    EXPECT_GT(city.manifest.grid.cellSize, unlimited.manifest.grid.cellSize);
+    EXPECT_LE(report.listEntries, options.maxListEntries);
+    EXPECT_EQ(city.manifest.segmentCount, unlimited.manifest.segmentCount);
+    ASSERT_FALSE(report.notes.empty());
+    EXPECT_NE(report.notes[0].find("doubled"), std::string::npos) << report.notes[0];
+    EXPECT_NO_THROW(validateBakedCity(city, "street"));
+
+    options.cellSize = unlimited.manifest.grid.cellSize;
+    EXPECT_THROW(bakeScene(s, options, report), Error);
+}
+
 // The 2^24 limits of the segment and list textures, checked at lowered limits: three separate boxes
 // have 12 walls (12 list entries in one cell of 100 m).
 TEST(Bake, MoreWallsOrListEntriesThanTheFormatHoldsIsAnError) {

@@ -222,9 +222,12 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
 
     start = std::chrono::steady_clock::now();
     const bool automatic = !(options.cellSize > 0);
+    const uint64_t maxListEntries = std::min<uint64_t>(options.maxListEntries, CITY_MAX_LIST_ENTRIES);
     GridSpec grid = fitGrid(segments, options.cellSize);
     CellLists lists;
+    uint64_t storedEntries = 0;
     std::string overflowed; // set once a cell overflowed: then a grid over the limit has no way out
+    bool grownForEntries = false; // larger cells for the format's entries: a crowded cell is then kept
     for (;;) {
         if (grid.cellsX > options.maxTextureSize || grid.cellsZ > options.maxTextureSize) {
             const std::string size = std::to_string(grid.cellsX) + " x " + std::to_string(grid.cellsZ);
@@ -244,19 +247,30 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
             report.roofListEntries = roofLists.ids.size();
             lists = mergeCellLists(lists, roofLists);
         }
+        storedEntries = storedListEntries(lists);
+        // Every wall and roof a cell crosses is one entry, so larger cells store fewer: an automatic grid
+        // doubles its cells until the format holds them (whole cities with their roofs reach the limit).
+        if (storedEntries > maxListEntries) {
+            const bool oneCell = grid.cellsX <= 1 && grid.cellsZ <= 1;
+            if (!automatic || oneCell)
+                throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(storedEntries) +
+                                                 " list entries, more than the format's " +
+                                                 std::to_string(maxListEntries) +
+                                                 (automatic ? " even in one cell: split the city" : ": use a larger --cell-size"));
+            report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + std::to_string(storedEntries) +
+                                   " list entries, more than the format's " + std::to_string(maxListEntries) +
+                                   "; doubled the cell size");
+            grownForEntries = true;
+            grid = fitGrid(segments, double(grid.cellSize) * 2.0);
+            continue;
+        }
         const CellOverflow worst = fullestCell(lists, grid);
-        if (!automatic || worst.count <= kAutomaticCellEntries || grid.cellSize <= 0.05f)
+        if (!automatic || grownForEntries || worst.count <= kAutomaticCellEntries || grid.cellSize <= 0.05f)
             break;
         overflowed = describeCell(worst, grid, m.origin);
         report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + overflowed + "; halved the cell size");
         grid = fitGrid(segments, double(grid.cellSize) * 0.5);
     }
-    const uint64_t storedEntries = storedListEntries(lists);
-    const uint64_t maxListEntries = std::min<uint64_t>(options.maxListEntries, CITY_MAX_LIST_ENTRIES);
-    if (storedEntries > maxListEntries)
-        throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(storedEntries) +
-                                         " list entries, more than the format's " + std::to_string(maxListEntries) +
-                                         ": use a larger --cell-size");
     // Every texture must fit the player's GL_MAX_TEXTURE_SIZE, not only the grid.
     const auto checkTexture = [&](const char* name, std::array<uint32_t, 2> size, const std::string& advice) {
         if (size[0] > options.maxTextureSize || size[1] > options.maxTextureSize)
