@@ -26,7 +26,7 @@ city_add_test(record_test
 city_add_test(ray_walk_test SOURCES ray_walk_test.cpp scene_fixture.cpp LIBS city_runtime glm::glm)
 city_add_test(ray_walk_gl_test SOURCES ray_walk_gl_test.cpp scene_fixture.cpp
   LIBS city_runtime city_bake city_scenegen glm::glm LABELS gl)
-# The far-field residual of runtime/README.md, reproduced (disabled by default: minutes).
+# The far-field residual of runtime/README.md, reproduced (about 25 s).
 city_add_test(far_field_residual_test SOURCES far_field_residual_test.cpp ../render/test_scenes.cpp
   LIBS city_bench city_runtime city_bake city_scenegen glm::glm LABELS gl)
 target_include_directories(far_field_residual_test PRIVATE ../render)

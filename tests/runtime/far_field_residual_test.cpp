@@ -1,8 +1,10 @@
 // The exact projection's far-field residual (runtime/README.md "Known residual"), traced with the CPU
 // mirror of the walk (city/ray_walk.h) to the float camera matrix and fixed (camera.cpp builds it in
 // double): the renderer's camera must now be the one rounded once from double, and the frame at the
-// sampling floor (0.29 %; it was 0.86 %). Disabled by default: 2.5 minutes on llvmpipe (2 cores); run with
-//   build/tests/runtime/far_field_residual_test --gtest_also_run_disabled_tests
+// sampling floor (0.29 %; it was 0.86 %). About 25 s on llvmpipe (2 cores). It was disabled while it took
+// minutes, and so nobody saw it stop: the 10,000-block city's lists outgrew the format once roofs were
+// baked (now the automatic grid grows its cells), and the renderer drew roof polygons the mirror does not
+// walk (now it draws the lids, as the mirror does).
 #include "city/bake.h"
 #include "city/camera_paths.h"
 #include "city/column_renderer.h"
@@ -47,7 +49,7 @@ int classAtRow(const RayWalkResult& walk, int row) {
 // The 10,000-block city's first fly-over pose at pitch -30 (citybench), 1280x720: the column image
 // against the modelled reference, and both against an exact ray cast per pixel (the pixel centre's own
 // vertical plane walked in double).
-TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
+TEST(FarFieldResidualTest, TenThousandBlockFlyOverAtPitchMinus30) {
     SceneSpec spec;
     spec.kind = SceneKind::City;
     spec.blocks = 10000;
@@ -63,7 +65,9 @@ TEST(FarFieldResidualTest, DISABLED_TenThousandBlockFlyOverAtPitchMinus30) {
     OffscreenContext context;
     ImageRGBA8 column, reference;
     {
-        ColumnRenderer renderer(city);
+        ColumnRendererOptions options;
+        options.roofs = false; // the walls and lids the CPU mirror walks (ray_walk.h: roofs are not mirrored)
+        ColumnRenderer renderer(city, options);
         RenderTarget target(view.width, view.height);
         target.bind();
         renderer.render(pose, view, Shading::Classes, false);
