@@ -56,7 +56,7 @@ int rayOfPixel(ivec2 p)
         }
         k += down ? -1 : 1;
         float next = boundaryAtCentre(down ? k : k + 1, p.y);
-        float shifted = down ? left : right; // the boundary k and the walk share
+        float shifted = down ? left : right; // the boundary between the old wedge and the new one
         left = down ? next : shifted;
         right = down ? shifted : next;
     }
