@@ -69,6 +69,14 @@ vec3 planePoint(float planeY, vec3 ray)
     return uEye.xyz + ray * t;
 }
 
+// Where the sky texture is read for view direction r: azimuth across, elevation (0 at the horizon) up.
+vec2 skyCoordinates(vec3 r)
+{
+    float azimuth = atan(r.z, r.x) / 6.2831853 + 0.5;
+    float elevation = clamp(asin(clamp(r.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
+    return vec2(azimuth, elevation);
+}
+
 float shade(vec3 normal) { return 0.5 + 0.5 * max(dot(normal, kSun), 0.0); }
 
 // The point on the hit's vertical line that projects to this pixel's row: clip = A + y * B, solved for y.
@@ -137,6 +145,7 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         color = classColor(cls);
         return;
     }
+    vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb; // roofs and planes
     if (wall) {
         vec4 ends = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 0), 0));
         vec4 h = uintBitsToFloat(texelFetch(uSegments, segmentTexel(id, 1), 0));
@@ -148,18 +157,14 @@ void shadeClassic(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         vec4 texel = texture(uSurfaces, vec3(s, t, wallSlice(cls, layer)));
         color = texel.rgb * shade(wallNormal);
     } else if (roof) {
-        vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
         // Flat roofs as the lids always were (grey, gravel-like); sloped ones tiled red-brown.
         vec3 tone = normal.y > 0.99 ? vec3(0.45, 0.42, 0.40) : vec3(0.55, 0.30, 0.24);
         color = mix(tone, ground, normal.y > 0.99 ? 0.35 : 0.25) * shade(normal);
     } else if (plane) {
-        vec3 ground = texture(uGroundTexture, p.xz / uGroundTile).rgb;
         color = cls == uint(CITY_CLASS_GROUND) ? ground * shade(vec3(0, 1, 0))
                                                : mix(vec3(0.45, 0.42, 0.40), ground, 0.35) * shade(vec3(0, 1, 0));
     } else {
-        float azimuth = atan(r.z, r.x) / 6.2831853 + 0.5;
-        float elevation = clamp(asin(clamp(r.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-        color = texture(uSkyTexture, vec2(azimuth, elevation)).rgb;
+        color = texture(uSkyTexture, skyCoordinates(r)).rgb;
     }
 }
 
@@ -477,9 +482,7 @@ void shadeNatural(vec2 fragCoord, uint info, vec2 gHit, out vec3 color, out floa
         depth = windowDepth(p);
         color = lightSurface(albedo, p, n);
     } else {
-        float azimuth = atan(r.z, r.x) / 6.2831853 + 0.5;
-        float elevation = clamp(asin(clamp(r.y, -1.0, 1.0)) / 1.5707963, 0.0, 1.0);
-        color = textureLod(uSkyTexture, vec2(azimuth, elevation), 0.0).rgb; // smooth: no mip needed
+        color = textureLod(uSkyTexture, skyCoordinates(r), 0.0).rgb; // smooth: no mip needed
     }
     color = linearToSrgb(color);
 }
