@@ -23,16 +23,10 @@ layout(std430, binding = CITY_SSBO_PICK) buffer PickResult { uint pickWords[CITY
 // that vertex exactly (all multiples of 2^-8, S a power of two).
 float boundaryAtCentre(int k, int row)
 {
-    int side = uVanish.z > 0.0 ? 1 : -1;
-    int u = side * (uFixedAnchor - row);
-    int j = clamp(min(u, u - side) / uFixedRows, 0, uFixedCount - 2);
-    int u0 = j * uFixedRows;
-    float f0 = fixedVertex(k * uFixedCount + j);
-    float f1 = fixedVertex(k * uFixedCount + j + 1);
-    float d = (f1 - f0) / float(uFixedRows);
-    precise float a = f0 + float(u - u0) * d;
-    precise float b = f0 + float(u - side - u0) * d;
-    return 0.5 * (a + b);
+    int u = rowsFromAnchor(row), next = rowsFromAnchor(row + 1);
+    int j = fixedSegmentOf(min(u, next));
+    vec2 segment = fixedSegment(k, j);
+    return 0.5 * (onSegment(segment, j, u) + onSegment(segment, j, next));
 }
 
 // The ray owning pixel p, or -1. A wedge owns the centres in [left boundary, right boundary).

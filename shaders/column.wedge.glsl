@@ -24,16 +24,32 @@ layout(binding = CITY_TEX_WEDGE_FIXED) uniform sampler2D uFixed;
 
 float fixedVertex(int index) { return texelFetch(uFixed, ivec2(index % CITY_LINEAR_ROW_TEXELS, index / CITY_LINEAR_ROW_TEXELS), 0).r; }
 
+// Rows `row` lies away from the anchor (>= 0 on screen).
+int rowsFromAnchor(int row) { return (uVanish.z > 0.0 ? 1 : -1) * (uFixedAnchor - row); }
+
+// The polyline segment holding the point u rows from the anchor (the last one past the end).
+int fixedSegmentOf(int u) { return clamp(u / uFixedRows, 0, uFixedCount - 2); }
+
+// Boundary k's segment j: its vertex at u = j S, and its step per row.
+vec2 fixedSegment(int k, int j)
+{
+    float f0 = fixedVertex(k * uFixedCount + j);
+    float f1 = fixedVertex(k * uFixedCount + j + 1);
+    return vec2(f0, (f1 - f0) / float(uFixedRows));
+}
+
+// The point of segment j (from fixedSegment) u rows from the anchor: exact, all multiples of 2^-8.
+float onSegment(vec2 segment, int j, int u)
+{
+    precise float x = segment.x + float(u - j * uFixedRows) * segment.y;
+    return x;
+}
+
 // Boundary `k` at a whole row: exactly on its polyline, exactly on a subpixel.
 float boundaryX(int k, int row)
 {
-    int side = uVanish.z > 0.0 ? 1 : -1;
-    int u = side * (uFixedAnchor - row); // rows away from the anchor, >= 0 on screen
-    int j = clamp(u / uFixedRows, 0, uFixedCount - 2);
-    int u0 = j * uFixedRows;
-    float f0 = fixedVertex(k * uFixedCount + j);
-    float f1 = fixedVertex(k * uFixedCount + j + 1);
-    precise float x = f0 + float(u - u0) * ((f1 - f0) / float(uFixedRows)); // exact: all multiples of 2^-8
-    return x;
+    int u = rowsFromAnchor(row);
+    int j = fixedSegmentOf(u);
+    return onSegment(fixedSegment(k, j), j, u);
 }
 

@@ -21,6 +21,26 @@ CameraPose clampedPose(const CameraPose& pose)
     return clamped;
 }
 
+// The shaders' boundary arithmetic (column.wedge.glsl rowsFromAnchor, fixedSegmentOf, fixedSegment,
+// onSegment), in the same float operations.
+struct FixedSegment {
+    int j;
+    float vertex, step; // the vertex at u = j * fixedRows, and the step per row
+};
+
+int rowsFromAnchor(const WedgeFan& fan, int row) { return (fan.side > 0.0f ? 1 : -1) * (fan.fixedAnchor - row); }
+
+FixedSegment fixedSegment(const WedgeFan& fan, int k, int u) {
+    const int j = std::clamp(u / fan.fixedRows, 0, fan.fixedCount - 2);
+    const float f0 = fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j)];
+    const float f1 = fan.fixed[size_t(k) * size_t(fan.fixedCount) + size_t(j) + 1];
+    return {j, f0, (f1 - f0) / float(fan.fixedRows)};
+}
+
+float onSegment(const WedgeFan& fan, const FixedSegment& segment, int u) {
+    return segment.vertex + float(u - segment.j * fan.fixedRows) * segment.step;
+}
+
 } // namespace
 
 WedgeFan makeWedgeFan(const CameraPose& rawPose, const Viewport& viewport, double wedgeWidth,
@@ -92,26 +112,14 @@ double WedgeFan::exactMiddleT(int wedge) const {
 }
 
 float WedgeFan::boundaryX(int k, int row) const {
-    const int sideSign = side > 0.0f ? 1 : -1;
-    const int u = sideSign * (fixedAnchor - row);
-    const int j = std::clamp(u / fixedRows, 0, fixedCount - 2);
-    const int u0 = j * fixedRows;
-    const float f0 = fixed[size_t(k) * size_t(fixedCount) + size_t(j)];
-    const float f1 = fixed[size_t(k) * size_t(fixedCount) + size_t(j) + 1];
-    return f0 + float(u - u0) * ((f1 - f0) / float(fixedRows));
+    const int u = rowsFromAnchor(*this, row);
+    return onSegment(*this, fixedSegment(*this, k, u), u);
 }
 
 float WedgeFan::boundaryAtCentre(int k, int row) const {
-    const int sideSign = side > 0.0f ? 1 : -1;
-    const int u = sideSign * (fixedAnchor - row);
-    const int j = std::clamp(std::min(u, u - sideSign) / fixedRows, 0, fixedCount - 2);
-    const int u0 = j * fixedRows;
-    const float f0 = fixed[size_t(k) * size_t(fixedCount) + size_t(j)];
-    const float f1 = fixed[size_t(k) * size_t(fixedCount) + size_t(j) + 1];
-    const float d = (f1 - f0) / float(fixedRows);
-    const float a = f0 + float(u - u0) * d;
-    const float b = f0 + float(u - sideSign - u0) * d;
-    return 0.5f * (a + b);
+    const int u = rowsFromAnchor(*this, row), next = rowsFromAnchor(*this, row + 1);
+    const FixedSegment segment = fixedSegment(*this, k, std::min(u, next));
+    return 0.5f * (onSegment(*this, segment, u) + onSegment(*this, segment, next));
 }
 
 std::pair<int, int> WedgeFan::ownedPixels(int wedge, int row, int width) const {
