@@ -251,15 +251,13 @@ BakedCity bakeScene(const InputScene& scene, const BakeOptions& options, BakeRep
         // Every wall and roof a cell crosses is one entry, so larger cells store fewer: an automatic grid
         // doubles its cells until the format holds them (whole cities with their roofs reach the limit).
         if (storedEntries > maxListEntries) {
+            const std::string tooMany = std::to_string(storedEntries) + " list entries, more than the format's " +
+                                        std::to_string(maxListEntries);
             const bool oneCell = grid.cellsX <= 1 && grid.cellsZ <= 1;
             if (!automatic || oneCell)
-                throw Error(ExitCode::Input, scene.sourceName + ": " + std::to_string(storedEntries) +
-                                                 " list entries, more than the format's " +
-                                                 std::to_string(maxListEntries) +
+                throw Error(ExitCode::Input, scene.sourceName + ": " + tooMany +
                                                  (automatic ? " even in one cell: split the city" : ": use a larger --cell-size"));
-            report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + std::to_string(storedEntries) +
-                                   " list entries, more than the format's " + std::to_string(maxListEntries) +
-                                   "; doubled the cell size");
+            report.notes.push_back("cell size " + std::to_string(grid.cellSize) + " m: " + tooMany + "; doubled the cell size");
             grownForEntries = true;
             grid = fitGrid(segments, double(grid.cellSize) * 2.0);
             continue;
